@@ -1,0 +1,3 @@
+from topocli.cli import app
+
+app(prog_name="topocli")

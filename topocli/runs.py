@@ -1,0 +1,198 @@
+"""Versioned run folders: plan.json, plot(s), manifest.json and the inputs as read.
+
+A folder is assembled under a hidden temporary name beside its final place and
+renamed when complete, so an interrupted run never looks finished, and an
+existing folder is never overwritten.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import hashlib
+import importlib.metadata
+import json
+import math
+import os
+import platform
+import secrets
+import shutil
+import subprocess
+import sys
+from collections.abc import Callable, Iterable
+from pathlib import Path
+from typing import Any
+
+from pydantic import BaseModel
+
+from topocli import __version__
+from topocli.errors import InputError
+
+FLOAT_DIGITS = 6
+_PACKAGES = ("numpy", "scipy", "shapely", "networkx", "pydantic", "typer", "cvxpy", "clarabel",
+             "matplotlib", "pyyaml", "pyscipopt")
+
+
+def round_floats(value: Any, digits: int = FLOAT_DIGITS) -> Any:
+    """Round every float inside nested lists/dicts so that goldens are stable.
+
+    Parameters
+    ----------
+    value
+        A JSON-able structure.
+    digits
+        Decimal places kept.
+
+    Returns
+    -------
+    Any
+        The same structure with floats rounded (``-0.0`` written as ``0.0``; NaN and
+        infinities as ``None``, since JSON has no such numbers).
+    """
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            return None
+        r = round(value, digits)
+        return 0.0 if r == 0 else r
+    if isinstance(value, dict):
+        return {k: round_floats(v, digits) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [round_floats(v, digits) for v in value]
+    return value
+
+
+def result_json(result: BaseModel) -> str:
+    """Serialize a result model deterministically (rounded floats, fixed key order)."""
+    data = round_floats(result.model_dump(mode="json"))
+    return json.dumps(data, indent=1, ensure_ascii=False) + "\n"
+
+
+def sha256_of(path: Path) -> str:
+    """Hex sha256 of a file's bytes."""
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def _git_state() -> dict[str, Any]:
+    here = Path(__file__).resolve().parent
+    try:
+        commit = subprocess.run(["git", "-C", str(here), "rev-parse", "HEAD"], capture_output=True,
+                                text=True, timeout=5)
+        if commit.returncode != 0:
+            return {"commit": None, "dirty": None}
+        dirty = subprocess.run(["git", "-C", str(here), "status", "--porcelain", "--", "."],
+                               capture_output=True, text=True, timeout=5)
+        return {"commit": commit.stdout.strip(), "dirty": bool(dirty.stdout.strip())}
+    except (OSError, subprocess.SubprocessError):
+        return {"commit": None, "dirty": None}
+
+
+def _package_versions() -> dict[str, str | None]:
+    versions: dict[str, str | None] = {}
+    for name in _PACKAGES:
+        try:
+            versions[name] = importlib.metadata.version(name)
+        except importlib.metadata.PackageNotFoundError:
+            versions[name] = None
+    return versions
+
+
+def check_out_dir(out: Path | None) -> None:
+    """Refuse, before any work is done, an ``--out`` folder that already holds something."""
+    if out is not None and out.exists() and (not out.is_dir() or any(out.iterdir())):
+        raise InputError(f"output folder {out} already exists and is not empty", field="--out",
+                         hint="choose a new folder or remove the old one; runs are never overwritten")
+
+
+def new_run_dir(command: str, root: Path = Path("runs")) -> Path:
+    """A fresh folder name ``root/<command>/<UTC timestamp>-<random suffix>`` (not created)."""
+    stamp = _dt.datetime.now(_dt.timezone.utc).strftime("%Y%m%d-%H%M%S")
+    return root / command / f"{stamp}-{secrets.token_hex(3)}"
+
+
+def write_run(
+    command: str,
+    result: BaseModel,
+    *,
+    inputs: Iterable[Path] = (),
+    options: dict[str, Any] | None = None,
+    seed: int | None = None,
+    wall_time_s: float = 0.0,
+    outcome: dict[str, Any] | None = None,
+    plots: dict[str, Callable[[Path], None]] | None = None,
+    out: Path | None = None,
+    root: Path = Path("runs"),
+) -> Path:
+    """Write a complete run folder atomically and return its final path.
+
+    Parameters
+    ----------
+    command
+        Subcommand name (``classes``, ``separate`` ...): the folder's parent.
+    result
+        The result model; written as ``plan.json``.
+    inputs
+        Files the run read; copied into ``inputs/`` and hashed into the manifest.
+    options
+        The options the run used, recorded in the manifest.
+    seed
+        The random seed, if the run used randomness.
+    wall_time_s
+        Wall time of the computation.
+    outcome
+        Status and exit code, recorded in the manifest.
+    plots
+        File name -> function that renders a figure to the given path.
+    out
+        Exact folder to write (``--out``); must not exist or be empty.
+    root
+        Root of the default layout when ``out`` is None.
+    """
+    final = out if out is not None else new_run_dir(command, root)
+    check_out_dir(final)
+    final.parent.mkdir(parents=True, exist_ok=True)
+    tmp = final.parent / f".tmp-{final.name}-{secrets.token_hex(4)}"
+    tmp.mkdir()
+    try:
+        (tmp / "plan.json").write_text(result_json(result), encoding="utf-8")
+        input_rows = []
+        inputs = [Path(p) for p in inputs]
+        if inputs:
+            (tmp / "inputs").mkdir()
+        for p in inputs:
+            dest = tmp / "inputs" / p.name
+            shutil.copyfile(p, dest)
+            input_rows.append({"path": str(p), "sha256": sha256_of(p)})
+        for name, render in (plots or {}).items():
+            render(tmp / name)
+        manifest = {
+            "schema": "topocli.manifest/1",
+            "topocli_version": __version__,
+            "git": _git_state(),
+            "python": platform.python_version(),
+            "platform": platform.platform(),
+            "packages": _package_versions(),
+            "command": command,
+            "argv": list(sys.argv),
+            "cwd": os.getcwd(),
+            "options": round_floats(options or {}),
+            "seed": seed,
+            "inputs": input_rows,
+            "wall_time_s": round(wall_time_s, 4),
+            "created_utc": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+            "outcome": outcome or {},
+        }
+        (tmp / "manifest.json").write_text(json.dumps(manifest, indent=1, default=str) + "\n",
+                                           encoding="utf-8")
+        if final.exists():
+            if any(final.iterdir()):
+                raise InputError(f"output folder {final} appeared while the run was written",
+                                 field="--out", hint="choose a new folder")
+            final.rmdir()
+        os.rename(tmp, final)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return final

@@ -1,0 +1,172 @@
+"""The World: the single source of the world format (its JSON Schema is generated from here).
+
+Coordinates are planar metres, x then y. Obstacles are simple polygons (either ring
+orientation) or disks; each may carry an ``id``, a ``kind`` (e.g. ``red``/``blue`` for
+``separate``) and a representative point through which its reference ray passes.
+Worlds read from occupancy grids also carry a raster (see ``Raster``), which is not
+part of the file format.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Annotated, Literal, Union
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, field_validator, model_validator
+
+Point = tuple[float, float]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=False)
+
+
+class Workspace(_Strict):
+    """Axis-aligned workspace rectangle."""
+
+    xmin: float
+    ymin: float
+    xmax: float
+    ymax: float
+
+    @model_validator(mode="after")
+    def _positive_area(self) -> "Workspace":
+        if not (self.xmax > self.xmin and self.ymax > self.ymin):
+            raise ValueError("workspace needs xmax > xmin and ymax > ymin")
+        return self
+
+    @property
+    def width(self) -> float:
+        return self.xmax - self.xmin
+
+    @property
+    def height(self) -> float:
+        return self.ymax - self.ymin
+
+    def contains(self, p: Point) -> bool:
+        return self.xmin <= p[0] <= self.xmax and self.ymin <= p[1] <= self.ymax
+
+
+class PolygonObstacle(_Strict):
+    """A simple polygon obstacle; the ring may be given in either orientation, open or closed."""
+
+    type: Literal["polygon"] = "polygon"
+    id: str | None = None
+    kind: str | None = Field(None, description="free label, e.g. red or blue for `separate`")
+    points: list[Point] = Field(..., min_length=3)
+    ref_point: Point | None = Field(None, description="representative point inside the obstacle")
+
+    @field_validator("points")
+    @classmethod
+    def _drop_closing_point(cls, pts: list[Point]) -> list[Point]:
+        if len(pts) > 3 and tuple(pts[0]) == tuple(pts[-1]):
+            pts = pts[:-1]
+        if len(pts) < 3:
+            raise ValueError("a polygon needs at least three distinct points")
+        return pts
+
+
+class DiskObstacle(_Strict):
+    """A disk obstacle."""
+
+    type: Literal["disk"] = "disk"
+    id: str | None = None
+    kind: str | None = Field(None, description="free label, e.g. red or blue for `separate`")
+    center: Point
+    radius: float = Field(..., gt=0)
+    ref_point: Point | None = None
+
+
+Obstacle = Annotated[Union[PolygonObstacle, DiskObstacle], Field(discriminator="type")]
+
+
+class Robot(_Strict):
+    """A robot: a disk of ``radius`` with a start and an optional goal."""
+
+    id: str = "robot"
+    start: Point | None = None
+    goal: Point | None = None
+    radius: float = Field(0.0, ge=0)
+
+
+class Grid(_Strict):
+    """Grid graph settings: cell size (metres) and 4- or 8-connectivity."""
+
+    resolution: float | None = Field(None, gt=0, description="cell size; default: longer side / 100")
+    connectivity: Literal[4, 8] = 8
+
+
+@dataclass(frozen=True)
+class Raster:
+    """An occupancy raster: ``occupied[row, col]`` with row 0 at the *bottom* (y = origin y).
+
+    Cell (row, col) covers ``[x0 + col*res, x0 + (col+1)*res] x [y0 + row*res, y0 + (row+1)*res]``.
+    """
+
+    occupied: np.ndarray
+    origin: Point
+    resolution: float
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return self.occupied.shape  # type: ignore[return-value]
+
+
+class World(_Strict):
+    """A planning world."""
+
+    name: str = "world"
+    workspace: Workspace
+    obstacles: list[Obstacle] = Field(default_factory=list)
+    robots: list[Robot] = Field(default_factory=list)
+    ray_direction: Point = Field((0.0, 1.0), description="direction of every reference ray")
+    grid: Grid = Field(default_factory=Grid)
+    cable: list[Point] | None = Field(None, description="initial cable polyline (for `separate`)")
+
+    _raster: Raster | None = PrivateAttr(default=None)
+    _notes: list[str] = PrivateAttr(default_factory=list)
+
+    @field_validator("ray_direction")
+    @classmethod
+    def _unit(cls, d: Point) -> Point:
+        n = math.hypot(d[0], d[1])
+        if n == 0 or not math.isfinite(n):
+            raise ValueError("ray_direction must be a non-zero vector")
+        return (d[0] / n, d[1] / n)
+
+    @model_validator(mode="after")
+    def _ids(self) -> "World":
+        seen: set[str] = set()
+        for i, ob in enumerate(self.obstacles):
+            if ob.id is None:
+                ob.id = f"O{i + 1}"
+            if ob.id in seen:
+                raise ValueError(f"obstacle id {ob.id!r} is used twice")
+            seen.add(ob.id)
+        return self
+
+    @property
+    def raster(self) -> Raster | None:
+        """The occupancy raster the world was read from, if any."""
+        return self._raster
+
+    @property
+    def notes(self) -> list[str]:
+        """Things the loader did that the user should know (ignored specks, moved points)."""
+        return self._notes
+
+    def with_raster(self, raster: Raster, notes: list[str] | None = None) -> "World":
+        """Attach a raster (used by the grid-map readers)."""
+        self._raster = raster
+        self._notes = list(notes or [])
+        return self
+
+    def default_resolution(self) -> float:
+        """Grid resolution to use: the world's, the raster's, or the longer side / 100."""
+        if self.grid.resolution is not None:
+            return self.grid.resolution
+        if self._raster is not None:
+            return self._raster.resolution
+        return max(self.workspace.width, self.workspace.height) / 100.0
