@@ -1,0 +1,20 @@
+"""Shared pydantic base for the tow scene and result models."""
+
+from __future__ import annotations
+
+import warnings
+
+from pydantic import BaseModel, ConfigDict
+
+# Result models carry a ``schema`` field (e.g. ``topocli.tow-ground/1``) as every topocli result
+# does; pydantic warns that it shadows the deprecated ``BaseModel.schema`` method.
+warnings.filterwarnings("ignore", message='Field name "schema"', category=UserWarning)
+
+Point = tuple[float, float]
+Point3 = tuple[float, float, float]
+
+
+class Strict(BaseModel):
+    """A model that rejects unknown fields."""
+
+    model_config = ConfigDict(extra="forbid")
