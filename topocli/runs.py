@@ -62,7 +62,7 @@ def round_floats(value: Any, digits: int = FLOAT_DIGITS) -> Any:
 
 def result_json(result: BaseModel) -> str:
     """Serialize a result model deterministically (rounded floats, fixed key order)."""
-    data = round_floats(result.model_dump(mode="json"))
+    data = round_floats(result.model_dump(mode="json", by_alias=True))
     return json.dumps(data, indent=1, ensure_ascii=False) + "\n"
 
 

@@ -1,0 +1,215 @@
+"""A* over the augmented graph (vertex, signature): the cheapest path of each class, in cost order.
+
+A state is ``word_id * n_cells + vertex`` (one int), where ``word_id`` interns the reduced
+h-word (``WordTrie``) or the H vector (``VectorTable``). Popping goal states of new classes
+yields each class's optimal path in increasing cost.
+
+Pruning (``prune=True``): at any vertex, once K states (K distinct signatures) have been
+expanded, a further state there cannot lead to one of the K cheapest classes: for any
+continuation u from v, the K cheaper prefixes give K distinct classes that cost no more.
+So every vertex is expanded at most K times. The argument needs every class to count, so
+it is off when classes are excluded, a target class is asked for, or letters may not repeat.
+
+The loop below is hand-written and flat on purpose: it is the hot loop of the whole tool
+(no library offers A* over a lazily-built product graph), and every attribute lookup hoisted
+out of it is measurable.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from topocli.search.graph import GridGraph
+from topocli.topology.homotopy import VectorTable, WordTrie
+
+
+@dataclass
+class FoundClass:
+    """The optimal path of one class reaching a goal vertex."""
+
+    cost: float
+    signature_id: int
+    goal: int
+    vertices: list[int]
+
+
+@dataclass
+class SearchStats:
+    """Counters of one search."""
+
+    expanded: int = 0
+    pushed: int = 0
+    pruned: int = 0
+    truncated: bool = False
+    exhausted: bool = False
+    max_cost_reached: bool = False
+
+
+@dataclass
+class ClassSearch:
+    """Everything one search needs; iterate it to get classes as they are found."""
+
+    graph: GridGraph
+    start: int
+    goals: Sequence[int]
+    k: int | None = 1
+    invariant: str = "homotopy"
+    max_cost: float = math.inf
+    no_repeat: bool = False
+    max_states: int | None = None
+    target: int | None = None
+    exclude: frozenset[int] = frozenset()
+    heuristic: str = "exact"
+    prune: bool = True
+    start_letters: tuple[int, ...] = ()
+    goal_letters: dict[int, tuple[int, ...]] = field(default_factory=dict)
+    per_goal: bool = False
+    progress: Callable[[int], None] | None = None
+    table: WordTrie | VectorTable = field(init=False)
+    stats: SearchStats = field(init=False, default_factory=SearchStats)
+
+    def __post_init__(self) -> None:
+        n = self.graph.rays.n
+        if self.invariant not in ("homotopy", "homology"):
+            raise ValueError(f"unknown invariant {self.invariant!r}")
+        self.table = WordTrie(n) if self.invariant == "homotopy" else VectorTable(n)
+
+    def heuristic_values(self) -> list[float]:
+        """Admissible, consistent estimate of the cost to the nearest goal, per cell."""
+        g = self.graph
+        if self.heuristic == "none":
+            return [0.0] * g.n_cells
+        if self.heuristic == "euclid":
+            xy = g.coords(np.arange(g.n_cells))
+            gx = g.coords(np.asarray(self.goals))
+            d = np.full(g.n_cells, np.inf)
+            for p in gx:
+                d = np.minimum(d, np.hypot(xy[:, 0] - p[0], xy[:, 1] - p[1]))
+            return d.tolist()
+        return plain_distances(g, self.goals).tolist()
+
+    def __iter__(self) -> Iterator[FoundClass]:
+        return self._run()
+
+    def _run(self) -> Iterator[FoundClass]:  # noqa: C901 - the hot loop, kept flat on purpose
+        g_graph = self.graph
+        N = g_graph.n_cells
+        table = self.table
+        append = table.append
+        repeat = table.repeat
+        mask = g_graph.mask
+        crosses = g_graph.crosses
+        letters = g_graph.letters
+        offs = g_graph.offsets()
+        costs = g_graph.step_costs()
+        dirs_of = [tuple((d * 1, offs[d], costs[d]) for d in range(8) if m >> d & 1) for m in range(256)]
+        h = self.heuristic_values()
+        is_goal = bytearray(N)
+        for v in self.goals:
+            is_goal[v] = 1
+        k = self.k
+        prune = (self.prune and k is not None and not self.exclude and self.target is None
+                 and not self.no_repeat)
+        visits = bytearray(N) if prune and k <= 255 else ([0] * N if prune else None)
+        no_repeat = self.no_repeat
+        bound = self.max_cost
+        max_states = self.max_states if self.max_states is not None else math.inf
+        stats = self.stats
+        progress = self.progress
+        w0 = table.extend(0, self.start_letters)
+        if no_repeat and repeat[w0]:
+            stats.exhausted = True
+            return
+        key0 = w0 * N + self.start
+        g: dict[int, float] = {key0: 0.0}
+        parent: dict[int, int] = {key0: -1}
+        heap: list[tuple[float, float, int]] = [(h[self.start], -0.0, key0)]
+        heappop, heappush = heapq.heappop, heapq.heappush
+        seen_classes: set = set()
+        n_found = 0
+        expanded = 0
+        pushed = 1
+        pruned = 0
+        while heap:
+            f, ng, key = heappop(heap)
+            gk = -ng
+            if gk > g[key]:
+                continue
+            v = key % N
+            if prune:
+                c = visits[v]
+                if c >= k:
+                    pruned += 1
+                    continue
+                visits[v] = c + 1
+            if f > bound:
+                stats.max_cost_reached = True
+                break
+            if expanded >= max_states:
+                stats.truncated = True
+                break
+            expanded += 1
+            if progress is not None and not expanded & 0xFFFF:
+                progress(expanded)
+            w = key // N
+            if is_goal[v]:
+                tail = self.goal_letters.get(v)
+                wf = table.extend(w, tail) if tail else w
+                cls = (v, wf) if self.per_goal else wf
+                if cls not in seen_classes and not (no_repeat and repeat[wf]):
+                    seen_classes.add(cls)
+                    if wf not in self.exclude and (self.target is None or wf == self.target):
+                        path = []
+                        kk = key
+                        while kk != -1:
+                            path.append(kk % N)
+                            kk = parent[kk]
+                        path.reverse()
+                        n_found += 1
+                        stats.expanded, stats.pushed, stats.pruned = expanded, pushed, pruned
+                        yield FoundClass(cost=gk, signature_id=wf, goal=v, vertices=path)
+                        if self.target is not None or (k is not None and n_found >= k):
+                            return
+            crossing = crosses[v]
+            for d, off, c in dirs_of[mask[v]]:
+                u = v + off
+                w2 = w
+                if crossing:
+                    lt = letters.get(v * 8 + d)
+                    if lt is not None:
+                        for x in lt:
+                            w2 = append(w2, x)
+                        if no_repeat and repeat[w2]:
+                            continue
+                g2 = gk + c
+                f2 = g2 + h[u]
+                if f2 > bound:
+                    continue
+                k2 = w2 * N + u
+                old = g.get(k2)
+                if old is None or g2 < old:
+                    g[k2] = g2
+                    parent[k2] = key
+                    heappush(heap, (f2, -g2, k2))
+                    pushed += 1
+        else:
+            stats.exhausted = True
+        stats.expanded, stats.pushed, stats.pruned = expanded, pushed, pruned
+
+
+def plain_distances(graph: GridGraph, sources: Sequence[int]) -> np.ndarray:
+    """Shortest-path distance from every cell to the nearest of ``sources`` (inf if unreachable),
+    on the plain (unaugmented) graph, with scipy's Dijkstra."""
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import dijkstra
+
+    src, dst, cost = graph.edges()
+    n = graph.n_cells
+    m = csr_matrix((cost, (src, dst)), shape=(n, n))
+    d = dijkstra(m, directed=True, indices=np.asarray(sources, dtype=np.int64), min_only=True)
+    return np.asarray(d, dtype=float)

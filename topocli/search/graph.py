@@ -1,0 +1,225 @@
+"""Grid graphs with each edge's crossing letters precomputed once (vectorised).
+
+Vertices are the grid's cells (index ``row * nx + col``, row 0 at the bottom); a cell is a
+usable vertex when it is free. Edges are implicit: ``mask[v]`` has bit ``d`` set when the move
+in direction ``d`` (see ``DIRECTIONS``) is allowed. The letters of an edge that crosses rays
+are in ``letters[v * 8 + d]``; ``crosses[v]`` says whether any edge out of v does, so the
+search looks letters up only there.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from topocli.topology.homotopy import inverse
+from topocli.topology.rays import RaySet
+from topocli.world.geometry import point_inside, reference_points
+from topocli.world.grid import Occupancy
+
+# (d_col, d_row) for the 8 moves; the first four are the 4-connected ones.
+DIRECTIONS: tuple[tuple[int, int], ...] = ((1, 0), (0, 1), (-1, 0), (0, -1),
+                                           (1, 1), (-1, 1), (-1, -1), (1, -1))
+OPPOSITE = (2, 3, 0, 1, 6, 7, 4, 5)
+
+
+@dataclass
+class RefPointMove:
+    """A reference point moved off a ray that a graph vertex would lie on."""
+
+    obstacle: str
+    old: tuple[float, float]
+    new: tuple[float, float]
+
+
+@dataclass
+class GridGraph:
+    """A grid graph over free cells with the rays' crossing letters on its edges."""
+
+    occupancy: Occupancy
+    connectivity: int
+    rays: RaySet
+    mask: list[int]
+    letters: dict[int, tuple[int, ...]]
+    crosses: bytearray
+    moves: list[RefPointMove] = field(default_factory=list)
+
+    @property
+    def nx(self) -> int:
+        return self.occupancy.shape[1]
+
+    @property
+    def ny(self) -> int:
+        return self.occupancy.shape[0]
+
+    @property
+    def n_cells(self) -> int:
+        return self.nx * self.ny
+
+    @property
+    def free(self) -> np.ndarray:
+        return ~self.occupancy.blocked.ravel()
+
+    def offsets(self) -> list[int]:
+        """Vertex-index offset of each direction."""
+        return [dc + dr * self.nx for dc, dr in DIRECTIONS]
+
+    def step_costs(self) -> list[float]:
+        r = self.occupancy.resolution
+        return [r if i < 4 else r * math.sqrt(2.0) for i in range(8)]
+
+    def coords(self, v: int | np.ndarray) -> np.ndarray:
+        """Centre of cell(s) v."""
+        v = np.asarray(v)
+        col, row = v % self.nx, v // self.nx
+        x0, y0 = self.occupancy.origin
+        r = self.occupancy.resolution
+        return np.stack([x0 + (col + 0.5) * r, y0 + (row + 0.5) * r], axis=-1)
+
+    def vertex_at(self, p: tuple[float, float]) -> int | None:
+        """The free cell containing p, or None (outside the grid or blocked)."""
+        cell = self.occupancy.cell_of(p)
+        if cell is None or self.occupancy.blocked[cell]:
+            return None
+        return cell[0] * self.nx + cell[1]
+
+    def neighbors(self, v: int) -> list[tuple[int, float, tuple[int, ...]]]:
+        """(u, cost, letters) of every edge out of v (for callers outside the hot loops)."""
+        out = []
+        offs, costs = self.offsets(), self.step_costs()
+        m = self.mask[v]
+        for d in range(8):
+            if m >> d & 1:
+                out.append((v + offs[d], costs[d], self.letters.get(v * 8 + d, ())))
+        return out
+
+    def edges(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """All directed edges as arrays (src, dst, cost), for scipy's shortest paths."""
+        mask = np.asarray(self.mask, dtype=np.int64)
+        offs, costs = self.offsets(), self.step_costs()
+        src, dst, cost = [], [], []
+        for d in range(8):
+            vs = np.nonzero(mask >> d & 1)[0]
+            src.append(vs)
+            dst.append(vs + offs[d])
+            cost.append(np.full(len(vs), costs[d]))
+        return np.concatenate(src), np.concatenate(dst), np.concatenate(cost)
+
+
+def _allowed_moves(free: np.ndarray, connectivity: int) -> np.ndarray:
+    """Bit mask of allowed moves per cell; diagonals need both side cells free."""
+    ny, nx = free.shape
+    pad = np.zeros((ny + 2, nx + 2), dtype=bool)
+    pad[1:-1, 1:-1] = free
+
+    def at(dc: int, dr: int) -> np.ndarray:
+        return pad[1 + dr:1 + dr + ny, 1 + dc:1 + dc + nx]
+
+    mask = np.zeros((ny, nx), dtype=np.int64)
+    for d, (dc, dr) in enumerate(DIRECTIONS[:connectivity]):
+        ok = free & at(dc, dr)
+        if d >= 4:
+            ok &= at(dc, 0) & at(0, dr)
+        mask |= ok.astype(np.int64) << d
+    return mask.ravel()
+
+
+def _clear_ref_points(world_points: np.ndarray, world, vertices: np.ndarray, direction,
+                      resolution: float) -> tuple[np.ndarray, list[RefPointMove]]:
+    """Move reference points so that no vertex lies on a ray and no two rays share a line."""
+    points = world_points.copy()
+    moves: list[RefPointMove] = []
+    lateral = np.array([direction[1], -direction[0]])
+    for j in range(len(points)):
+        original = tuple(points[j])
+        for k in range(0, 200):
+            if k:
+                # Irrational-ish fractions of a cell, alternating sides, growing slowly.
+                step = resolution * (0.1 + 0.0618 * k) * (1 if k % 2 else -1) / 2.0
+                cand = np.array(original) + step * lateral
+                if not point_inside(world.obstacles[j], (float(cand[0]), float(cand[1]))):
+                    continue
+                points[j] = cand
+            trial = RaySet(points[: j + 1], direction) if _distinct_lines(points[: j + 1], direction) else None
+            if trial is None:
+                continue
+            single = RaySet(points[j:j + 1], direction)
+            if not single.on_ray(vertices).any():
+                break
+        else:
+            raise ValueError(f"could not move the reference point of {world.obstacles[j].id!r} "
+                             "off the grid's vertices; set its ref_point")
+        if tuple(points[j]) != original:
+            moves.append(RefPointMove(world.obstacles[j].id, original, (float(points[j][0]),
+                                                                         float(points[j][1]))))
+    return points, moves
+
+
+def _distinct_lines(points: np.ndarray, direction) -> bool:
+    try:
+        RaySet(points, direction)
+        return True
+    except ValueError:
+        return False
+
+
+def build_grid_graph(world, occupancy: Occupancy, connectivity: int = 8) -> GridGraph:
+    """The grid graph of ``occupancy`` with the world's rays and every edge's letters.
+
+    Reference points that would put a vertex on a ray (or two rays on one line) are moved
+    inside their obstacle, across the ray direction, and the moves are reported.
+    """
+    free = ~occupancy.blocked
+    ny, nx = free.shape
+    mask = _allowed_moves(free, connectivity)
+    x0, y0 = occupancy.origin
+    r = occupancy.resolution
+    free_idx = np.nonzero(free.ravel())[0]
+    vertex_xy = np.stack([x0 + (free_idx % nx + 0.5) * r, y0 + (free_idx // nx + 0.5) * r], axis=1)
+    points, moves = _clear_ref_points(reference_points(world), world, vertex_xy,
+                                      world.ray_direction, r)
+    rays = RaySet(points, world.ray_direction)
+    letters: dict[int, tuple[int, ...]] = {}
+    crosses = bytearray(nx * ny)
+    offs = [dc + dr * nx for dc, dr in DIRECTIONS]
+    # Letters are computed for the four "forward" directions (0, 1, 4, 5) and mirrored.
+    for d in (0, 1, 4, 5):
+        src = np.nonzero(mask >> d & 1)[0]
+        if len(src) == 0:
+            continue
+        dst = src + offs[d]
+        xy = lambda v: np.stack([x0 + (v % nx + 0.5) * r, y0 + (v // nx + 0.5) * r], axis=1)  # noqa: E731
+        found = _edge_letters_by_vertex_sides(rays, xy(src), xy(dst))
+        for i, word in found.items():
+            a, b = int(src[i]), int(dst[i])
+            letters[a * 8 + d] = word
+            letters[b * 8 + OPPOSITE[d]] = inverse(word)
+            crosses[a] = 1
+            crosses[b] = 1
+    return GridGraph(occupancy=occupancy, connectivity=connectivity, rays=rays,
+                     mask=mask.tolist(), letters=letters, crosses=crosses, moves=moves)
+
+
+def _edge_letters_by_vertex_sides(rays: RaySet, P: np.ndarray, Q: np.ndarray) -> dict[int, tuple[int, ...]]:
+    """Letters of many short edges: a cheap float pre-filter keeps only edges near some ray's
+    line, and the exact test runs on those alone."""
+    if rays.n == 0:
+        return {}
+    dx, dy = rays.direction
+    zeta_lat = dx * rays.points[:, 1] - dy * rays.points[:, 0]
+    p_lat = dx * P[:, 1] - dy * P[:, 0]
+    q_lat = dx * Q[:, 1] - dy * Q[:, 0]
+    lo, hi = np.minimum(p_lat, q_lat), np.maximum(p_lat, q_lat)
+    scale = np.abs(P).max() + np.abs(rays.points).max() + 1.0
+    slack = 1e-9 * scale
+    order = np.argsort(zeta_lat)
+    sorted_lat = zeta_lat[order]
+    first = np.searchsorted(sorted_lat, lo - slack, side="left")
+    last = np.searchsorted(sorted_lat, hi + slack, side="right")
+    near = np.nonzero(last > first)[0]
+    if len(near) == 0:
+        return {}
+    found = rays.edge_letters(P[near], Q[near])
+    return {int(near[i]): word for i, word in found.items()}

@@ -1,0 +1,44 @@
+"""Exact signs of the small determinants the ray tests need.
+
+A float evaluation is trusted when it is far from zero relative to the magnitudes of its
+inputs (a relative bound, so nothing depends on the scene's scale); otherwise the sign is
+recomputed exactly with rationals made from the same floats.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+import numpy as np
+
+# A generous multiple of the float64 unit roundoff for a 2x2 determinant of differences.
+_REL_BOUND = 16 * np.finfo(float).eps
+
+
+def _exact_cross_sign(ax: float, ay: float, bx: float, by: float, cx: float, cy: float,
+                      dx: float, dy: float) -> int:
+    """Exact sign of (a - b) x (c - d) = (ax-bx)(cy-dy) - (ay-by)(cx-dx)."""
+    v = ((Fraction(ax) - Fraction(bx)) * (Fraction(cy) - Fraction(dy))
+         - (Fraction(ay) - Fraction(by)) * (Fraction(cx) - Fraction(dx)))
+    return (v > 0) - (v < 0)
+
+
+def cross_sign(ax, ay, bx, by, cx, cy, dx, dy) -> np.ndarray:
+    """Vectorised exact sign of the cross product (a - b) x (c - d).
+
+    All arguments broadcast against each other; the result is an int8 array of -1, 0, 1.
+    """
+    arrays = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (ax, ay, bx, by, cx, cy, dx, dy)))
+    shape = arrays[0].shape
+    ax, ay, bx, by, cx, cy, dx, dy = (np.atleast_1d(a) for a in arrays)
+    u, v = ax - bx, ay - by
+    s, t = cx - dx, cy - dy
+    value = u * t - v * s
+    bound = _REL_BOUND * ((np.abs(ax) + np.abs(bx)) * (np.abs(cy) + np.abs(dy))
+                          + (np.abs(ay) + np.abs(by)) * (np.abs(cx) + np.abs(dx)))
+    sign = np.sign(value).astype(np.int8)
+    unsure = np.nonzero(np.abs(value) <= bound)
+    for idx in zip(*unsure):
+        sign[idx] = _exact_cross_sign(ax[idx], ay[idx], bx[idx], by[idx], cx[idx], cy[idx],
+                                      dx[idx], dy[idx])
+    return sign.reshape(shape)

@@ -1,0 +1,132 @@
+"""Reference points and their parallel rays, and exact segment/ray crossings (eq. 2.2.5).
+
+Ray j starts at reference point zeta_j and points along the unit direction d. A point p is
+on the *left* of the ray's line when d x (p - zeta_j) > 0. Points exactly on the line are
+counted as left (a half-open rule, as in point-in-polygon tests), so a path that touches a
+ray and turns back crosses nothing, and every count stays exact. Crossing left to right is
+letter ``+(j+1)``, right to left ``-(j+1)``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from fractions import Fraction
+
+import numpy as np
+
+from topocli.topology.exact import cross_sign
+
+
+@dataclass(frozen=True)
+class RaySet:
+    """Parallel reference rays from ``points`` (n x 2) along ``direction`` (unit vector)."""
+
+    points: np.ndarray
+    direction: tuple[float, float] = (0.0, 1.0)
+    _lateral_order: np.ndarray = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        pts = np.asarray(self.points, dtype=float).reshape(-1, 2)
+        object.__setattr__(self, "points", pts)
+        dx, dy = self.direction
+        # Exact order of the rays' lines across the direction (d x zeta, ascending).
+        keys = [Fraction(dx) * Fraction(p[1]) - Fraction(dy) * Fraction(p[0]) for p in pts]
+        if len(set(keys)) != len(keys):
+            raise ValueError("two reference rays lie on one line (they would overlap); "
+                             "move a reference point or change ray_direction")
+        object.__setattr__(self, "_lateral_order", np.array(sorted(range(len(pts)),
+                                                                   key=keys.__getitem__), dtype=int))
+
+    @property
+    def n(self) -> int:
+        return len(self.points)
+
+    def sides(self, xy: np.ndarray) -> np.ndarray:
+        """Side of every point against every ray's line: +1 left (or on it), -1 right.
+
+        Returns an (m, n) int8 array for m points.
+        """
+        xy = np.asarray(xy, dtype=float).reshape(-1, 2)
+        dx, dy = self.direction
+        zx, zy = self.points[:, 0][None, :], self.points[:, 1][None, :]
+        s = cross_sign(dx, dy, 0.0, 0.0, xy[:, 0:1], xy[:, 1:2], zx, zy)  # d x (p - zeta)
+        return np.where(s >= 0, 1, -1).astype(np.int8)
+
+    def segment_letters(self, p: Sequence[float], q: Sequence[float]) -> tuple[int, ...]:
+        """Letters of the rays the segment p -> q crosses, in order along the segment."""
+        letters = self.edge_letters(np.asarray([p], float), np.asarray([q], float))
+        return letters.get(0, ())
+
+    def edge_letters(self, P: np.ndarray, Q: np.ndarray) -> dict[int, tuple[int, ...]]:
+        """Letters of many segments P[i] -> Q[i] at once (vectorised over segments).
+
+        Returns
+        -------
+        dict
+            Segment index -> its letters in order along the segment; segments that cross
+            no ray are absent.
+        """
+        P = np.asarray(P, dtype=float).reshape(-1, 2)
+        Q = np.asarray(Q, dtype=float).reshape(-1, 2)
+        out: dict[int, list[tuple[int, int]]] = {}
+        if self.n == 0 or len(P) == 0:
+            return {}
+        rank = np.empty(self.n, dtype=int)
+        rank[self._lateral_order] = np.arange(self.n)
+        dx, dy = self.direction
+        for j in range(self.n):
+            zx, zy = self.points[j]
+            sp = cross_sign(dx, dy, 0.0, 0.0, P[:, 0], P[:, 1], zx, zy)
+            sq = cross_sign(dx, dy, 0.0, 0.0, Q[:, 0], Q[:, 1], zx, zy)
+            lp, lq = sp >= 0, sq >= 0
+            cand = np.nonzero(lp != lq)[0]
+            if len(cand) == 0:
+                continue
+            # The segment meets the ray's line at zeta + s d with s of the sign of
+            # (p - zeta) x (q - zeta) times that of d x (q - p); s > 0 is a ray crossing.
+            o = cross_sign(P[cand, 0], P[cand, 1], zx, zy, Q[cand, 0], Q[cand, 1], zx, zy)
+            going_right = lp[cand]  # from left to right: d x (q - p) < 0
+            on_ray = np.where(going_right, o < 0, o > 0)
+            through_point = o == 0
+            if np.any(through_point):
+                raise ValueError(f"a segment passes through reference point {j + 1} "
+                                 f"({zx:.6g}, {zy:.6g}); such a path is inside an obstacle")
+            for i, right in zip(cand[on_ray].tolist(), going_right[on_ray].tolist()):
+                out.setdefault(i, []).append((rank[j], (j + 1) if right else -(j + 1)))
+        result: dict[int, tuple[int, ...]] = {}
+        for i, hits in out.items():
+            if len(hits) > 1:
+                # Parallel lines are met in the order of their lateral coordinate d x zeta,
+                # ascending when d x (q - p) > 0 along the segment, descending otherwise.
+                lateral_increasing = self._lateral_direction(P[i], Q[i]) > 0
+                hits.sort(reverse=not lateral_increasing)
+            result[i] = tuple(letter for _, letter in hits)
+        return result
+
+    def _lateral_direction(self, p: np.ndarray, q: np.ndarray) -> int:
+        dx, dy = self.direction
+        return int(cross_sign(dx, dy, 0.0, 0.0, q[0], q[1], p[0], p[1]))
+
+    def polyline_letters(self, points: np.ndarray) -> list[int]:
+        """Unreduced letters of a polyline, in order."""
+        pts = np.asarray(points, dtype=float).reshape(-1, 2)
+        if len(pts) < 2:
+            return []
+        per_seg = self.edge_letters(pts[:-1], pts[1:])
+        letters: list[int] = []
+        for i in range(len(pts) - 1):
+            letters.extend(per_seg.get(i, ()))
+        return letters
+
+    def on_ray(self, xy: np.ndarray) -> np.ndarray:
+        """Boolean (m, n): point i lies exactly on ray j (on its line, at or beyond zeta_j)."""
+        xy = np.asarray(xy, dtype=float).reshape(-1, 2)
+        dx, dy = self.direction
+        hit = np.zeros((len(xy), self.n), dtype=bool)
+        for j in range(self.n):
+            zx, zy = self.points[j]
+            line = cross_sign(dx, dy, 0.0, 0.0, xy[:, 0], xy[:, 1], zx, zy) == 0
+            ahead = (xy[:, 0] - zx) * dx + (xy[:, 1] - zy) * dy >= 0
+            hit[:, j] = line & ahead
+        return hit
