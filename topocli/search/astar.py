@@ -118,6 +118,9 @@ class ClassSearch:
         visits = bytearray(N) if prune and k <= 255 else ([0] * N if prune else None)
         no_repeat = self.no_repeat
         bound = self.max_cost
+        # Improvements smaller than float noise are not improvements: with a consistent heuristic
+        # a popped state is then never re-opened, which the per-vertex visit count relies on.
+        eps = 1e-9 * g_graph.occupancy.resolution
         max_states = self.max_states if self.max_states is not None else math.inf
         stats = self.stats
         progress = self.progress
@@ -192,7 +195,7 @@ class ClassSearch:
                     continue
                 k2 = w2 * N + u
                 old = g.get(k2)
-                if old is None or g2 < old:
+                if old is None or g2 < old - eps:
                     g[k2] = g2
                     parent[k2] = key
                     heappush(heap, (f2, -g2, k2))

@@ -1,0 +1,1 @@
+"""One matplotlib renderer per result kind (used by the CLI alone)."""

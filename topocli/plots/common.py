@@ -1,0 +1,71 @@
+"""Drawing pieces every plot shares: obstacles, reference points and their rays."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from topocli.world.model import DiskObstacle, World
+
+KIND_COLOURS = {"red": "#d62728", "blue": "#1f77b4"}
+
+
+def new_figure(world: World, size: float = 7.0) -> tuple[Any, Any]:
+    """A figure with equal axes over the workspace (Agg backend, no screen needed)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    ws = world.workspace
+    aspect = ws.height / ws.width
+    fig, ax = plt.subplots(figsize=(size, max(3.0, size * aspect)))
+    ax.set_xlim(ws.xmin, ws.xmax)
+    ax.set_ylim(ws.ymin, ws.ymax)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    return fig, ax
+
+
+def draw_world(ax: Any, world: World, ref_points: np.ndarray | None = None,
+               direction: tuple[float, float] | None = None, label_rays: bool = True) -> None:
+    """Draw the raster (if any), the obstacles, and each reference point with its ray."""
+    from matplotlib.patches import Circle, Polygon
+
+    raster = world.raster
+    if raster is not None:
+        ny, nx = raster.shape
+        x0, y0 = raster.origin
+        r = raster.resolution
+        ax.imshow(raster.occupied, origin="lower", cmap="Greys", vmin=0, vmax=1.6,
+                  extent=(x0, x0 + nx * r, y0, y0 + ny * r), interpolation="nearest")
+    for ob in world.obstacles:
+        colour = KIND_COLOURS.get(ob.kind or "", "#7f7f7f")
+        if isinstance(ob, DiskObstacle):
+            patch = Circle(ob.center, ob.radius, facecolor=colour, alpha=0.55, edgecolor="black", lw=0.6)
+        else:
+            patch = Polygon(np.asarray(ob.points), closed=True, facecolor=colour, alpha=0.55,
+                            edgecolor="black", lw=0.6)
+        ax.add_patch(patch)
+    if ref_points is None or len(ref_points) == 0:
+        return
+    d = np.asarray(direction if direction is not None else world.ray_direction, dtype=float)
+    ws = world.workspace
+    reach = 2.0 * float(np.hypot(ws.width, ws.height))
+    for j, p in enumerate(np.asarray(ref_points)):
+        end = p + reach * d
+        ax.plot([p[0], end[0]], [p[1], end[1]], ls=":", lw=0.8, color="#555555")
+        ax.plot(p[0], p[1], "k.", ms=4)
+        if label_rays and len(ref_points) <= 40:
+            ax.annotate(f"r{j + 1}", p, textcoords="offset points", xytext=(3, -9), fontsize=7)
+
+
+def save(fig: Any, path) -> None:
+    """Save a figure at a fixed resolution and close it."""
+    import matplotlib.pyplot as plt
+
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
