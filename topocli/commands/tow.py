@@ -1,0 +1,174 @@
+"""`topocli tow ground|aerial SCENE`: cooperative towing and aerial payloads (thesis chapter 5).
+
+The CLI reads the scene (the one place with file I/O), calls one library function from
+``topocli.tow`` and hands the result to the run writer through ``common.execute``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Optional, TypeVar
+
+import typer
+from pydantic import BaseModel, ValidationError
+
+from topocli.commands.common import execute, parse_floats
+from topocli.errors import InputError
+
+M = TypeVar("M", bound=BaseModel)
+
+tow_app = typer.Typer(name="tow", help="Tow a payload with ground robots or carry it with aerial "
+                      "robots (thesis chapter 5).", no_args_is_help=True)
+
+
+def load_scene(path: Path, model: type[M]) -> M:
+    """Read a YAML (or JSON) scene file into ``model``.
+
+    Parameters
+    ----------
+    path
+        The scene file.
+    model
+        The pydantic scene model.
+
+    Returns
+    -------
+    M
+        The validated scene.
+
+    Raises
+    ------
+    InputError
+        Missing or unreadable file, bad YAML, or a scene that fails validation (naming the
+        dotted field path).
+    """
+    import yaml
+
+    if not path.is_file():
+        raise InputError("scene file not found", file=str(path), hint="give the path of a YAML scene")
+    try:
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputError(f"cannot read the scene: {exc}", file=str(path)) from None
+    except yaml.YAMLError as exc:
+        raise InputError(f"not valid YAML: {exc}".replace("\n", " "), file=str(path)) from None
+    if not isinstance(data, dict):
+        raise InputError("a scene must be a mapping of fields", file=str(path),
+                         hint="see maps/tow/*.yaml for examples")
+    try:
+        return model.model_validate(data)
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        loc = ".".join(str(p) for p in err["loc"]) or None
+        msg = str(err["msg"]).removeprefix("Value error, ")
+        hint = None
+        if err["type"] == "extra_forbidden":
+            msg = "unknown field"
+            hint = "remove it or check its spelling (the schema is in schemas/)"
+        elif err["type"] == "missing":
+            hint = "add this required field"
+        more = len(exc.errors()) - 1
+        if more:
+            msg += f" (and {more} more problem{'s' if more > 1 else ''})"
+        raise InputError(msg, file=str(path), field=loc, hint=hint) from None
+
+
+def _ground_plots(result: Any) -> dict[str, Any]:
+    from topocli.plots import tow as plots
+
+    return {"plot.png": lambda p: plots.render_ground(result, p),
+            "phi.png": lambda p: plots.render_phi(result, p)}
+
+
+def _aerial_plots(result: Any) -> dict[str, Any]:
+    from topocli.plots import tow as plots
+
+    out = {"plot.png": lambda p: plots.render_aerial(result, p)}
+    if result.n == 2 and result.coupler_curve:
+        out["coupler.png"] = lambda p: plots.render_coupler(result, p)
+    return out
+
+
+@tow_app.command("ground")
+def ground(
+    scene: Path = typer.Argument(..., help="ground-towing scene (YAML), e.g. maps/tow/one_robot_line.yaml"),
+    goal: Optional[str] = typer.Option(None, "--goal", help="plan to this payload pose X,Y,THETA "
+                                       "(overrides the scene's goal)"),
+    tolerance: Optional[float] = typer.Option(None, "--tolerance", help="goal position tolerance (m)"),
+    dt: Optional[float] = typer.Option(None, "--dt", help="time step (overrides the scene's)"),
+    out: Optional[Path] = typer.Option(None, "--out", help="write the run folder here"),
+    json_out: bool = typer.Option(False, "--json", help="also print the result JSON on stdout"),
+    plot: bool = typer.Option(True, "--plot/--no-plot", help="render plot.png and phi.png"),
+) -> None:
+    """Simulate the scene's robot motion, or plan straight-line towing to a goal pose."""
+
+    def compute() -> tuple[BaseModel, dict[str, Any]]:
+        from topocli.tow.ground_model import Goal, GroundScene
+        from topocli.tow.planning import plan_to_goal
+        from topocli.tow.simulate import build_result, simulate_scene
+
+        sc = load_scene(scene, GroundScene)
+        if dt is not None:
+            if not 0 < dt <= 1:
+                raise InputError(f"time step must be in (0, 1], got {dt}", field="--dt")
+            sc.simulation.dt = dt
+        g = sc.goal
+        if goal is not None:
+            pose = parse_floats(goal, "--goal", 3)
+            g = Goal(pose=pose) if g is None else g.model_copy(update={"pose": pose})
+        if tolerance is not None:
+            if g is None:
+                raise InputError("--tolerance needs a goal", field="--tolerance", hint="add --goal X,Y,THETA")
+            if tolerance <= 0:
+                raise InputError("tolerance must be positive", field="--tolerance")
+            g = g.model_copy(update={"tolerance_xy": tolerance})
+        if g is not None:
+            result = plan_to_goal(sc, g)
+        else:
+            if not any(r.motion for r in sc.robots):
+                raise InputError("no robot has a motion and no goal is given", file=str(scene),
+                                 field="robots.0.motion", hint="add motion primitives or pass --goal X,Y,THETA")
+            trace, system = simulate_scene(sc)
+            result = build_result(sc, system, trace)
+        return result, (_ground_plots(result) if plot else {})
+
+    execute("tow-ground", compute, inputs=[scene], out=out, json_out=json_out,
+            options={"goal": goal, "tolerance": tolerance, "dt": dt, "plot": plot})
+
+
+@tow_app.command("aerial")
+def aerial(
+    scene: Path = typer.Argument(..., help="aerial scene (YAML), e.g. maps/tow/aerial_n2.yaml"),
+    seed: int = typer.Option(0, "--seed", help="seed of the multi-start search (n = 3, relaxation not tight)"),
+    out: Optional[Path] = typer.Option(None, "--out", help="write the run folder here"),
+    json_out: bool = typer.Option(False, "--json", help="also print the result JSON on stdout"),
+    plot: bool = typer.Option(True, "--plot/--no-plot", help="render plot.png (and coupler.png for n = 2)"),
+) -> None:
+    """Solve the direct problem (robots given) or the inverse problem (payload pose or path given)."""
+
+    def compute() -> tuple[BaseModel, dict[str, Any]]:
+        from topocli.tow.aerial_model import AerialScene
+        from topocli.tow.aerial_solve import solve_aerial
+
+        sc = load_scene(scene, AerialScene)
+        result = solve_aerial(sc, seed=seed)
+        return result, (_aerial_plots(result) if plot else {})
+
+    execute("tow-aerial", compute, inputs=[scene], out=out, json_out=json_out, seed=seed,
+            options={"seed": seed, "plot": plot})
+
+
+def register(app: typer.Typer) -> None:
+    """Add the ``tow`` sub-app to the main application."""
+    app.add_typer(tow_app, name="tow")
+
+
+def schemas() -> dict[str, type[BaseModel]]:
+    """The scene and result models whose JSON Schemas go into ``schemas/``."""
+    from topocli.tow.aerial_model import AerialScene
+    from topocli.tow.aerial_result import AerialResult
+    from topocli.tow.ground_model import GroundScene
+    from topocli.tow.ground_result import GroundResult
+
+    return {"tow-ground-scene": GroundScene, "tow-ground-result": GroundResult,
+            "tow-aerial-scene": AerialScene, "tow-aerial-result": AerialResult}
