@@ -34,10 +34,14 @@ def check_path(world: World, rays: RaySet, path: np.ndarray, expected_H: list[in
 
     ``expected_h`` is None when only the homology class was asked for.
     """
-    sig = polyline_signature(path, rays)
-    h_ok = expected_h is None or list(sig.h) == list(expected_h)
     clearance = path_clearance(world, path)
     tol = 1e-9 * max(world.workspace.width, world.workspace.height)
+    try:
+        sig = polyline_signature(path, rays)
+    except ValueError:  # the path runs through a reference point, i.e. through an obstacle
+        return PathCheck(signature_ok=False, H_recomputed=[], h_recomputed=[], clearance=clearance,
+                         collision_free=False)
+    h_ok = expected_h is None or list(sig.h) == list(expected_h)
     return PathCheck(signature_ok=(list(sig.H) == list(expected_H) and h_ok), H_recomputed=sig.H,
                      h_recomputed=sig.h, clearance=clearance,
                      collision_free=clearance >= robot_radius - tol)

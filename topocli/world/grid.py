@@ -1,7 +1,7 @@
 """Rasterize a World into blocked cells, inflated by the robot's radius.
 
 A cell is blocked when its square comes within the robot radius of an obstacle (distances
-are exact for disks and polygons), or when its centre is closer than the radius to the
+are exact for disks and polygons; for a point robot, when it overlaps an obstacle's interior), or when its centre is closer than the radius to the
 workspace boundary. So a robot whose centre moves between centres of free cells along grid
 edges keeps its clearance (for 8-connectivity a diagonal move also needs both side cells free).
 """
@@ -143,10 +143,17 @@ def _vector_blocked(world: World, origin: tuple[float, float], res: float, shape
             # Exact distance from the disk's centre to each cell square.
             dx = np.maximum(np.maximum(x_lo - ob.center[0], ob.center[0] - (x_lo + res)), 0.0)
             dy = np.maximum(np.maximum(y_lo - ob.center[1], ob.center[1] - (y_lo + res)), 0.0)
-            hit = dx ** 2 + dy ** 2 <= (ob.radius + radius) ** 2
+            d2, reach2 = dx ** 2 + dy ** 2, (ob.radius + radius) ** 2
+            hit = d2 <= reach2 if radius > 0 else d2 < reach2
         else:
             boxes = shapely.box(x_lo.ravel(), y_lo.ravel(), x_lo.ravel() + res, y_lo.ravel() + res)
             poly = shapely.Polygon(ob.points)
-            hit = shapely.dwithin(boxes, poly, radius).reshape(cols.shape)
+            if radius > 0:
+                hit = shapely.dwithin(boxes, poly, radius)
+            else:
+                # A cell that only touches the polygon stays free: a path through cell centres
+                # keeps half a cell of clearance from it (and diagonals need all four cells free).
+                hit = shapely.intersects(boxes, poly) & ~shapely.touches(boxes, poly)
+            hit = hit.reshape(cols.shape)
         blocked[r0:r1, c0:c1] |= hit
     return blocked
