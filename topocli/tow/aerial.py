@@ -141,7 +141,8 @@ def kkt_multipliers(anchors: np.ndarray, com: np.ndarray, q: np.ndarray, mass: f
 
     Independent of any solver: given anchors p_i, the centre of mass and robots q_i, find cable
     tensions T_i and internal forces F (along the payload's edges, or anchor-to-centre for
-    n = 1) such that every point of the payload model is in force balance.
+    n = 1) such that every point of the payload model is in force balance. A cable shorter
+    than the longest one (all have length l) is slack and gets no tension.
 
     Returns
     -------
@@ -173,6 +174,9 @@ def kkt_multipliers(anchors: np.ndarray, com: np.ndarray, q: np.ndarray, mass: f
             e = (P[j] - P[i]) / np.linalg.norm(P[j] - P[i])
             M[i * d:(i + 1) * d, n + k] = e
             M[j * d:(j + 1) * d, n + k] = -e
+    for i in range(1 if n == 1 else n):  # a slack cable carries nothing (complementarity)
+        if np.linalg.norm(q[i] - P[i]) < (1 - 1e-6) * np.max(np.linalg.norm(q - P, axis=1)):
+            M[:, i] = 0.0
     sol, *_ = np.linalg.lstsq(M, rhs, rcond=None)
     res = float(np.linalg.norm(M @ sol - rhs)) / mg
     k = 1 if n == 1 else n

@@ -6,6 +6,8 @@ from typing import Literal
 
 from pydantic import BaseModel, Field
 
+import topocli.tow._base  # noqa: F401  (silences the `schema` field warning)
+
 
 class Configuration(BaseModel):
     """A payload configuration hanging from the robots."""

@@ -192,7 +192,7 @@ def plan_to_goal(scene: GroundScene, goal: Goal, max_iterations: int = 8) -> Gro
             break
         shift = shift - (end[:2] - G)
         if err_th > goal.tolerance_theta:
-            approach *= 1.5
+            approach = min(1.5 * approach, 12.0 * lead)  # phi decays exponentially with distance
     if best is None:
         raise InputError("no obstacle-free route for the payload to the goal", field="goal",
                          hint="move the goal or the obstacles")
