@@ -1,0 +1,116 @@
+"""`topocli plan-trajectory`: optimal smooth trajectories in chosen classes (thesis chapter 3)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Optional
+
+import typer
+from pydantic import BaseModel
+
+from topocli.commands.common import execute, parse_point
+from topocli.errors import InputError
+
+
+def load_world_file(path: Path):  # noqa: ANN201 - World
+    """Read a world with the core loader when present, else as a YAML world; errors become InputError."""
+    try:
+        from topocli.world.load import load_world
+    except ImportError:
+        load_world = None
+    if load_world is not None:
+        try:
+            return load_world(path)
+        except InputError:
+            raise
+        except Exception as exc:  # noqa: BLE001 - the loader's failure is about the user's file
+            raise InputError(f"cannot read the world ({exc.__class__.__name__}: {exc})", file=str(path)) from None
+    import yaml
+    from pydantic import ValidationError
+
+    from topocli.world.model import World
+
+    try:
+        data = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
+        return World.model_validate(data)
+    except FileNotFoundError:
+        raise InputError("file not found", file=str(path)) from None
+    except (yaml.YAMLError, ValidationError) as exc:
+        raise InputError(f"invalid world: {exc}", file=str(path)) from None
+
+
+def schemas() -> dict[str, type[BaseModel]]:
+    """JSON-Schema sources of this command's outputs."""
+    from topocli.trajectory.model import TrajectoryResult
+
+    return {"trajectory-result": TrajectoryResult}
+
+
+def register(app: typer.Typer) -> None:
+    """Add `plan-trajectory` to the application."""
+
+    @app.command("plan-trajectory")
+    def plan_trajectory_cmd(
+        world: Path = typer.Argument(..., help="world file (YAML, GeoJSON, map_server YAML, MovingAI .map)"),
+        class_: str = typer.Option("all", "--class", help="'all', an H vector like [1,0], or an h-word like 'r1+ r2-'"),
+        method: str = typer.Option("guided", "--method", help="guided | homotopy | miqp"),
+        k: Optional[int] = typer.Option(None, "-k", help="--class all: number of classes (default 2^n, at most 32)"),
+        segments: Optional[int] = typer.Option(None, "--segments", help="N_s (default: max(6, what the class needs))"),
+        degree: int = typer.Option(8, "--degree", help="N_p, Bezier degree (N_p + 1 basis functions)"),
+        order: int = typer.Option(2, "--order", help="r: minimise int ||d^r q/dt^r||^2 (2 acceleration, 3 jerk)"),
+        continuity: Optional[int] = typer.Option(None, "--continuity", help="C^k at junctions (default r)"),
+        tf: float = typer.Option(10.0, "--tf", help="final time t_f"),
+        time_limit: float = typer.Option(5.0, "--time-limit", help="seconds per class for the anytime part"),
+        start: Optional[str] = typer.Option(None, "--start", help="X,Y (default: the world's robot)"),
+        goal: Optional[str] = typer.Option(None, "--goal", help="X,Y"),
+        start_vel: str = typer.Option("0,0", "--start-vel", help="VX,VY at the start"),
+        goal_vel: str = typer.Option("0,0", "--goal-vel", help="VX,VY at the goal"),
+        invariant: str = typer.Option("homology", "--invariant", help="--class all: homology | homotopy"),
+        allow_loops: bool = typer.Option(False, "--allow-loops", help="allow classes crossing a ray twice"),
+        resolution: Optional[float] = typer.Option(None, "--resolution", help="guide-search grid resolution"),
+        vehicle: str = typer.Option("none", "--vehicle", help="none | unicycle | car: flat feedforward inputs"),
+        wheelbase: float = typer.Option(0.5, "--wheelbase", help="car wheelbase"),
+        out: Optional[Path] = typer.Option(None, "--out", help="run folder to write"),
+        json_out: bool = typer.Option(False, "--json", help="print the result JSON to stdout"),
+        seed: int = typer.Option(0, "--seed", help="random seed (the methods are deterministic)"),
+    ) -> None:
+        """Optimal smooth trajectories in a homology/homotopy class, or the best of each class."""
+        from pydantic import ValidationError
+
+        options = dict(world=str(world), class_spec=class_, method=method, k=k, segments=segments, degree=degree,
+                       order=order, continuity=continuity, tf=tf, time_limit=time_limit, start=start, goal=goal,
+                       start_vel=start_vel, goal_vel=goal_vel, invariant=invariant, allow_loops=allow_loops,
+                       resolution=resolution, vehicle=vehicle, wheelbase=wheelbase, seed=seed)
+
+        def compute():  # noqa: ANN202
+            from topocli.trajectory.model import TrajectoryRequest
+            from topocli.trajectory.planner import plan_trajectory
+
+            w = load_world_file(world)
+            try:
+                req = TrajectoryRequest(
+                    class_spec=class_, method=method, k=k, segments=segments, degree=degree, order=order,
+                    continuity=continuity, tf=tf, time_limit=time_limit, start=parse_point(start, "--start"),
+                    goal=parse_point(goal, "--goal"), start_vel=parse_point(start_vel, "--start-vel"),
+                    goal_vel=parse_point(goal_vel, "--goal-vel"), invariant=invariant, allow_loops=allow_loops,
+                    resolution=resolution, vehicle=vehicle, wheelbase=wheelbase, seed=seed)
+            except ValidationError as exc:
+                err = exc.errors()[0]
+                loc = ".".join(str(x) for x in err["loc"])
+                raise InputError(err["msg"], field=f"--{loc.replace('_', '-')}") from None
+            result = plan_trajectory(w, req)
+
+            def render(path: Path) -> None:
+                from topocli.plots.trajectory import plot_trajectories
+
+                plot_trajectories(w, result, path)
+
+            def render_anytime(path: Path) -> None:
+                from topocli.plots.trajectory import plot_anytime
+
+                plot_anytime(result, path)
+
+            return result, {"plot.png": render, "anytime.png": render_anytime}
+
+        execute("plan-trajectory", compute, inputs=[world] if world.is_file() else [], options=options, out=out,
+                json_out=json_out, seed=seed)

@@ -1,0 +1,172 @@
+"""Convex free regions grown around a guide path (the `guided` method's corridor).
+
+The guide polyline is cut into pieces; for each piece and each obstacle the half-plane that
+separates the piece from the obstacle with the largest margin is chosen (a supporting line of
+the obstacle pushed out by the robot radius). A piece's region is the intersection of those
+half-planes with the workspace shrunk by the radius: convex and obstacle-free, and it contains
+the piece. Consecutive regions share the guide point where their pieces meet, so any curve
+whose segment j lies in region j and which joins consecutive segments is homotopic to the guide
+(rel endpoints): segment j, the guide piece j and the straight links between the two junction
+points all lie in the convex, obstacle-free region j.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from topocli.trajectory.obstacles import ConvexObstacle
+from topocli.trajectory.qp import Region
+from topocli.world.model import Workspace
+
+
+@dataclass(frozen=True)
+class Corridor:
+    """Pieces of the densified guide (index ranges, sharing end points) and their regions."""
+
+    points: np.ndarray
+    pieces: list[tuple[int, int]]
+    regions: list[Region]
+    margins: list[float]
+
+    def piece_lengths(self) -> np.ndarray:
+        """Arc length of each piece."""
+        seg = np.linalg.norm(np.diff(self.points, axis=0), axis=1)
+        csum = np.concatenate([[0.0], np.cumsum(seg)])
+        return np.array([csum[b] - csum[a] for a, b in self.pieces])
+
+
+def densify(points: np.ndarray, step: float) -> np.ndarray:
+    """Insert points along a polyline so that consecutive points are at most ``step`` apart."""
+    pts = np.asarray(points, dtype=float).reshape(-1, 2)
+    out = [pts[0]]
+    for a, b in zip(pts[:-1], pts[1:]):
+        n = max(1, int(np.ceil(np.linalg.norm(b - a) / step)))
+        for t in np.arange(1, n + 1) / n:
+            out.append(a + t * (b - a))
+    return np.asarray(out)
+
+
+class _Separator:
+    """Max-margin separating directions between point sets and each obstacle (angle grid)."""
+
+    def __init__(self, obstacles: list[ConvexObstacle], n_angles: int = 720) -> None:
+        ang = np.linspace(0.0, 2 * np.pi, n_angles, endpoint=False)
+        dirs = [np.column_stack([np.cos(ang), np.sin(ang)])]
+        for ob in obstacles:
+            dirs.append(ob.outward_normals())
+        self.U = np.vstack(dirs)  # (K, 2) unit directions u; region side is u . q >= h(u) + delta
+        self.H = np.vstack([ob.support(self.U) for ob in obstacles]) if obstacles else np.zeros((0, len(self.U)))
+
+    def margins(self, smin: np.ndarray) -> np.ndarray:
+        """(n_obstacles, K) margins for per-direction minima ``smin`` of ``u . s`` over the piece."""
+        return smin[None, :] - self.H
+
+
+def build_corridor(guide: np.ndarray, obstacles: list[ConvexObstacle], workspace: Workspace, delta: float,
+                   segments: int | None, step: float, eps: float) -> Corridor:
+    """Cut the guide into pieces and grow a convex obstacle-free region around each.
+
+    Parameters
+    ----------
+    guide
+        Guide polyline (m, 2), from start to goal, clear of the obstacles by more than ``delta``.
+    obstacles
+        Convex obstacles.
+    workspace
+        Workspace box (shrunk by ``delta`` in the regions).
+    delta
+        Robot radius (plus padding).
+    segments
+        Number of pieces wanted; ``None`` gives the fewest the greedy cut needs. Must be at least
+        that number (see :func:`minimum_pieces`), else ``ValueError``.
+    step
+        Densification step of the guide.
+    eps
+        Extra margin required beyond ``delta`` for a piece to be accepted.
+
+    Returns
+    -------
+    Corridor
+    """
+    pts = densify(guide, step)
+    sep = _Separator(obstacles)
+    pieces = _greedy_pieces(pts, sep, delta + eps)
+    if segments is not None:
+        if segments < len(pieces):
+            raise ValueError(f"needs at least {len(pieces)} segments")
+        pieces = _split_to(pts, pieces, segments)
+    regions, margins = [], []
+    for a, b in pieces:
+        reg, mg = _region(pts[a:b + 1], sep, obstacles, workspace, delta)
+        regions.append(reg)
+        margins.append(mg)
+    return Corridor(points=pts, pieces=pieces, regions=regions, margins=margins)
+
+
+def minimum_pieces(guide: np.ndarray, obstacles: list[ConvexObstacle], delta: float, step: float,
+                   eps: float) -> int:
+    """The fewest convex pieces the greedy cut of the guide needs (optimal for this guide)."""
+    pts = densify(guide, step)
+    return len(_greedy_pieces(pts, _Separator(obstacles), delta + eps))
+
+
+def _greedy_pieces(pts: np.ndarray, sep: _Separator, need: float) -> list[tuple[int, int]]:
+    # Greedy is optimal for cutting a sequence into the fewest intervals with a hereditary property.
+    proj = pts @ sep.U.T  # (M, K)
+    pieces: list[tuple[int, int]] = []
+    a = 0
+    M = len(pts)
+    n_obs = sep.H.shape[0]
+    while a < M - 1:
+        smin = proj[a].copy()
+        b = a
+        while b + 1 < M:
+            cand = np.minimum(smin, proj[b + 1])
+            if n_obs and not np.all(sep.margins(cand).max(axis=1) >= need):
+                break
+            smin = cand
+            b += 1
+        if b == a:
+            raise ValueError(f"the guide path passes within {need:.3g} of an obstacle near "
+                             f"({pts[a][0]:.3g}, {pts[a][1]:.3g})")
+        pieces.append((a, b))
+        a = b
+    return pieces
+
+
+def _split_to(pts: np.ndarray, pieces: list[tuple[int, int]], n: int) -> list[tuple[int, int]]:
+    seg = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+    csum = np.concatenate([[0.0], np.cumsum(seg)])
+    pieces = list(pieces)
+    while len(pieces) < n:
+        lengths = [csum[b] - csum[a] if b - a >= 2 else -1.0 for a, b in pieces]
+        i = int(np.argmax(lengths))
+        if lengths[i] < 0:
+            raise ValueError("the guide is too short to cut into that many segments")
+        a, b = pieces[i]
+        mid_len = 0.5 * (csum[a] + csum[b])
+        m = int(np.clip(np.searchsorted(csum, mid_len), a + 1, b - 1))
+        pieces[i:i + 1] = [(a, m), (m, b)]
+    return pieces
+
+
+def _region(piece: np.ndarray, sep: _Separator, obstacles: list[ConvexObstacle], ws: Workspace,
+            delta: float) -> tuple[Region, float]:
+    smin = (piece @ sep.U.T).min(axis=0)
+    rows, rhs = [], []
+    worst = np.inf
+    if obstacles:
+        mg = sep.margins(smin)
+        best = mg.argmax(axis=1)
+        for i, k in enumerate(best):
+            u = sep.U[k]
+            rows.append(-u)  # u . q >= h(u) + delta  <=>  -u . q <= -(h + delta)
+            rhs.append(-(sep.H[i, k] + delta))
+            worst = min(worst, float(mg[i, k]))
+    for u, bound in (((-1.0, 0.0), -(ws.xmin + delta)), ((1.0, 0.0), ws.xmax - delta),
+                     ((0.0, -1.0), -(ws.ymin + delta)), ((0.0, 1.0), ws.ymax - delta)):
+        rows.append(np.asarray(u))
+        rhs.append(bound)
+    return Region(A=np.asarray(rows, float), b=np.asarray(rhs, float)), worst
