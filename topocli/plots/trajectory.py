@@ -8,29 +8,11 @@ import numpy as np
 
 
 def _draw_world(ax, world, result) -> None:  # noqa: ANN001
-    from matplotlib.patches import Circle, Polygon
+    from topocli.plots.common import draw_world
 
-    from topocli.world.model import DiskObstacle
-
-    ws = world.workspace
-    for ob in world.obstacles:
-        if isinstance(ob, DiskObstacle):
-            ax.add_patch(Circle(ob.center, ob.radius, color="0.35", zorder=2))
-        else:
-            ax.add_patch(Polygon(np.asarray(ob.points), closed=True, color="0.35", zorder=2))
-    d = np.asarray(result.ray_direction)
-    L = 2 * max(ws.width, ws.height)
-    for i, p in enumerate(result.reference_points):
-        p = np.asarray(p)
-        q = p + L * d
-        ax.plot([p[0], q[0]], [p[1], q[1]], ls="--", lw=0.8, color="0.55", zorder=1)
-        ax.plot(*p, "k.", ms=4, zorder=3)
-        ax.annotate(f"r{i + 1}", p, textcoords="offset points", xytext=(3, -9), fontsize=7, zorder=4)
+    draw_world(ax, world, np.asarray(result.reference_points, float).reshape(-1, 2), tuple(result.ray_direction))
     ax.plot(*result.start, "go", ms=6, zorder=5)
     ax.plot(*result.goal, "r*", ms=9, zorder=5)
-    ax.set_xlim(ws.xmin, ws.xmax)
-    ax.set_ylim(ws.ymin, ws.ymax)
-    ax.set_aspect("equal")
 
 
 def plot_trajectories(world, result, path: Path, color_by: str = "class") -> None:  # noqa: ANN001
@@ -47,13 +29,12 @@ def plot_trajectories(world, result, path: Path, color_by: str = "class") -> Non
     color_by
         ``class`` (one colour per class) or ``speed`` (a colour map of the speed).
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from matplotlib.collections import LineCollection
 
-    fig, ax = plt.subplots(figsize=(7, 7))
+    from topocli.plots.common import new_figure, save
+
+    fig, ax = new_figure(world)
     _draw_world(ax, world, result)
     cmap = plt.get_cmap("tab10" if len(result.trajectories) <= 10 else "tab20")
     lc_last = None
@@ -78,9 +59,7 @@ def plot_trajectories(world, result, path: Path, color_by: str = "class") -> Non
         ax.legend(fontsize=7, loc="upper left", framealpha=0.8)
     ax.set_title(f"{result.world}: {result.method}, {len(result.trajectories)} trajectory(ies), "
                  f"r={result.order}, t_f={result.tf:g}", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path)
 
 
 def plot_anytime(result, path: Path) -> None:  # noqa: ANN001
@@ -113,6 +92,6 @@ def plot_anytime(result, path: Path) -> None:  # noqa: ANN001
     ax.set_title(f"{result.world}: anytime cost ({result.method})", fontsize=9)
     if result.trajectories:
         ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    from topocli.plots.common import save
+
+    save(fig, path)

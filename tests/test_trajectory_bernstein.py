@@ -1,0 +1,69 @@
+"""Bernstein basis, cost matrices and the corridor QP's constraints."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy.integrate import quad
+
+from topocli.trajectory.bernstein import basis, cost_matrix, end_derivative_rows, evaluate, to_monomial
+from topocli.trajectory.qp import Boundary, Region, solve_corridor_qp, trajectory_cost
+
+
+@pytest.mark.parametrize("p,r,T", [(8, 2, 1.7), (5, 3, 0.4), (9, 2, 10.0), (4, 1, 2.0)])
+def test_cost_matrix_matches_numeric_integration(p: int, r: int, T: float) -> None:
+    rng = np.random.default_rng(p * 10 + r)
+    P = rng.normal(size=p + 1)
+    Q = cost_matrix(p, r, T)
+    numeric, _ = quad(lambda t: float(evaluate(P[:, None], T, np.array([t / T]), r)[0, 0]) ** 2, 0.0, T,
+                      limit=200, epsabs=1e-12, epsrel=1e-12)
+    assert P @ Q @ P == pytest.approx(numeric, rel=1e-8)
+
+
+def test_partition_of_unity_and_monomial_form() -> None:
+    s = np.linspace(0, 1, 11)
+    assert np.allclose(basis(7, s).sum(axis=1), 1.0)
+    P = np.random.default_rng(0).normal(size=(6, 2))
+    a = to_monomial(P)
+    direct = evaluate(P, 1.0, s)
+    powers = s[:, None] ** np.arange(6)[None, :]
+    assert np.allclose(powers @ a, direct)
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.integers(2, 9), st.integers(0, 3), st.floats(0.1, 5.0))
+def test_end_derivative_rows_match_evaluation(p: int, m: int, T: float) -> None:
+    m = min(m, p)
+    P = np.random.default_rng(p + m).normal(size=(p + 1, 1))
+    a0, a1 = end_derivative_rows(p, m, T)
+    assert a0 @ P[:, 0] == pytest.approx(evaluate(P, T, np.array([0.0]), m)[0, 0], rel=1e-9, abs=1e-9)
+    assert a1 @ P[:, 0] == pytest.approx(evaluate(P, T, np.array([1.0]), m)[0, 0], rel=1e-9, abs=1e-9)
+
+
+def test_qp_meets_continuity_boundary_and_regions() -> None:
+    box = Region(A=np.array([[1.0, 0], [-1, 0], [0, 1], [0, -1]]), b=np.array([10.0, 0, 10, 0]))
+    # An L-shaped corridor: right along the bottom, then up the right side.
+    low = Region(A=np.vstack([box.A, [[0, 1]]]), b=np.concatenate([box.b, [2.0]]))
+    right = Region(A=np.vstack([box.A, [[-1, 0]]]), b=np.concatenate([box.b, [-8.0]]))
+    regions = [low, low, right, right]
+    bc = Boundary(start=np.array([1.0, 1.0]), goal=np.array([9.0, 9.0]), start_vel=np.array([0.5, 0.0]),
+                  goal_vel=np.zeros(2))
+    T = np.array([3.0, 2.0, 2.0, 3.0])
+    sol = solve_corridor_qp(regions, T, bc, degree=7, r=2, continuity=2)
+    assert sol.status == "optimal"
+    C = sol.control
+    for j in range(3):
+        for m in range(3):
+            a = evaluate(C[j], T[j], np.array([1.0]), m)[0]
+            b = evaluate(C[j + 1], T[j + 1], np.array([0.0]), m)[0]
+            assert np.allclose(a, b, atol=1e-6)
+    assert np.allclose(C[0, 0], bc.start, atol=1e-7) and np.allclose(C[-1, -1], bc.goal, atol=1e-7)
+    assert np.allclose(evaluate(C[0], T[0], np.array([0.0]), 1)[0], bc.start_vel, atol=1e-6)
+    assert np.allclose(evaluate(C[-1], T[-1], np.array([1.0]), 1)[0], 0.0, atol=1e-6)
+    for j, reg in enumerate(regions):
+        assert reg.contains(C[j], tol=1e-6).all()
+        # Convex hull property: dense samples stay in the region too.
+        assert reg.contains(evaluate(C[j], T[j], np.linspace(0, 1, 200)), tol=1e-6).all()
+    assert sol.cost == pytest.approx(trajectory_cost(C, T, 2), rel=1e-9)
