@@ -157,3 +157,32 @@ def test_plan_goal_inside_obstacle_is_input_error():
     goal = sc.goal.model_copy(update={"pose": (2.5, 0.0, 0.0)})
     with pytest.raises(InputError, match="overlaps an obstacle"):
         plan_to_goal(sc, goal)
+
+
+def test_robots_pulling_apart_is_an_infeasible_result():
+    sc = GroundScene.model_validate(dict(
+        payload=dict(supports=SUPPORTS),
+        robots=[dict(id="e", anchor=[0.4, 0], cable_length=1.0,
+                     motion=[dict(kind="line", velocity=[0.5, 0], duration=2)]),
+                dict(id="w", anchor=[-0.3, 0], cable_length=1.0,
+                     motion=[dict(kind="line", velocity=[-0.5, 0], duration=2)])],
+        simulation=dict(dt=0.02)))
+    trace, system = simulate_scene(sc)
+    r = build_result(sc, system, trace)
+    assert r.status == "infeasible" and ("incompatible" in r.message or "pull apart" in r.message)
+    assert r.steps < 100
+
+
+def test_three_robots_cables_go_slack_and_taut():
+    from pathlib import Path
+
+    from topocli.commands.tow import load_scene
+
+    sc = load_scene(Path(__file__).parent.parent / "maps/tow/three_robots.yaml", GroundScene)
+    trace, system = simulate_scene(sc)
+    r = build_result(sc, system, trace)
+    assert r.status == "ok" and r.verification.passed
+    taut = np.array([rt.taut for rt in r.robots])
+    assert np.any(taut.all(axis=0) == False)  # noqa: E712  some cable is slack at some time
+    assert all(t.any() and not t.all() for t in taut[:2])  # front and left switch state
+    assert r.verification.max_cable_stretch < 1e-3

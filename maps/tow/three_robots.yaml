@@ -1,5 +1,5 @@
-# Three robots: a straight pull, a timed waypoint, a turn about a point and a wait; cables go
-# slack and taut along the way.
+# Three robots in a rigid formation: a straight pull, a turn about a common point (rotation
+# about a point), then the left robot closes in so its cable goes slack while the others pull on.
 name: three-robots
 payload:
   pose: [0.0, 0.0, 0.0]
@@ -13,22 +13,24 @@ robots:
     cable_length: 1.0
     motion:
       - {kind: line, velocity: [0.4, 0.0], duration: 5.0}
-      - {kind: arc, center: [3.6, 2.0], angle: 1.0, duration: 6.0}
-      - {kind: line, velocity: [0.1, 0.4], duration: 4.0}
+      - {kind: arc, center: [3.0, 4.0], angle: 0.8, duration: 6.0}
+      - {kind: line, velocity: [0.29, 0.29], duration: 4.0}
   - id: left
-    anchor: [0.0, 0.5]
-    cable_length: 1.2
+    anchor: [0.3, 0.5]
+    cable_length: 1.0
+    start: [1.1, 1.1]
     motion:
-      - {kind: goto, to: [2.2, 1.9], duration: 5.0}
-      - {kind: arc, center: [3.6, 2.0], angle: 0.8, duration: 6.0}
-      - {kind: wait, duration: 4.0}
+      - {kind: line, velocity: [0.4, 0.03], duration: 5.0}
+      - {kind: arc, center: [3.0, 4.0], angle: 0.8, duration: 6.0}
+      - {kind: line, velocity: [0.1, 0.1], duration: 4.0}
   - id: right
-    anchor: [0.0, -0.5]
-    cable_length: 1.2
+    anchor: [0.3, -0.5]
+    cable_length: 1.0
+    start: [1.1, -1.1]
     motion:
-      - {kind: goto, to: [2.0, -1.5], duration: 5.0}
-      - {kind: goto, to: [3.5, -0.5], duration: 6.0}
-      - {kind: line, velocity: [0.2, 0.2], duration: 4.0}
+      - {kind: line, velocity: [0.4, 0.0], duration: 5.0}
+      - {kind: arc, center: [3.0, 4.0], angle: 0.8, duration: 6.0}
+      - {kind: line, velocity: [0.29, 0.29], duration: 4.0}
 simulation:
   dt: 0.02
   record_every: 5

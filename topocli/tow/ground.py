@@ -7,12 +7,13 @@ forces the multipliers of the second-order cones, so the equilibrium (5.1.8), th
 cones (5.1.12), maximal dissipation (5.1.14) and complementarity (5.1.6) can be checked from
 them afterwards by code that does not trust the solver.
 
-Why Clarabel directly rather than cvxpy: the program has 6 variables and at most 3 + 9 rows,
-so cvxpy's canonicalisation (even with a parametrised problem compiled once) costs several
-milliseconds per step, which alone is below the 200 steps/s target for three robots; building
-the tiny conic problem for Clarabel (the SOCP solver cvxpy itself ships with) costs well under
-a millisecond. ``solve_twist_cvxpy`` keeps the cvxpy formulation as the reference it is tested
-against (and benchmarks/tow.py times both).
+Why Clarabel directly rather than cvxpy: the program has 6 variables and at most 3 + 9 rows.
+Even compiled once with Parameters and re-solved, cvxpy spends 3.5-4.5 ms per solve on this
+machine (about 250 solves/s), which leaves no headroom for the 200 steps/s target for three
+robots once the rest of a step is added; building the tiny conic problem for Clarabel (the SOCP
+solver cvxpy itself ships with) and solving it takes about 1 ms (about 1000 steps/s).
+``solve_twist_cvxpy`` keeps the cvxpy formulation as the reference the fast path is tested
+against, and benchmarks/tow.py times both.
 """
 
 from __future__ import annotations

@@ -97,10 +97,11 @@ class SimTrace:
     checks: dict[str, float]
     failures: int
     wall: float
+    stopped: str | None = None  # why the run ended early (the robots' motion is infeasible)
 
 
 def simulate_arrays(system: TowSystem, pose0: Sequence[float], robots: np.ndarray,
-                    dt: float) -> SimTrace:
+                    dt: float, max_stretch: float = 0.02) -> SimTrace:
     """Run the quasi-static model for prescribed robot positions.
 
     Parameters
@@ -113,6 +114,9 @@ def simulate_arrays(system: TowSystem, pose0: Sequence[float], robots: np.ndarra
         (N+1, m, 2) robot positions at times 0, dt, ..., N dt.
     dt
         Time step.
+    max_stretch
+        Relative cable stretch at which the prescribed robot motion counts as infeasible (the
+        robots pull apart faster than any payload motion can follow); the run stops there.
 
     Returns
     -------
@@ -130,12 +134,20 @@ def simulate_arrays(system: TowSystem, pose0: Sequence[float], robots: np.ndarra
     chk = dict(eq=0.0, cone=0.0, diss=0.0, comp=0.0, slack=math.inf, tmin=math.inf, stretch=-math.inf)
     failures = 0
     L = system.lengths
+    stopped = None
     for k in range(n):
         pose = poses[k]
         Rm = rot(pose[2])
         P = pose[:2] + system.anchors @ Rm.T
-        stretch = float(np.max((np.linalg.norm(robots[k] - P, axis=1) - L) / L))
+        stretches = (np.linalg.norm(robots[k] - P, axis=1) - L) / L
+        stretch = float(np.max(stretches))
         chk["stretch"] = max(chk["stretch"], stretch)
+        if stretch > max_stretch:
+            j = int(np.argmax(stretches))
+            stopped = (f"at t = {k * dt:.3g} s cable {j} is stretched by {100 * stretch:.2g} %: the "
+                       "robots pull apart in a way no payload motion can follow")
+            n = k
+            break
         dn = robots[k + 1] - P
         dd = np.linalg.norm(dn, axis=1)
         active = dd >= L
@@ -146,6 +158,11 @@ def simulate_arrays(system: TowSystem, pose0: Sequence[float], robots: np.ndarra
         sol = solve_twist(A, b, system.B, system.w)
         if not sol.ok:
             failures += 1
+            if "Infeasible" in sol.status:
+                stopped = (f"at t = {k * dt:.3g} s no payload twist satisfies every taut cable "
+                           "(the robots' motion is kinematically incompatible)")
+                n = k
+                break
         xi = sol.xi
         xis[k] = xi
         tensions[k, idx] = sol.tensions
@@ -153,11 +170,14 @@ def simulate_arrays(system: TowSystem, pose0: Sequence[float], robots: np.ndarra
             _check_step(chk, system, A, b, sol.xi, sol.tensions, sol.friction, scale_f,
                         max(float(np.max(np.abs(b))), 1e-9))
         poses[k + 1] = integrate_pose(pose, xi, dt)
+    if stopped is not None:
+        poses, robots, tensions, xis = poses[:n + 1], robots[:n + 1], tensions[:n + 1], xis[:n]
+    else:
+        P = poses[n, :2] + system.anchors @ rot(poses[n, 2]).T
+        chk["stretch"] = max(chk["stretch"], float(np.max((np.linalg.norm(robots[n] - P, axis=1) - L) / L)))
     tensions[n] = tensions[n - 1] if n > 0 else 0.0
-    P = poses[n, :2] + system.anchors @ rot(poses[n, 2]).T
-    chk["stretch"] = max(chk["stretch"], float(np.max((np.linalg.norm(robots[n] - P, axis=1) - L) / L)))
     return SimTrace(np.arange(n + 1) * dt, poses, robots, tensions, xis, chk, failures,
-                    time.perf_counter() - t0)
+                    time.perf_counter() - t0, stopped)
 
 
 def _check_step(chk: dict[str, float], system: TowSystem, A: np.ndarray, b: np.ndarray,
@@ -269,10 +289,14 @@ def build_result(scene: GroundScene, system: TowSystem, trace: SimTrace, *, mode
                        phi=phis(system, trace.poses[n], trace.robots[n]).tolist(),
                        eq_5_1_23_residual=eq_5_1_23_residual(system, trace.poses[n], trace.robots[n], common))
     ver = verification_of(trace, collision_free)
-    if status is None:
-        status = "ok" if trace.failures == 0 else "solver_failed"
+    if trace.stopped is not None:
+        status, message = "infeasible", trace.stopped
+    elif status is None:
+        status, message = "ok", message
         if trace.failures:
-            message = f"the SOCP solver failed on {trace.failures} of {n} steps"
+            status, message = "solver_failed", f"the SOCP solver failed on {trace.failures} of {n} steps"
+        elif not ver.passed:
+            status, message = "verification_failed", "a step violates the optimality conditions"
     steps_per_s = n / trace.wall if trace.wall > 0 else 0.0
     return GroundResult(status=status, message=message, mode=mode, scene=scene.name, dt=scene.simulation.dt,
                         steps=n, mass=system.mass, mu=system.mu,
