@@ -167,22 +167,24 @@ def coupler_curve(q: np.ndarray, l: float, R: float, samples: int = 720) -> list
     """Points of the coupler curve (payload midpoint), one array per assembly branch.
 
     For each crank angle theta the other crank angle phi solves f = 0 in closed form
-    (a cos phi + b sin phi = c), giving up to two branches.
+    (a cos phi + b sin phi = c), giving up to two branches; the same is done with the cranks'
+    roles swapped so that the pieces also cover the curve near the first crank's turning points.
+    Points where no assembly exists are NaN.
     """
     q = np.asarray(q, dtype=float)
     th = np.linspace(-math.pi, math.pi, samples)
-    p1 = q[0][:, None] + l * np.array([np.cos(th), np.sin(th)])
-    w = p1 - q[1][:, None]  # need |w - l e(phi)| = R
-    nw = np.linalg.norm(w, axis=0)
-    cosb = (nw ** 2 + l * l - R * R) / (2 * l * np.maximum(nw, 1e-12))
-    valid = np.abs(cosb) <= 1
-    base = np.arctan2(w[1], w[0])
-    beta = np.arccos(np.clip(cosb, -1, 1))
     branches = []
-    for sign in (1, -1):
-        ph = base + sign * beta
-        p2 = q[1][:, None] + l * np.array([np.cos(ph), np.sin(ph)])
-        mid = 0.5 * (p1 + p2)
-        pts = np.where(valid, mid, np.nan).T
-        branches.append(pts)
+    for qa, qb in ((q[0], q[1]), (q[1], q[0])):
+        p1 = qa[:, None] + l * np.array([np.cos(th), np.sin(th)])
+        w = p1 - qb[:, None]  # need |w - l e(phi)| = R
+        nw = np.linalg.norm(w, axis=0)
+        cosb = (nw ** 2 + l * l - R * R) / (2 * l * np.maximum(nw, 1e-12))
+        valid = np.abs(cosb) <= 1
+        base = np.arctan2(w[1], w[0])
+        beta = np.arccos(np.clip(cosb, -1, 1))
+        for sign in (1, -1):
+            ph = base + sign * beta
+            p2 = qb[:, None] + l * np.array([np.cos(ph), np.sin(ph)])
+            mid = 0.5 * (p1 + p2)
+            branches.append(np.where(valid, mid, np.nan).T)
     return branches
