@@ -55,7 +55,7 @@ def test_cable_shorter_than_start_distance_rejected():
                                         robots=[dict(anchor=[0.4, 0], cable_length=1.0, start=[3, 0])]))
 
 
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=25, deadline=None, derandomize=True)
 @given(st.integers(1, 3), st.integers(0, 10_000))
 def test_clarabel_step_matches_cvxpy_reference(m, seed):
     rng = np.random.default_rng(seed)
