@@ -1,0 +1,227 @@
+"""Decoupled planning (section 6.4.2): one h-augmented search per robot, run concurrently,
+goal cells bookmarked per new class in cost order, compatible pairs checked as they arrive.
+
+Termination: with the best compatible pair so far costing ``c*`` (sum) or ``max*`` (sorted
+lexicographic order), robot j stops once its next class costs more than ``c* - lb_other``
+(``lb_other``: the other robot's cheapest possible cost, its plain distance to a goal edge) or
+than ``max*``. Classes are found in increasing cost, so no later one can do better; when both
+searches stop the best pair is optimal.
+
+``workers``: ``processes`` runs the two searches in forked processes (both cores; the bound is
+shared memory), ``threads`` in two threads (concurrent, not parallel, under the GIL), ``serial``
+interleaves them in cost order in one thread (deterministic, no concurrency).
+"""
+
+from __future__ import annotations
+
+import math
+import queue as _queue
+import threading
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
+from typing import Literal
+
+from topocli.separate.pairs import CostOrder, PairIndex, lower_bound_other, pair_key, robot_vector
+from topocli.separate.problem import Problem
+from topocli.separate.search import Bookmark, Bound, RobotSearch, RobotSearchStats
+
+Workers = Literal["processes", "threads", "serial"]
+
+
+@dataclass
+class PairSolution:
+    """The best compatible pair a planner found (costs include the start stubs)."""
+
+    b1: Bookmark
+    b2: Bookmark
+    key: tuple[float, float]
+
+
+@dataclass
+class DecoupledOutcome:
+    """What the decoupled planner returns."""
+
+    best: PairSolution | None
+    stats: list[RobotSearchStats]
+    bookmarks: list[list[tuple[float, int]]]
+    pairs_checked: int
+    cell_counts: list[list[int] | None] = field(default_factory=lambda: [None, None])
+    truncated: bool = False
+
+
+def _make_search(problem: Problem, robot: int, bound, max_states: int | None, count: bool) -> RobotSearch:
+    g = problem.graph
+    h = [min(a, b) for a, b in zip(problem.dist[robot][1].tolist(), problem.dist[robot][2].tolist())]
+    return RobotSearch(graph=g, robot=robot, start=problem.start_v[robot],
+                       start_letters=problem.stub_letters[robot], side_of=problem.side_of,
+                       down_key=problem.down_key, heuristic=h, bound=bound, max_states=max_states,
+                       count_cells=count)
+
+
+class _Matcher:
+    """Main-thread logic: receive bookmarks, match pairs, keep the best, compute the bounds."""
+
+    def __init__(self, problem: Problem, order: CostOrder, lbs: tuple[float, float]) -> None:
+        self.problem = problem
+        self.order = order
+        self.index = PairIndex(problem)
+        self.best: PairSolution | None = None
+        self.lbs = lbs
+        self.checked = 0
+        self.log: list[list[tuple[float, int]]] = [[], []]
+
+    def receive(self, b: Bookmark) -> None:
+        p = self.problem
+        cost = b.cost + p.stub_cost[b.robot]
+        b = replace(b, cost=cost)
+        share = robot_vector(p, b.robot, b.word, b.down_key)
+        mates = self.index.add(b.robot, b.side, share, b)
+        self.log[b.robot].append((cost, len(b.word)))
+        for m in mates:
+            self.checked += 1
+            b1, b2 = (b, m) if b.robot == 0 else (m, b)
+            key = pair_key(b1.cost, b2.cost, self.order)
+            tie = (key, b1.cost, b2.cost, b1.word, b2.word, b1.vertex, b2.vertex)
+            if self.best is None or tie < (self.best.key, self.best.b1.cost, self.best.b2.cost, self.best.b1.word,
+                                           self.best.b2.word, self.best.b1.vertex, self.best.b2.vertex):
+                self.best = PairSolution(b1=b1, b2=b2, key=key)
+
+    def bound(self, robot: int) -> float:
+        """Bound on robot's search cost (grid cost, i.e. without its start stub)."""
+        best = self.best.key if self.best is not None else None
+        lim = lower_bound_other(self.order, best, self.lbs[1 - robot])
+        return lim - self.problem.stub_cost[robot]
+
+
+def plan_decoupled(problem: Problem, order: CostOrder = "sum", max_states: int | None = 2_000_000,
+                   workers: Workers = "processes", count_cells: bool = True,
+                   progress: Callable[[str], None] | None = None) -> DecoupledOutcome:
+    """Run the decoupled planner.
+
+    Parameters
+    ----------
+    problem
+        The separation problem.
+    order
+        ``sum`` or ``max`` (sorted lexicographic) pair order.
+    max_states
+        Expansion budget per robot.
+    workers
+        ``processes``, ``threads`` or ``serial``.
+    count_cells
+        Record per-cell expansion counts (for the plot).
+    progress
+        Optional callback for log lines.
+    """
+    lbs = tuple(float(min(problem.dist[k][1][problem.start_v[k]], problem.dist[k][2][problem.start_v[k]]))
+                + problem.stub_cost[k] for k in range(2))
+    matcher = _Matcher(problem, order, lbs)  # type: ignore[arg-type]
+    if workers == "serial":
+        return _serial(problem, matcher, max_states, count_cells)
+    if workers == "threads":
+        return _threads(problem, matcher, max_states, count_cells)
+    return _processes(problem, matcher, max_states, count_cells)
+
+
+def _outcome(matcher: _Matcher, stats, counts) -> DecoupledOutcome:
+    return DecoupledOutcome(best=matcher.best, stats=stats, bookmarks=matcher.log, pairs_checked=matcher.checked,
+                            cell_counts=counts, truncated=any(s.truncated for s in stats))
+
+
+def _serial(problem: Problem, matcher: _Matcher, max_states, count_cells) -> DecoupledOutcome:
+    bounds = [Bound(), Bound()]
+    searches = [_make_search(problem, k, bounds[k], max_states, count_cells) for k in range(2)]
+    its = [iter(s) for s in searches]
+    heads: list[Bookmark | None] = [next(it, None) for it in its]
+    while any(hd is not None for hd in heads):
+        k = min((i for i in range(2) if heads[i] is not None), key=lambda i: (heads[i].cost, i))  # type: ignore
+        b = heads[k]
+        if b.cost > matcher.bound(k):  # type: ignore[union-attr]
+            heads[k] = None
+            searches[k].stats.bounded = True
+            continue
+        matcher.receive(b)  # type: ignore[arg-type]
+        for i in range(2):
+            bounds[i].value = matcher.bound(i)
+        heads[k] = next(its[k], None)
+    return _outcome(matcher, [s.stats for s in searches], [s.cell_counts for s in searches])
+
+
+def _threads(problem: Problem, matcher: _Matcher, max_states, count_cells) -> DecoupledOutcome:
+    bounds = [Bound(), Bound()]
+    searches = [_make_search(problem, k, bounds[k], max_states, count_cells) for k in range(2)]
+    q: _queue.Queue = _queue.Queue()
+
+    def work(k: int) -> None:
+        try:
+            for b in searches[k]:
+                q.put(("b", k, b))
+                if b.cost > bounds[k].value:
+                    break
+        finally:
+            q.put(("done", k, None))
+
+    threads = [threading.Thread(target=work, args=(k,), daemon=True) for k in range(2)]
+    for t in threads:
+        t.start()
+    done = 0
+    while done < 2:
+        kind, k, b = q.get()
+        if kind == "done":
+            done += 1
+            continue
+        if b.cost <= bounds[k].value:
+            matcher.receive(b)
+            for i in range(2):
+                bounds[i].value = matcher.bound(i)
+    for t in threads:
+        t.join()
+    return _outcome(matcher, [s.stats for s in searches], [s.cell_counts for s in searches])
+
+
+def _worker(problem: Problem, k: int, shared, max_states, count_cells, out) -> None:
+    search = _make_search(problem, k, shared, max_states, count_cells)
+    try:
+        for b in search:
+            out.put(("b", k, (b.cost, b.side, b.word, b.vertex, b.vertices, b.down_key)))
+            if b.cost > shared.value:
+                break
+    finally:
+        out.put(("done", k, (search.stats, search.cell_counts)))
+
+
+def _processes(problem: Problem, matcher: _Matcher, max_states, count_cells) -> DecoupledOutcome:
+    import multiprocessing as mp
+
+    try:
+        ctx = mp.get_context("fork")
+    except ValueError:  # no fork on this platform
+        return _threads(problem, matcher, max_states, count_cells)
+    shared = [ctx.RawValue("d", math.inf), ctx.RawValue("d", math.inf)]
+    q = ctx.Queue()
+    procs = [ctx.Process(target=_worker, args=(problem, k, shared[k], max_states, count_cells, q), daemon=True)
+             for k in range(2)]
+    for p in procs:
+        p.start()
+    stats: list = [None, None]
+    counts: list = [None, None]
+    done = 0
+    try:
+        while done < 2:
+            kind, k, payload = q.get()
+            if kind == "done":
+                done += 1
+                stats[k], counts[k] = payload
+                continue
+            cost, side, word, vertex, vertices, dk = payload
+            if cost <= shared[k].value:
+                matcher.receive(Bookmark(robot=k, cost=cost, side=side, word=word, vertex=vertex,
+                                         vertices=vertices, down_key=dk))
+                for i in range(2):
+                    shared[i].value = matcher.bound(i)
+    finally:
+        for p in procs:
+            p.join(timeout=5)
+            if p.is_alive():
+                p.terminate()
+    return _outcome(matcher, stats, counts)

@@ -1,0 +1,221 @@
+"""Sequential planning (section 6.4.3): candidate class pairs that satisfy Prop. 6.3.1 with no
+ray twice in a word, ordered by an admissible homotopy-aware lower bound (``heuristic``), with
+real costs computed lazily, one class at a time, until the cheapest pair is exact.
+
+The thesis builds every candidate up front; with n objects there are more than (2n)!/n! words
+per robot, so here both robots' words are *enumerated lazily* in increasing bound and a pair is
+formed as soon as both of its classes are known. A pair that has not been formed yet involves
+a word not yet enumerated, so its key is at least the enumeration frontier: when the cheapest
+formed pair has exact costs and its key does not exceed that frontier bound, it is optimal
+(among words with no ray twice, the candidate set of 6.4.3).
+
+A real cost is the optimal path of the class, found by A* over (cell, word) whose heuristic is
+the homotopy-aware bound of the rest of the word, ``reduce(w^-1 target)``, from each cell
+(admissible; states are re-opened when improved, so optimality holds without consistency).
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+from topocli.errors import InputError
+from topocli.separate.heuristic import RayGeometry, enumerate_words, ray_geometry, word_tail
+from topocli.separate.pairs import CostOrder, PairIndex, pair_key, robot_vector
+from topocli.separate.problem import LEFT, RIGHT, Problem
+from topocli.separate.search import Bookmark, RobotSearch
+from topocli.topology.homotopy import concat, inverse
+from topocli.world.geometry import obstacle_shape
+
+
+@dataclass
+class ClassRecord:
+    """One robot class (side, word) with its bound and, once computed, its real cost."""
+
+    robot: int
+    side: int
+    word: tuple[int, ...]
+    bound: float
+    real: float | None = None
+    bookmark: Bookmark | None = None
+    expanded: int = 0
+    resolved: bool = False
+
+
+@dataclass
+class PairTrial:
+    """A pair popped at the head of the candidate queue (for the result and the plot)."""
+
+    words: tuple[tuple[int, ...], tuple[int, ...]]
+    bounds: tuple[float, float]
+    exact: tuple[bool, bool]
+    key: tuple[float, float]
+
+
+@dataclass
+class SequentialOutcome:
+    """What the sequential planner returns."""
+
+    best: tuple[ClassRecord, ClassRecord] | None
+    key: tuple[float, float] | None
+    trials: list[PairTrial] = field(default_factory=list)
+    classes_enumerated: tuple[int, int] = (0, 0)
+    searches: list[tuple[int, tuple[int, ...], int, float | None]] = field(default_factory=list)
+    pairs_formed: int = 0
+    truncated: bool = False
+
+
+def problem_geometry(problem: Problem) -> RayGeometry:
+    """Ray x's and exit heights of ``problem`` (upward rays only)."""
+    d = problem.world.ray_direction
+    if abs(d[0]) > 1e-12 or d[1] <= 0:
+        raise InputError("the sequential planner needs upward reference rays", field="ray_direction",
+                         hint="use ray_direction [0, 1] or another planner")
+    shapes = [obstacle_shape(ob) for ob in problem.world.obstacles]
+    ws = problem.world.workspace
+    return ray_geometry(problem.rays.points, shapes, problem.edge_x, ws.ymin, ws.ymax)
+
+
+def class_search(problem: Problem, geo: RayGeometry, robot: int, target: tuple[int, ...], side: int,
+                 max_states: int | None = None) -> tuple[Bookmark | None, int, bool]:
+    """Optimal path of ``robot`` to goal edge ``side`` whose word is ``target`` (grid cost only).
+
+    Returns ``(bookmark or None, states expanded, truncated)``.
+    """
+    g_ = problem.graph
+    xy = g_.coords(list(range(g_.n_cells)))
+    xs, ys = xy[:, 0].tolist(), xy[:, 1].tolist()
+    tails: dict[int, tuple[float, float, float]] = {}
+    search = RobotSearch(graph=g_, robot=robot, start=problem.start_v[robot],
+                         start_letters=problem.stub_letters[robot], side_of=problem.side_of,
+                         down_key=problem.down_key, heuristic=problem.dist[robot][side].tolist(),
+                         max_states=max_states, target=target, target_side=side)
+    table = search.table
+
+    def hval(u: int, w: int) -> float:
+        t = tails.get(w)
+        if t is None:
+            wt = word_tail(geo, concat(inverse(table.word(w)), target), side)
+            t = tails[w] = (wt.first_x, wt.chain, wt.top)
+        fx, ch, top = t
+        hb = abs(xs[u] - fx) + ch
+        dy = top - ys[u]
+        return math.sqrt(hb * hb + dy * dy) if dy > 0 else hb
+
+    search.word_heuristic = hval
+    found = next(iter(search), None)
+    return found, search.stats.expanded, search.stats.truncated
+
+
+def plan_sequential(problem: Problem, order: CostOrder = "sum", max_states: int | None = 500_000,
+                    max_pairs: int = 200_000, progress: Callable[[str], None] | None = None) -> SequentialOutcome:
+    """Run the sequential planner (lazy version of Algorithm 1 of section 6.4.3).
+
+    Parameters
+    ----------
+    problem
+        The separation problem (upward rays; the boundary arc then crosses no ray).
+    order
+        ``sum`` or ``max`` (sorted lexicographic) pair order.
+    max_states
+        Expansion budget of each class search.
+    max_pairs
+        Budget of candidate pairs formed.
+    progress
+        Optional callback for log lines.
+    """
+    if len(problem.down_vectors) != 1 or any(any(v) for v in problem.bottom_H.values()):
+        raise InputError("the sequential planner needs a boundary arc that crosses no ray",
+                         field="ray_direction", hint="use upward rays or another planner")
+    geo = problem_geometry(problem)
+    streams = []
+    floors = []
+    for k in range(2):
+        v = problem.start_v[k]
+        fl = {s: float(problem.dist[k][s][v]) + problem.stub_cost[k] for s in (LEFT, RIGHT)
+              if math.isfinite(problem.dist[k][s][v])}
+        floors.append(fl)
+        streams.append(enumerate_words(geo, problem.starts[k], sorted(fl), problem.n, fl))
+    heads: list[tuple[float, int, tuple[int, ...]] | None] = [next(st, None) for st in streams]
+    first = [h[0] if h is not None else math.inf for h in heads]
+    index = PairIndex(problem)
+    pq: list = []
+    out = SequentialOutcome(best=None, key=None)
+    counter = 0
+    n_enum = [0, 0]
+    records: dict[tuple[int, int, tuple[int, ...]], ClassRecord] = {}
+
+    def frontier_key() -> tuple[float, float]:
+        f1 = heads[0][0] if heads[0] is not None else math.inf
+        f2 = heads[1][0] if heads[1] is not None else math.inf
+        if order == "sum":
+            return (round(min(f1 + first[1], first[0] + f2), 9), -math.inf)
+        return (round(min(f1, f2), 9), -math.inf)
+
+    def cost_of(r: ClassRecord) -> float:
+        return r.real if r.real is not None else r.bound
+
+    def push(r1: ClassRecord, r2: ClassRecord) -> None:
+        nonlocal counter
+        c1, c2 = cost_of(r1), cost_of(r2)
+        if not (math.isfinite(c1) and math.isfinite(c2)):
+            return
+        counter += 1
+        heapq.heappush(pq, (pair_key(c1, c2, order), r1.resolved and r2.resolved, counter, r1, r2))
+
+    while True:
+        fk = frontier_key()
+        if pq and pq[0][0] <= fk:
+            key, _, _, r1, r2 = heapq.heappop(pq)
+            c1, c2 = cost_of(r1), cost_of(r2)
+            if not (math.isfinite(c1) and math.isfinite(c2)):
+                continue
+            if pair_key(c1, c2, order) != key:  # a class of it was resolved meanwhile
+                push(r1, r2)
+                continue
+            out.trials.append(PairTrial(words=(r1.word, r2.word), bounds=(r1.bound, r2.bound),
+                                        exact=(r1.resolved, r2.resolved), key=key))
+            if r1.resolved and r2.resolved:
+                out.best, out.key = (r1, r2), key
+                break
+            for r in (r1, r2):
+                if not r.resolved:
+                    bm, exp, trunc = class_search(problem, geo, r.robot, r.word, r.side, max_states)
+                    r.resolved = True
+                    r.expanded = exp
+                    out.truncated |= trunc
+                    if bm is not None:
+                        bm.cost += problem.stub_cost[r.robot]
+                        r.real, r.bookmark = bm.cost, bm
+                    else:
+                        r.real = math.inf
+                    out.searches.append((r.robot, r.word, exp, r.real))
+                    if progress:
+                        progress(f"robot {r.robot + 1} class {r.word}: {r.real} ({exp} states)")
+            push(r1, r2)
+            continue
+        # Enumerate the next word of the robot that limits the frontier.
+        f1 = heads[0][0] if heads[0] is not None else math.inf
+        f2 = heads[1][0] if heads[1] is not None else math.inf
+        if not (math.isfinite(f1) or math.isfinite(f2)):
+            break
+        if order == "sum":
+            k = 0 if f1 + first[1] <= first[0] + f2 else 1
+        else:
+            k = 0 if f1 <= f2 else 1
+        b, side, word = heads[k]  # type: ignore[misc]
+        heads[k] = next(streams[k], None)
+        n_enum[k] += 1
+        rec = records.setdefault((k, side, word), ClassRecord(robot=k, side=side, word=word, bound=b))
+        share = robot_vector(problem, k, word, 0)
+        for mate in index.add(k, side, share, rec):
+            pair = (rec, mate) if k == 0 else (mate, rec)
+            push(*pair)
+            out.pairs_formed += 1
+        if out.pairs_formed > max_pairs:
+            out.truncated = True
+            break
+    out.classes_enumerated = (n_enum[0], n_enum[1])
+    return out
