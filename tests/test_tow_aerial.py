@@ -148,3 +148,24 @@ def test_n1_tilted_pose_would_need_pushing():
 def test_cables_too_short_for_robot_distance():
     with pytest.raises(ValidationError, match="shorter than the anchor distance"):
         AerialScene(n=2, cable_length=0.5, payload={"size": 1.0}, robots=[[0, 0], [3, 0]])
+
+
+@settings(max_examples=12, deadline=None, derandomize=True)
+@given(st.floats(-1.2, 1.2), st.floats(0.05, 0.6), st.floats(0.5, 2.0))
+def test_inverse_n2_any_tilt_meets_proposition_5_2_1(tilt, spread, l):
+    r = solve_aerial(AerialScene(n=2, cable_length=l, pose=[0.3, -0.2, tilt], spread=spread))
+    s = r.inverse[0]
+    q = np.array(s.robots)
+    assert np.linalg.norm(q[0] - q[1]) > 1.0  # R = 1: the condition of Prop. 5.2.1
+    assert s.direct_back_tight and s.direct_back_error < 1e-4
+    assert r.status == "ok"
+
+
+@settings(max_examples=10, deadline=None, derandomize=True)
+@given(st.floats(-0.3, 0.3), st.floats(-0.3, 0.3), st.floats(-3, 3), st.floats(0.1, 0.4))
+def test_inverse_n3_cone_condition_gives_tight_relaxation(roll, pitch, yaw, spread):
+    r = solve_aerial(AerialScene(n=3, cable_length=1.0, pose=[0, 0, 0, roll, pitch, yaw], spread=spread))
+    s = r.inverse[0]
+    assert s.uniqueness_holds and r.direct.uniqueness.value > 0
+    assert s.direct_back_tight and s.direct_back_error < 1e-4
+    assert np.all(np.array(r.direct.configuration.tensions) > 0)

@@ -186,3 +186,15 @@ def test_three_robots_cables_go_slack_and_taut():
     assert np.any(taut.all(axis=0) == False)  # noqa: E712  some cable is slack at some time
     assert all(t.any() and not t.all() for t in taut[:2])  # front and left switch state
     assert r.verification.max_cable_stretch < 1e-3
+
+
+def test_simulation_reports_collision_with_obstacle():
+    from topocli.tow.planning import simulate_checked
+
+    base = one_robot(0.0, duration=6.0).model_dump()
+    base["obstacles"] = [dict(type="disk", center=[2.5, 0.0], radius=0.3)]
+    r = simulate_checked(GroundScene.model_validate(base))
+    assert r.status == "collision" and r.verification.collision_free is False
+    base["obstacles"] = [dict(type="disk", center=[2.5, 2.0], radius=0.3)]
+    r = simulate_checked(GroundScene.model_validate(base))
+    assert r.status == "ok" and r.verification.collision_free is True and len(r.obstacles) == 1

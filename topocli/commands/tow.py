@@ -104,8 +104,7 @@ def ground(
 
     def compute() -> tuple[BaseModel, dict[str, Any]]:
         from topocli.tow.ground_model import Goal, GroundScene
-        from topocli.tow.planning import plan_to_goal
-        from topocli.tow.simulate import build_result, simulate_scene
+        from topocli.tow.planning import plan_to_goal, simulate_checked
 
         sc = load_scene(scene, GroundScene)
         if dt is not None:
@@ -128,8 +127,7 @@ def ground(
             if not any(r.motion for r in sc.robots):
                 raise InputError("no robot has a motion and no goal is given", file=str(scene),
                                  field="robots.0.motion", hint="add motion primitives or pass --goal X,Y,THETA")
-            trace, system = simulate_scene(sc)
-            result = build_result(sc, system, trace)
+            result = simulate_checked(sc)
         return result, (_ground_plots(result) if plot else {})
 
     execute("tow-ground", compute, inputs=[scene], out=out, json_out=json_out,

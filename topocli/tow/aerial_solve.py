@@ -75,14 +75,34 @@ def _local_minima(scene: AerialScene, q: np.ndarray, seed: int, starts: int = 12
     l, R, mg = scene.cable_length, pl.size, pl.mass * pl.gravity
     rng = np.random.default_rng(seed)
     found: list[tuple[float, np.ndarray]] = []
-    cons = [{"type": "ineq", "fun": (lambda x, i=i: l * l - np.sum((x.reshape(3, 3)[i] - q[i]) ** 2))}
-            for i in range(3)]
-    cons += [{"type": "eq", "fun": (lambda x, i=i, j=j: np.sum((x.reshape(3, 3)[i] - x.reshape(3, 3)[j]) ** 2) - R * R)}
-             for i, j in pairs_of(3)]
+    def cable(x: np.ndarray, i: int) -> float:
+        return l * l - float(np.sum((x.reshape(3, 3)[i] - q[i]) ** 2))
+
+    def cable_jac(x: np.ndarray, i: int) -> np.ndarray:
+        g = np.zeros((3, 3))
+        g[i] = -2 * (x.reshape(3, 3)[i] - q[i])
+        return g.ravel()
+
+    def edge(x: np.ndarray, i: int, j: int) -> float:
+        P = x.reshape(3, 3)
+        return float(np.sum((P[i] - P[j]) ** 2)) - R * R
+
+    def edge_jac(x: np.ndarray, i: int, j: int) -> np.ndarray:
+        P = x.reshape(3, 3)
+        g = np.zeros((3, 3))
+        g[i] = 2 * (P[i] - P[j])
+        g[j] = -g[i]
+        return g.ravel()
+
+    cons = [{"type": "ineq", "fun": cable, "jac": cable_jac, "args": (i,)} for i in range(3)]
+    cons += [{"type": "eq", "fun": edge, "jac": edge_jac, "args": (i, j)} for i, j in pairs_of(3)]
+    grad = np.zeros((3, 3))
+    grad[:, 2] = 1.0 / 3.0
     for _ in range(starts):
         x0 = (q + rng.normal(scale=l, size=(3, 3)) - np.array([0, 0, l])).ravel()
         res = minimize(lambda x: float(np.mean(x.reshape(3, 3)[:, 2])), x0, method="SLSQP",
-                       constraints=cons, options={"maxiter": 300, "ftol": 1e-12})
+                       jac=lambda x: grad.ravel(), constraints=cons,
+                       options={"maxiter": 300, "ftol": 1e-12})
         if not res.success:
             continue
         P = res.x.reshape(3, 3)

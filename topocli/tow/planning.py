@@ -27,7 +27,7 @@ from topocli.tow.ground_result import GroundResult, PlanInfo
 from topocli.tow.simulate import (TowSystem, build_result, default_outline, default_start,
                                   robot_trajectories, simulate_arrays, wrap)
 
-__all__ = ["plan_to_goal", "obstacle_shapes", "route", "collision_free"]
+__all__ = ["plan_to_goal", "simulate_checked", "obstacle_shapes", "route", "collision_free"]
 
 
 def obstacle_shapes(scene: GroundScene) -> list:
@@ -218,3 +218,17 @@ def plan_to_goal(scene: GroundScene, goal: Goal, max_iterations: int = 8) -> Gro
     polys = [[tuple(c) for c in list(s.exterior.coords)[:-1]] for s in shapes]
     return build_result(scene_used, system, trace, mode="plan", collision_free=free, obstacles=polys,
                         status=status, message=msg, plan=plan)
+
+
+def simulate_checked(scene: GroundScene) -> GroundResult:
+    """Simulate the scene's prescribed robot motion; with obstacles, check and report collisions."""
+    from topocli.tow.simulate import simulate_scene
+
+    trace, system = simulate_scene(scene)
+    shapes = obstacle_shapes(scene)
+    free = collision_free(scene, default_outline(scene), trace.poses, trace.robots, shapes) if shapes else None
+    polys = [[tuple(c) for c in list(s.exterior.coords)[:-1]] for s in shapes]
+    status, msg = (("collision", "the payload or a cable touches an obstacle") if free is False
+                   else (None, ""))
+    return build_result(scene, system, trace, collision_free=free, obstacles=polys, status=status,
+                        message=msg)

@@ -12,7 +12,7 @@ import numpy as np
 from topocli.tow.ground import (cable_rows, integrate_pose, normal_forces, rot, solve_twist,
                                 support_matrices)
 from topocli.tow.ground_model import GroundScene
-from topocli.tow.ground_result import (FinalState, GroundResult, GroundVerification, RobotTrace)
+from topocli.tow.ground_result import FinalState, GroundResult, GroundVerification, PlanInfo, RobotTrace
 from topocli.tow.motion import Trajectory
 
 TOL = 1e-5  # relative tolerance of the verification checks
@@ -267,7 +267,7 @@ def simulate_scene(scene: GroundScene) -> tuple[SimTrace, TowSystem]:
 
 def build_result(scene: GroundScene, system: TowSystem, trace: SimTrace, *, mode: str = "simulate",
                  collision_free: bool | None = None, obstacles: list[list[tuple[float, float]]] | None = None,
-                 status: str | None = None, message: str = "", plan=None) -> GroundResult:
+                 status: str | None = None, message: str = "", plan: PlanInfo | None = None) -> GroundResult:
     """Assemble the :class:`GroundResult` of a trace."""
     every = scene.simulation.record_every
     n = len(trace.times) - 1
@@ -291,11 +291,11 @@ def build_result(scene: GroundScene, system: TowSystem, trace: SimTrace, *, mode
     ver = verification_of(trace, collision_free)
     if trace.stopped is not None:
         status, message = "infeasible", trace.stopped
-    elif status is None:
-        status, message = "ok", message
-        if trace.failures:
-            status, message = "solver_failed", f"the SOCP solver failed on {trace.failures} of {n} steps"
-        elif not ver.passed:
+    elif trace.failures:
+        status, message = "solver_failed", f"the SOCP solver failed on {trace.failures} of {n} steps"
+    elif status is None or status == "ok":
+        status = "ok"
+        if not ver.passed and collision_free is not False:
             status, message = "verification_failed", "a step violates the optimality conditions"
     steps_per_s = n / trace.wall if trace.wall > 0 else 0.0
     return GroundResult(status=status, message=message, mode=mode, scene=scene.name, dt=scene.simulation.dt,
