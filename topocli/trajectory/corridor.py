@@ -49,23 +49,34 @@ def densify(points: np.ndarray, step: float) -> np.ndarray:
 
 
 class _Separator:
-    """Max-margin separating directions between point sets and each obstacle (angle grid)."""
+    """Max-margin separating directions between point sets and each obstacle.
 
-    def __init__(self, obstacles: list[ConvexObstacle], n_angles: int = 720) -> None:
-        ang = np.linspace(0.0, 2 * np.pi, n_angles, endpoint=False)
-        dirs = [np.column_stack([np.cos(ang), np.sin(ang)])]
-        for ob in obstacles:
-            dirs.append(ob.outward_normals())
-        self.U = np.vstack(dirs)  # (K, 2) unit directions u; region side is u . q >= h(u) + delta
+    Candidate directions are an angle grid plus every face normal, or, with ``face_normals``,
+    only each obstacle's own face normals (the regions are then cells of eq. 3.1.1's form).
+    """
+
+    def __init__(self, obstacles: list[ConvexObstacle], n_angles: int = 720,
+                 face_normals: list[np.ndarray] | None = None) -> None:
+        if face_normals is None:
+            ang = np.linspace(0.0, 2 * np.pi, n_angles, endpoint=False)
+            dirs = [np.column_stack([np.cos(ang), np.sin(ang)])] + [ob.outward_normals() for ob in obstacles]
+            self.U = np.vstack(dirs)
+            self.allowed = np.ones((len(obstacles), len(self.U)), dtype=bool)
+        else:
+            self.U = np.vstack(face_normals)
+            owner = np.concatenate([np.full(len(f), i) for i, f in enumerate(face_normals)])
+            self.allowed = owner[None, :] == np.arange(len(obstacles))[:, None]
+        # region side of obstacle i for direction u: u . q >= h_i(u) + delta
         self.H = np.vstack([ob.support(self.U) for ob in obstacles]) if obstacles else np.zeros((0, len(self.U)))
 
     def margins(self, smin: np.ndarray) -> np.ndarray:
         """(n_obstacles, K) margins for per-direction minima ``smin`` of ``u . s`` over the piece."""
-        return smin[None, :] - self.H
+        return np.where(self.allowed, smin[None, :] - self.H, -np.inf)
 
 
 def build_corridor(guide: np.ndarray, obstacles: list[ConvexObstacle], workspace: Workspace, delta: float,
-                   segments: int | None, step: float, eps: float) -> Corridor:
+                   segments: int | None, step: float, eps: float,
+                   face_normals: list[np.ndarray] | None = None) -> Corridor:
     """Cut the guide into pieces and grow a convex obstacle-free region around each.
 
     Parameters
@@ -85,13 +96,15 @@ def build_corridor(guide: np.ndarray, obstacles: list[ConvexObstacle], workspace
         Densification step of the guide.
     eps
         Extra margin required beyond ``delta`` for a piece to be accepted.
+    face_normals
+        Restrict each obstacle's separating lines to its own faces (one array per obstacle).
 
     Returns
     -------
     Corridor
     """
     pts = densify(guide, step)
-    sep = _Separator(obstacles)
+    sep = _Separator(obstacles, face_normals=face_normals)
     pieces = _greedy_pieces(pts, sep, delta + eps)
     if segments is not None:
         if segments < len(pieces):
@@ -106,10 +119,10 @@ def build_corridor(guide: np.ndarray, obstacles: list[ConvexObstacle], workspace
 
 
 def minimum_pieces(guide: np.ndarray, obstacles: list[ConvexObstacle], delta: float, step: float,
-                   eps: float) -> int:
+                   eps: float, face_normals: list[np.ndarray] | None = None) -> int:
     """The fewest convex pieces the greedy cut of the guide needs (optimal for this guide)."""
     pts = densify(guide, step)
-    return len(_greedy_pieces(pts, _Separator(obstacles), delta + eps))
+    return len(_greedy_pieces(pts, _Separator(obstacles, face_normals=face_normals), delta + eps))
 
 
 def _greedy_pieces(pts: np.ndarray, sep: _Separator, need: float) -> list[tuple[int, int]]:

@@ -258,10 +258,11 @@ class _SegmentsError(ValueError):
         self.hint = hint
 
 
-def _guided(ctx: Context, guide: np.ndarray, time_limit: float) -> ClassSolution | None:
+def _guided(ctx: Context, guide: np.ndarray, time_limit: float,
+            face_normals: list[np.ndarray] | None = None) -> ClassSolution | None:
     req = ctx.req
     delta = ctx.radius + ctx.pad
-    need = minimum_pieces(guide, ctx.obstacles, delta, ctx.step, ctx.eps)
+    need = minimum_pieces(guide, ctx.obstacles, delta, ctx.step, ctx.eps, face_normals)
     if req.segments is not None and req.segments < need:
         m, ns = proposition_321_segments(guide, ctx.obstacles, req.order)
         raise _SegmentsError(
@@ -270,7 +271,8 @@ def _guided(ctx: Context, guide: np.ndarray, time_limit: float) -> ClassSolution
             f"(the guide crosses the obstacles' face lines m = {m} times, r = {req.order})",
             hint=f"use --segments {need} or more")
     ns = req.segments if req.segments is not None else max(6, need)
-    corridor = build_corridor(guide, ctx.obstacles, ctx.world.workspace, delta, ns, ctx.step, ctx.eps)
+    corridor = build_corridor(guide, ctx.obstacles, ctx.world.workspace, delta, ns, ctx.step, ctx.eps,
+                              face_normals)
     lengths = corridor.piece_lengths()
     T0 = np.maximum(lengths, 0.2 * lengths.mean())
     T0 = T0 * (req.tf / T0.sum())
@@ -304,8 +306,7 @@ def _solve_class(ctx: Context, guide: np.ndarray, H: list[int], h: list[int] | N
     else:
         from topocli.trajectory.miqp import solve_miqp
 
-        warm = _guided(ctx, guide, min(ctx.req.time_limit, 2.0))
-        sol = solve_miqp(ctx, guide, H, warm)
+        sol = solve_miqp(ctx, guide, lambda normals: _guided(ctx, guide, min(ctx.req.time_limit, 2.0), normals))
     if sol is not None:
         sol.solver.guide_time = guide_time
     return sol

@@ -97,46 +97,7 @@ def solve_corridor_qp(regions: list[Region], durations: np.ndarray, bc: Boundary
     P = 2.0 * P  # Clarabel minimises 1/2 x'Px
     q = np.zeros(nv)
 
-    rows: list[np.ndarray] = []
-    rhs: list[float] = []
-
-    def eq(coeffs: dict[int, float], value: float) -> None:
-        row = np.zeros(nv)
-        for i, v in coeffs.items():
-            row[i] += v
-        rows.append(row)
-        rhs.append(value)
-
-    for c in range(2):
-        eq({idx(0, 0, c): 1.0}, float(bc.start[c]))
-        eq({idx(ns - 1, p, c): 1.0}, float(bc.goal[c]))
-    for c in range(2):
-        a0, _ = end_derivative_rows(p, 1, float(T[0]))
-        eq({idx(0, k, c): a0[k] for k in range(nb) if a0[k] != 0}, float(bc.start_vel[c]))
-        _, a1 = end_derivative_rows(p, 1, float(T[-1]))
-        eq({idx(ns - 1, k, c): a1[k] for k in range(nb) if a1[k] != 0}, float(bc.goal_vel[c]))
-        if bc.start_acc is not None and p >= 2:
-            a0, _ = end_derivative_rows(p, 2, float(T[0]))
-            eq({idx(0, k, c): a0[k] for k in range(nb) if a0[k] != 0}, float(bc.start_acc[c]))
-        if bc.goal_acc is not None and p >= 2:
-            _, a1 = end_derivative_rows(p, 2, float(T[-1]))
-            eq({idx(ns - 1, k, c): a1[k] for k in range(nb) if a1[k] != 0}, float(bc.goal_acc[c]))
-    for j in range(ns - 1):
-        for m in range(continuity + 1):
-            _, a1 = end_derivative_rows(p, m, float(T[j]))
-            a0, _ = end_derivative_rows(p, m, float(T[j + 1]))
-            # Normalise each row by its largest entry for conditioning.
-            s = max(np.abs(a1).max(), np.abs(a0).max())
-            for c in range(2):
-                coeffs: dict[int, float] = {}
-                for k in range(nb):
-                    if a1[k] != 0:
-                        coeffs[idx(j, k, c)] = coeffs.get(idx(j, k, c), 0.0) + a1[k] / s
-                    if a0[k] != 0:
-                        coeffs[idx(j + 1, k, c)] = coeffs.get(idx(j + 1, k, c), 0.0) - a0[k] / s
-                eq(coeffs, 0.0)
-    Aeq = sp.csr_matrix(np.vstack(rows))
-    beq = np.asarray(rhs)
+    Aeq, beq = equality_system(ns, p, T, bc, continuity)
 
     # Inequalities: every control point of segment j in region j.
     g_rows, g_cols, g_vals, h = [], [], [], []
@@ -179,6 +140,62 @@ def solve_corridor_qp(regions: list[Region], durations: np.ndarray, bc: Boundary
     ctrl = x.reshape(ns, nb, 2)
     cost = float(x @ (P @ x)) / 2.0
     return QPSolution("optimal", cost, ctrl, T, dt)
+
+
+def equality_system(ns: int, p: int, T: np.ndarray, bc: Boundary, continuity: int) -> tuple[sp.csr_matrix, np.ndarray]:
+    """Boundary conditions and junction continuity as ``A x = b`` over the stacked control points.
+
+    ``x[((j * (p + 1)) + k) * 2 + c]`` is coordinate c of control point k of segment j.
+
+    Returns
+    -------
+    (scipy.sparse.csr_matrix, numpy.ndarray)
+    """
+    nb = p + 1
+    nv = ns * nb * 2
+
+    def idx(j: int, k: int, c: int) -> int:
+        return ((j * nb) + k) * 2 + c
+
+    rows: list[np.ndarray] = []
+    rhs: list[float] = []
+
+    def eq(coeffs: dict[int, float], value: float) -> None:
+        row = np.zeros(nv)
+        for i, v in coeffs.items():
+            row[i] += v
+        rows.append(row)
+        rhs.append(value)
+
+    for c in range(2):
+        eq({idx(0, 0, c): 1.0}, float(bc.start[c]))
+        eq({idx(ns - 1, p, c): 1.0}, float(bc.goal[c]))
+    for c in range(2):
+        a0, _ = end_derivative_rows(p, 1, float(T[0]))
+        eq({idx(0, k, c): a0[k] for k in range(nb) if a0[k] != 0}, float(bc.start_vel[c]))
+        _, a1 = end_derivative_rows(p, 1, float(T[-1]))
+        eq({idx(ns - 1, k, c): a1[k] for k in range(nb) if a1[k] != 0}, float(bc.goal_vel[c]))
+        if bc.start_acc is not None and p >= 2:
+            a0, _ = end_derivative_rows(p, 2, float(T[0]))
+            eq({idx(0, k, c): a0[k] for k in range(nb) if a0[k] != 0}, float(bc.start_acc[c]))
+        if bc.goal_acc is not None and p >= 2:
+            _, a1 = end_derivative_rows(p, 2, float(T[-1]))
+            eq({idx(ns - 1, k, c): a1[k] for k in range(nb) if a1[k] != 0}, float(bc.goal_acc[c]))
+    for j in range(ns - 1):
+        for m in range(continuity + 1):
+            _, a1 = end_derivative_rows(p, m, float(T[j]))
+            a0, _ = end_derivative_rows(p, m, float(T[j + 1]))
+            # Normalise each row by its largest entry for conditioning.
+            s = max(np.abs(a1).max(), np.abs(a0).max())
+            for c in range(2):
+                coeffs: dict[int, float] = {}
+                for k in range(nb):
+                    if a1[k] != 0:
+                        coeffs[idx(j, k, c)] = coeffs.get(idx(j, k, c), 0.0) + a1[k] / s
+                    if a0[k] != 0:
+                        coeffs[idx(j + 1, k, c)] = coeffs.get(idx(j + 1, k, c), 0.0) - a0[k] / s
+                eq(coeffs, 0.0)
+    return sp.csr_matrix(np.vstack(rows)), np.asarray(rhs)
 
 
 def trajectory_cost(control: np.ndarray, durations: np.ndarray, r: int) -> float:
