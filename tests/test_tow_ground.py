@@ -20,9 +20,14 @@ from topocli.tow.simulate import build_result, simulate_scene
 SUPPORTS = [[0.4, 0.0], [-0.3, 0.3], [-0.3, -0.3]]
 
 
-def one_robot(phi0: float, duration: float = 30.0, dt: float = 0.05, v=(0.5, 0.0)) -> GroundScene:
+def one_robot(phi0: float, duration: float = 30.0, dt: float = 0.05, v=(0.5, 0.0),
+              pull: bool = False) -> GroundScene:
+    """One robot with its cable taut at angle phi0 from the anchor line; it moves with velocity
+    ``v``, or with speed |v| straight along the initial cable direction when ``pull``."""
     a, L = (0.4, 0.0), 1.0
     start = (a[0] + L * math.cos(phi0), a[1] + L * math.sin(phi0))
+    if pull:
+        v = (math.hypot(*v) * math.cos(phi0), math.hypot(*v) * math.sin(phi0))
     return GroundScene.model_validate(dict(
         payload=dict(mass=2.0, mu=0.4, supports=SUPPORTS),
         robots=[dict(anchor=a, cable_length=L, start=start,
@@ -93,9 +98,9 @@ def test_slack_cable_leaves_payload_at_rest():
     assert np.all(trace.tensions == 0.0)
 
 
-@pytest.mark.parametrize("phi0", [-2.8, -2.0, -1.0, -0.3, 0.3, 1.0, 2.0, 2.8])
+@pytest.mark.parametrize("phi0", [-3.1, -2.0, -1.0, -0.3, 0.3, 1.0, 2.0, 3.1])
 def test_theorem_5_1_1_phi_converges_to_zero(phi0):
-    sc = one_robot(phi0)
+    sc = one_robot(phi0, duration=40.0, pull=True)  # taut from the start, any phi0
     trace, system = simulate_scene(sc)
     r = build_result(sc, system, trace)
     phi = np.array(r.robots[0].phi)

@@ -8,7 +8,9 @@ an obstacle-free polyline (a visibility-graph shortest path around obstacles inf
 payload's radius) to a pre-goal point, then along a final straight approach in direction
 ``theta_goal + alpha``. The robot leads the centre of mass by |rho| + L along each line. The plan
 is simulated; the final target is corrected by the remaining position error and the approach
-lengthened while the orientation has not converged, until the goal tolerance is met.
+lengthened while the orientation has not converged, until the goal tolerance is met. A towed
+payload cuts corners, so when the simulated footprints touch an obstacle the route is planned
+again with the obstacles inflated further.
 """
 
 from __future__ import annotations
@@ -103,6 +105,51 @@ def _robot_waypoints(com_route: list[np.ndarray], lead: float) -> list[np.ndarra
     return pts
 
 
+def _attempt(scene: GroundScene, system: TowSystem, goal: Goal, start: np.ndarray, S: np.ndarray,
+             G: np.ndarray, u: np.ndarray, lead: float, inflated: list, approach_free,
+             max_iterations: int) -> tuple | None:
+    """Simulate-and-correct rounds for one obstacle inflation; the best round or None."""
+    robot = scene.robots[0]
+    gth = goal.pose[2]
+    dt = scene.simulation.dt
+    approach = 3.0 * lead
+    shift = np.zeros(2)
+    best = None
+    for it in range(1, max_iterations + 1):
+        A = G - approach * u
+        pre = route(S, A, inflated) if approach_free(A) else None
+        if pre is None:
+            approach *= 0.7
+            if approach < 0.5 * lead:
+                return best
+            continue
+        com_route = pre + [G + shift]
+        wps = [start] + _robot_waypoints(com_route, lead)
+        motion = []
+        for p0, p1 in zip(wps[:-1], wps[1:]):
+            length = float(np.linalg.norm(p1 - p0))
+            if length > 1e-9:
+                motion.append(GotoMotion(to=tuple(p1), duration=length / goal.speed))
+        trajs = robot_trajectories(scene.model_copy(update={"robots": [robot.model_copy(update={
+            "motion": motion, "start": tuple(start)})]}))
+        n = max(1, int(math.ceil(trajs[0].duration / dt)))
+        robots = trajs[0].positions(np.arange(n + 1) * dt)[:, None, :]
+        trace = simulate_arrays(system, scene.payload.pose, robots, dt)
+        end = trace.poses[-1]
+        err_xy = float(np.linalg.norm(end[:2] - G))
+        err_th = abs(wrap(end[2] - gth))
+        cand = (err_xy <= goal.tolerance_xy and err_th <= goal.tolerance_theta, err_xy + err_th,
+                it, trace, wps, com_route)
+        if best is None or (cand[0], -cand[1]) > (best[0], -best[1]):
+            best = cand
+        if cand[0]:
+            break
+        shift = shift - (end[:2] - G)
+        if err_th > goal.tolerance_theta:
+            approach = min(1.5 * approach, 12.0 * lead)  # phi decays exponentially with distance
+    return best
+
+
 def plan_to_goal(scene: GroundScene, goal: Goal, max_iterations: int = 8) -> GroundResult:
     """Plan straight-line towing that brings the payload to ``goal`` and verify it by simulation.
 
@@ -136,7 +183,6 @@ def plan_to_goal(scene: GroundScene, goal: Goal, max_iterations: int = 8) -> Gro
     outline = default_outline(scene)
     radius = max(math.hypot(*p) for p in outline)
     shapes = obstacle_shapes(scene)
-    inflated = [s.buffer(radius + goal.clearance, quad_segs=4, join_style="mitre") for s in shapes]
     gx, gy, gth = goal.pose
     G = np.array([gx, gy])
     S = np.asarray(scene.payload.pose[:2], dtype=float)
@@ -153,54 +199,40 @@ def plan_to_goal(scene: GroundScene, goal: Goal, max_iterations: int = 8) -> Gro
     system = TowSystem.from_scene(scene)
     start = np.asarray(robot.start if robot.start is not None else
                        default_start(scene.payload.pose, robot.anchor, robot.cable_length), dtype=float)
-    dt = scene.simulation.dt
-    approach = 3.0 * lead
-    shift = np.zeros(2)
+    obs_clear = prep(unary_union([s.buffer(goal.clearance) for s in shapes])) if shapes else None
+
+    def approach_free(A: np.ndarray) -> bool:
+        """The payload's swept footprint and the cable ahead of it on the final straight line."""
+        if obs_clear is None:
+            return True
+        c, s_ = math.cos(gth), math.sin(gth)
+        body = np.asarray(outline) @ np.array([[c, s_], [-s_, c]])
+        sweep = unary_union([Polygon(body + A), Polygon(body + G)]).convex_hull
+        ahead = LineString([tuple(A), tuple(G + lead * u)])
+        return not (obs_clear.intersects(sweep) or obs_clear.intersects(ahead))
+
     best = None
-    for it in range(1, max_iterations + 1):
-        A = G - approach * u
-        pre = route(S, A, inflated)
-        line_ok = not inflated or not prep(unary_union(inflated).buffer(-1e-7)).intersects(
-            LineString([tuple(A), tuple(G)]))
-        if pre is None or not line_ok:
-            approach *= 0.7
-            if approach < lead:
-                raise InputError("no obstacle-free straight approach to the goal for the payload",
-                                 field="goal", hint="move the goal or the obstacles, or lower goal.clearance")
+    for grow in (1.0, 1.6, 2.4):  # re-plan with a wider berth while the towed payload cuts a corner
+        inflated = [s.buffer(grow * radius + goal.clearance, quad_segs=4, join_style="mitre")
+                    for s in shapes]
+        attempt = _attempt(scene, system, goal, start, S, G, u, lead, inflated, approach_free,
+                           max_iterations)
+        if attempt is None:
             continue
-        com_route = pre + [G + shift]
-        wps = [start] + _robot_waypoints(com_route, lead)
-        motion = []
-        for p0, p1 in zip(wps[:-1], wps[1:]):
-            length = float(np.linalg.norm(p1 - p0))
-            if length > 1e-9:
-                motion.append(GotoMotion(to=tuple(p1), duration=length / goal.speed))
-        trajs = robot_trajectories(scene.model_copy(update={"robots": [robot.model_copy(update={
-            "motion": motion, "start": tuple(start)})]}))
-        n = max(1, int(math.ceil(trajs[0].duration / dt)))
-        times = np.arange(n + 1) * dt
-        robots = trajs[0].positions(times)[:, None, :]
-        trace = simulate_arrays(system, scene.payload.pose, robots, dt)
-        end = trace.poses[-1]
-        err_xy = float(np.linalg.norm(end[:2] - G))
-        err_th = abs(wrap(end[2] - gth))
-        cand = (err_xy <= goal.tolerance_xy and err_th <= goal.tolerance_theta, err_xy + err_th,
-                it, trace, wps, com_route)
-        if best is None or (cand[0], -cand[1]) > (best[0], -best[1]):
+        free = collision_free(scene, outline, attempt[3].poses, attempt[3].robots, shapes)
+        cand = (free,) + attempt
+        if best is None or (cand[0], cand[1], -cand[2]) > (best[0], best[1], -best[2]):
             best = cand
-        if cand[0]:
+        if free or not shapes:
             break
-        shift = shift - (end[:2] - G)
-        if err_th > goal.tolerance_theta:
-            approach = min(1.5 * approach, 12.0 * lead)  # phi decays exponentially with distance
     if best is None:
-        raise InputError("no obstacle-free route for the payload to the goal", field="goal",
-                         hint="move the goal or the obstacles")
-    ok, _, it, trace, wps, com_route = best
+        raise InputError("no obstacle-free route and straight final approach for the payload to "
+                         "the goal", field="goal",
+                         hint="move the goal or the obstacles, or lower goal.clearance")
+    free, ok, _, it, trace, wps, com_route = best
     end = trace.poses[-1]
     err_xy = float(np.linalg.norm(end[:2] - G))
     err_th = abs(wrap(end[2] - gth))
-    free = collision_free(scene, outline, trace.poses, trace.robots, shapes)
     plan = PlanInfo(goal=tuple(goal.pose), tolerance_xy=goal.tolerance_xy,
                     tolerance_theta=goal.tolerance_theta, robot_waypoints=[tuple(p) for p in wps],
                     payload_route=[tuple(p) for p in com_route], final_error_xy=err_xy,
@@ -214,9 +246,8 @@ def plan_to_goal(scene: GroundScene, goal: Goal, max_iterations: int = 8) -> Gro
         status, msg = "solver_failed", f"the SOCP solver failed on {trace.failures} steps"
     else:
         status, msg = "ok", f"goal reached within tolerance after {it} round(s)"
-    scene_used = scene.model_copy(update={"simulation": scene.simulation})
     polys = [[tuple(c) for c in list(s.exterior.coords)[:-1]] for s in shapes]
-    return build_result(scene_used, system, trace, mode="plan", collision_free=free, obstacles=polys,
+    return build_result(scene, system, trace, mode="plan", collision_free=free, obstacles=polys,
                         status=status, message=msg, plan=plan)
 
 
