@@ -11,7 +11,8 @@ length is at least the polyline's, and by Minkowski's inequality at least
 ``Hx = |q_x - zeta_1,x| + sum |zeta_i,x - zeta_i+1,x| + |zeta_m,x - X_s|`` and the least vertical
 travel ``V = max(0, max_i T_i - q_y)``. Obstacles are ignored, so the bound is admissible for
 any graph whose edge costs are Euclidean lengths, and it grows when letters are appended,
-which lets words be enumerated in increasing bound (``enumerate_words``).
+which lets words be enumerated in increasing bound (``enumerate_words``). ``word_constraints``
+gives the same bound in a form cheap to evaluate at many cells (the A* heuristic of a class).
 
 Algorithms A.1.1/A.1.2 of the thesis add half-circle terms around disks; on 8-connected grids
 they can exceed the true cost (e.g. case (e) when the start is far below the object), so this
@@ -74,6 +75,53 @@ def ray_geometry(ref_points: np.ndarray, shapes: Sequence, edge_x: dict[int, flo
                        bottom=tuple(bottoms), edge_x=dict(edge_x))
 
 
+BoundState = tuple[float, float, float, float, tuple[bool, ...]]
+"""(x, y, horizontal travel, vertical travel, side of every ray line) after a prefix."""
+
+
+def start_state(geo: RayGeometry, q: tuple[float, float]) -> BoundState:
+    """The bound's state at the start point ``q`` (nothing travelled yet)."""
+    return (q[0], q[1], 0.0, 0.0, tuple(q[0] > xj for xj in geo.x))
+
+
+def _dip(geo: RayGeometry, right: tuple[bool, ...], nxt: Sequence[bool], y: float, v: float) -> tuple[float, float]:
+    low = math.inf
+    bottom = geo.bottom
+    for j, (a, b) in enumerate(zip(right, nxt)):
+        if a != b and bottom[j] < low:
+            low = bottom[j]
+    if y > low:
+        return low, v + (y - low)
+    return y, v
+
+
+def step_state(geo: RayGeometry, state: BoundState, letter: int) -> BoundState:
+    """The state after the path's next surviving crossing, ``letter``."""
+    x, y, hx, v, right = state
+    k = abs(letter) - 1
+    xk = geo.x[k]
+    nxt = [xk > xj for xj in geo.x]
+    nxt[k] = letter < 0  # -: the crossing goes right to left, so it starts on the right
+    y, v = _dip(geo, right, nxt, y, v)
+    hx += abs(x - xk)
+    top = geo.top[k]
+    if y < top:
+        v += top - y
+        y = top
+    nxt[k] = letter > 0
+    return (xk, y, hx, v, tuple(nxt))
+
+
+def state_bound(geo: RayGeometry, state: BoundState, side: int | None) -> float:
+    """The bound of a state: of the path so far (``side`` None) or completed to goal edge ``side``."""
+    x, y, hx, v, right = state
+    if side is not None:
+        xe = geo.edge_x[side]
+        y, v = _dip(geo, right, [xe > xj for xj in geo.x], y, v)
+        hx += abs(x - xe)
+    return math.hypot(hx, v)
+
+
 def word_bound(geo: RayGeometry, q: tuple[float, float], word: Sequence[int], side: int,
                complete: bool = True) -> float:
     """Lower bound on the length of any path from ``q`` with reduced word ``word`` that ends on
@@ -86,60 +134,71 @@ def word_bound(geo: RayGeometry, q: tuple[float, float], word: Sequence[int], si
     line-j crossings needs one below the ray's origin. The least vertical travel through this
     sequence of half-line constraints is that of the lazy strategy (move only when forced).
     """
-    xs, top, bottom = geo.x, geo.top, geo.bottom
-    n = len(xs)
-    x, y = q
-    right = [x > xj for xj in xs]
-    hx = 0.0
-    v = 0.0
+    st = start_state(geo, q)
+    for letter in word:
+        st = step_state(geo, st, letter)
+    return state_bound(geo, st, side if complete else None)
 
-    def dip(nxt: list[bool]) -> None:
-        nonlocal y, v
+
+Constraints = tuple[tuple[bool, float], ...]
+"""Vertical constraints in order: ``(True, T)`` is ``y >= T``, ``(False, B)`` is ``y <= B``."""
+
+
+def word_constraints(geo: RayGeometry, right: Sequence[bool], word: Sequence[int],
+                     side: int) -> tuple[float, float, Constraints]:
+    """The bound of ``word`` (ending on ``side``) for every start point whose sides of the ray
+    lines are ``right``: ``(first_x, chain, constraints)`` with
+    ``bound(q) = hypot(|q_x - first_x| + chain, lazy vertical travel of q_y through constraints)``.
+    """
+    xs, top = geo.x, geo.top
+    cons: list[tuple[bool, float]] = []
+    cur = list(right)
+
+    def dips(nxt: Sequence[bool]) -> None:
         low = math.inf
-        for j in range(n):
-            if right[j] != nxt[j] and bottom[j] < low:
-                low = bottom[j]
-        if y > low:
-            v += y - low
-            y = low
+        for j, (a, b) in enumerate(zip(cur, nxt)):
+            if a != b and geo.bottom[j] < low:
+                low = geo.bottom[j]
+        if low < math.inf:
+            cons.append((False, low))
 
+    first_x = None
+    chain = 0.0
+    x = None
     for letter in word:
         k = abs(letter) - 1
-        xk = xs[k]
-        nxt = [xk > xj for xj in xs]
-        nxt[k] = letter < 0  # -: the crossing goes right to left
-        dip(nxt)
-        hx += abs(x - xk)
-        x = xk
-        if y < top[k]:
-            v += top[k] - y
-            y = top[k]
+        nxt = [xs[k] > xj for xj in xs]
+        nxt[k] = letter < 0
+        dips(nxt)
+        if first_x is None:
+            first_x = xs[k]
+        else:
+            chain += abs(x - xs[k])  # type: ignore[operator]
+        x = xs[k]
+        cons.append((True, top[k]))
         nxt[k] = letter > 0
-        right = nxt
-    if complete:
-        xe = geo.edge_x[side]
-        dip([xe > xj for xj in xs])
-        hx += abs(x - xe)
-    return math.hypot(hx, v)
+        cur = nxt
+    xe = geo.edge_x[side]
+    dips([xe > xj for xj in xs])
+    if first_x is None:
+        first_x = xe
+    else:
+        chain += abs(x - xe)  # type: ignore[operator]
+    return first_x, chain, tuple(cons)
 
 
-@dataclass(frozen=True)
-class WordTail:
-    """Precomputed pieces of a weaker, point-separable form of the bound for a fixed word:
-    ``sqrt((|qx - first_x| + chain)^2 + max(0, top - qy)^2)`` (crossings only, no dips)."""
-
-    first_x: float
-    chain: float
-    top: float
-
-
-def word_tail(geo: RayGeometry, word: Sequence[int], side: int) -> WordTail:
-    """``WordTail`` of ``word`` ending on ``side``."""
-    if not word:
-        return WordTail(first_x=geo.edge_x[side], chain=0.0, top=-math.inf)
-    xs = [geo.x[abs(a) - 1] for a in word]
-    chain = sum(abs(a - b) for a, b in zip(xs, xs[1:])) + abs(xs[-1] - geo.edge_x[side])
-    return WordTail(first_x=xs[0], chain=chain, top=max(geo.top[abs(a) - 1] for a in word))
+def vertical_travel(cons: Constraints, y: float) -> float:
+    """Least vertical travel from height ``y`` through ``cons`` (the lazy strategy is optimal)."""
+    v = 0.0
+    for lower, val in cons:
+        if lower:
+            if y < val:
+                v += val - y
+                y = val
+        elif y > val:
+            v += y - val
+            y = val
+    return v
 
 
 def enumerate_words(geo: RayGeometry, q: tuple[float, float], sides: Sequence[int], n: int,
@@ -149,22 +208,23 @@ def enumerate_words(geo: RayGeometry, q: tuple[float, float], sides: Sequence[in
 
     Yields ``(bound, side, word)``. Best-first over the tree of prefixes: an open node's bound
     (``complete=False``) is at most that of each extension and of its own completion, so
-    complete words come out in order.
+    complete words come out in order. Bounds are updated incrementally along the tree.
     """
     floor = floor or {}
-    heap: list[tuple[float, int, int, tuple[int, ...]]] = []
+    heap: list = []
+    s0 = start_state(geo, q)
     for s in sides:
-        heapq.heappush(heap, (floor.get(s, 0.0), 0, s, ()))
+        heapq.heappush(heap, (floor.get(s, 0.0), 0, s, (), s0))
     while heap:
-        b, is_complete, s, w = heapq.heappop(heap)
+        b, is_complete, s, w, st = heapq.heappop(heap)
         if is_complete:
             yield b, s, w
             continue
-        heapq.heappush(heap, (max(b, word_bound(geo, q, w, s), floor.get(s, 0.0)), 1, s, w))
+        heapq.heappush(heap, (max(b, state_bound(geo, st, s)), 1, s, w, st))
         used = {abs(a) for a in w}
         for k in range(1, n + 1):
             if k in used:
                 continue
             for letter in (k, -k):
-                w2 = (*w, letter)
-                heapq.heappush(heap, (max(b, word_bound(geo, q, w2, s, complete=False)), 0, s, w2))
+                st2 = step_state(geo, st, letter)
+                heapq.heappush(heap, (max(b, state_bound(geo, st2, None)), 0, s, (*w, letter), st2))

@@ -22,7 +22,9 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from topocli.errors import InputError
-from topocli.separate.heuristic import RayGeometry, enumerate_words, ray_geometry, word_tail
+import numpy as np
+
+from topocli.separate.heuristic import RayGeometry, enumerate_words, ray_geometry, vertical_travel, word_constraints
 from topocli.separate.pairs import CostOrder, PairIndex, pair_key, robot_vector
 from topocli.separate.problem import LEFT, RIGHT, Problem
 from topocli.separate.search import Bookmark, RobotSearch
@@ -87,7 +89,15 @@ def class_search(problem: Problem, geo: RayGeometry, robot: int, target: tuple[i
     g_ = problem.graph
     xy = g_.coords(list(range(g_.n_cells)))
     xs, ys = xy[:, 0].tolist(), xy[:, 1].tolist()
-    tails: dict[int, tuple[float, float, float]] = {}
+    # Cells between the same two ray lines share the dips of the first piece of the bound.
+    order = sorted(range(problem.n), key=geo.x.__getitem__)
+    sorted_x = [geo.x[j] for j in order]
+    interval = np.searchsorted(np.asarray(sorted_x), xy[:, 0]).tolist()
+    sides_of_interval = []
+    for i in range(problem.n + 1):
+        rep = (sorted_x[i - 1] if i > 0 else -math.inf, sorted_x[i] if i < problem.n else math.inf)
+        sides_of_interval.append(tuple(geo.x[j] < rep[1] and geo.x[j] <= rep[0] for j in range(problem.n)))
+    cache: dict[tuple[int, int], tuple[float, float, tuple]] = {}
     search = RobotSearch(graph=g_, robot=robot, start=problem.start_v[robot],
                          start_letters=problem.stub_letters[robot], side_of=problem.side_of,
                          down_key=problem.down_key, heuristic=problem.dist[robot][side].tolist(),
@@ -95,14 +105,13 @@ def class_search(problem: Problem, geo: RayGeometry, robot: int, target: tuple[i
     table = search.table
 
     def hval(u: int, w: int) -> float:
-        t = tails.get(w)
+        iv = interval[u]
+        t = cache.get((w, iv))
         if t is None:
-            wt = word_tail(geo, concat(inverse(table.word(w)), target), side)
-            t = tails[w] = (wt.first_x, wt.chain, wt.top)
-        fx, ch, top = t
-        hb = abs(xs[u] - fx) + ch
-        dy = top - ys[u]
-        return math.sqrt(hb * hb + dy * dy) if dy > 0 else hb
+            rest = concat(inverse(table.word(w)), target)
+            t = cache[(w, iv)] = word_constraints(geo, sides_of_interval[iv], rest, side)
+        fx, ch, cons = t
+        return math.hypot(abs(xs[u] - fx) + ch, vertical_travel(cons, ys[u]))
 
     search.word_heuristic = hval
     found = next(iter(search), None)

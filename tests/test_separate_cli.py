@@ -1,0 +1,85 @@
+"""`topocli separate`: exit codes 0 / 2 / 3, the run folder, --json, and the schema hook."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+import typer
+from typer.testing import CliRunner
+
+from test_separate_fixtures import SMALL
+from topocli.commands import separate as cmd
+
+
+@pytest.fixture(scope="module")
+def app() -> typer.Typer:
+    a = typer.Typer()
+    cmd.register(a)
+
+    @a.command("noop")
+    def _noop() -> None:  # a second command keeps typer in multi-command mode
+        pass
+
+    return a
+
+
+def _run(app, tmp_path: Path, text: str, *args: str):
+    tmp_path.mkdir(parents=True, exist_ok=True)
+    f = tmp_path / "w.yaml"
+    f.write_text(text, encoding="utf-8")
+    out = tmp_path / "run"
+    res = CliRunner().invoke(app, ["separate", str(f), "--out", str(out), *args])
+    return res, out
+
+
+def test_ok_run_writes_folder_and_json(app, tmp_path: Path) -> None:
+    res, out = _run(app, tmp_path, SMALL, "--json", "--workers", "serial", "--cost-order", "max")
+    assert res.exit_code == 0, res.output
+    plan = json.loads((out / "plan.json").read_text())
+    assert plan["schema"] == "topocli.separate/1" and plan["status"] == "optimal"
+    assert plan["verification"]["ok"] and len(plan["robots"]) == 2
+    assert (out / "plot.png").stat().st_size > 10_000 and (out / "manifest.json").exists()
+    assert json.loads(res.stdout[res.stdout.index("{"):])["cost"] == plan["cost"]
+
+
+def test_sequential_and_joint_run(app, tmp_path: Path) -> None:
+    for planner in ("sequential", "joint"):
+        res, out = _run(app, tmp_path / planner, SMALL, "--planner", planner, "--resolution", "2")
+        assert res.exit_code == 0, res.output
+        assert (out / "plot.png").exists()
+
+
+BAD = {
+    "overlap": SMALL.replace("center: [11.4, 4.6], radius: 1.3", "center: [11.4, 10.0], radius: 1.3"),
+    "cable": SMALL.replace("[8.0, 7.4]", "[4.3, 5.2]"),
+    "colour": SMALL.replace("kind: blue", "kind: red"),
+    "robot": SMALL.replace("start: [6.5, 8.2]", "start: [4.3, 5.6]").replace("[[6.5, 8.2]", "[[4.3, 5.6]"),
+    "unreachable": SMALL.replace("obstacles:\n", "obstacles:\n  - {id: W, kind: blue, type: polygon, "
+                                 "points: [[0.2, 0.2], [0.8, 0.2], [0.8, 15.8], [0.2, 15.8]]}\n"),
+    "cable_end": SMALL.replace("[9.5, 8.2]]", "[9.0, 8.2]]"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD))
+def test_bad_input_exits_2(app, tmp_path: Path, case: str) -> None:
+    res, out = _run(app, tmp_path, BAD[case], "--workers", "serial")
+    assert res.exit_code == 2, (case, res.output)
+    assert "error" in res.output and not out.exists()
+
+
+def test_bad_option_exits_2(app, tmp_path: Path) -> None:
+    res, _ = _run(app, tmp_path, SMALL, "--planner", "quantum")
+    assert res.exit_code == 2 and "--planner" in res.output
+
+
+def test_no_configuration_within_limits_exits_3(app, tmp_path: Path) -> None:
+    res, out = _run(app, tmp_path, SMALL, "--max-states", "20", "--workers", "serial")
+    assert res.exit_code == 3, res.output
+    assert json.loads((out / "plan.json").read_text())["status"] == "infeasible"
+
+
+def test_schema_hook() -> None:
+    schema = cmd.schemas()["separate-result"].model_json_schema(by_alias=True)
+    assert "verification" in schema["properties"] and "schema" in schema["properties"]

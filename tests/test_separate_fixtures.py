@@ -1,0 +1,26 @@
+"""Small worlds shared by the separate tests (not a test module)."""
+
+from __future__ import annotations
+
+SMALL = """
+name: small
+workspace: {xmin: 0, ymin: 0, xmax: 16, ymax: 16}
+grid: {resolution: 1.0, connectivity: 8}
+obstacles:
+  - {id: R1, kind: red, type: disk, center: [4.3, 5.2], radius: 1.4}
+  - {id: R2, kind: red, type: disk, center: [11.6, 11.3], radius: 1.5}
+  - {id: B3, kind: blue, type: polygon, points: [[3.0, 10.0], [6.0, 10.0], [6.0, 12.5], [3.0, 12.5]]}
+  - {id: B4, kind: blue, type: disk, center: [11.4, 4.6], radius: 1.3}
+robots:
+  - {id: a, start: [6.5, 8.2]}
+  - {id: b, start: [9.5, 8.2]}
+cable: [[6.5, 8.2], [8.0, 7.4], [9.5, 8.2]]
+"""
+
+
+def world_from(text: str):
+    import yaml
+
+    from topocli.world.model import World
+
+    return World.model_validate(yaml.safe_load(text))

@@ -1,0 +1,110 @@
+"""The three planners agree on the optimal cost; the decoupled modes agree; bounds are admissible."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from test_separate_fixtures import SMALL, world_from
+from topocli.separate.decoupled import plan_decoupled
+from topocli.separate.heuristic import word_bound
+from topocli.separate.models import SeparateRequest
+from topocli.separate.problem import build_problem
+from topocli.separate.sequential import class_search, plan_sequential, problem_geometry
+from topocli.separate.solve import separate
+
+
+@pytest.fixture(scope="module")
+def world():
+    return world_from(SMALL)
+
+
+@pytest.fixture(scope="module")
+def results(world):
+    out = {}
+    for planner in ("joint", "decoupled", "sequential"):
+        out[planner] = separate(world, SeparateRequest(planner=planner, workers="serial"))
+    return out
+
+
+def test_three_planners_agree_on_the_optimal_cost(results) -> None:
+    costs = {k: r.cost for k, r in results.items()}
+    assert all(r.status == "optimal" for r in results.values()), costs
+    assert math.isclose(costs["joint"], costs["decoupled"], abs_tol=1e-6), costs
+    assert math.isclose(costs["sequential"], costs["decoupled"], abs_tol=1e-6), costs
+
+
+def test_every_plan_is_verified(results) -> None:
+    for r in results.values():
+        v = r.verification
+        assert v.ok, v.problems
+        assert v.separates and v.h_matches and v.H_matches and v.tightened_h_matches
+        assert r.enclosed_colour in ("red", "blue")
+        kinds = {p.object: p.kind for p in r.reference_points}
+        assert {kinds[o] for o in r.enclosed} == {r.enclosed_colour}
+        assert {p.goal_edge for p in r.robots} == {"left", "right"}
+        assert r.cable.length <= r.cable.loose_length + 1e-9
+
+
+def test_decoupled_modes_and_orders(world) -> None:
+    p = build_problem(world)
+    keys = {}
+    for order in ("sum", "max"):
+        for mode in ("serial", "threads", "processes"):
+            out = plan_decoupled(p, order, workers=mode)
+            keys[(order, mode)] = out.best.key
+        assert len({keys[(order, m)] for m in ("serial", "threads", "processes")}) == 1
+        seq = plan_sequential(p, order)
+        assert seq.key == keys[(order, "serial")]
+    # The max order never gives a larger maximum than the sum order's pair.
+    s_sum, s_max = keys[("sum", "serial")], keys[("max", "serial")]
+    assert s_sum[1] >= s_max[0] - 1e-9
+
+
+def test_enclose_option_is_respected(world) -> None:
+    for colour in ("red", "blue"):
+        r = separate(world, SeparateRequest(planner="decoupled", enclose=colour, workers="serial"))
+        assert r.status == "optimal" and r.enclosed_colour == colour and r.verification.ok
+
+
+def test_class_bound_is_admissible(world) -> None:
+    p = build_problem(world)
+    geo = problem_geometry(p)
+    out = plan_decoupled(p, "sum", workers="serial")
+    checked = 0
+    for k in range(2):
+        for side in (1, 2):
+            for word in [(), (1,), (-1,), (2, -3), (-4, 1), (3, 2, -1)]:
+                bm, _, _ = class_search(p, geo, k, word, side, 200_000)
+                if bm is None:
+                    continue
+                real = bm.cost + p.stub_cost[k]
+                assert word_bound(geo, p.starts[k], word, side) <= real + 1e-9
+                checked += 1
+    assert checked >= 10
+    assert out.best is not None
+
+
+def test_joint_without_reduction_matches_on_a_coarse_grid(world) -> None:
+    from topocli.separate.joint import plan_joint
+
+    p = build_problem(world, resolution=2.0)
+    a = plan_joint(p, reduce_order=True)
+    b = plan_joint(p, reduce_order=False, max_states=2_000_000)
+    t = plan_joint(p, heuristic="thesis")
+    assert a.cost is not None and math.isclose(a.cost, b.cost) and math.isclose(a.cost, t.cost)
+
+
+@pytest.mark.slow
+def test_thesis_30x30_joint_and_decoupled_agree() -> None:
+    from pathlib import Path
+
+    from topocli.world.load import load_world
+
+    w = load_world(Path(__file__).resolve().parents[1] / "maps" / "separate" / "grid30.yaml")
+    joint = separate(w, SeparateRequest(planner="joint"))
+    dec = separate(w, SeparateRequest(planner="decoupled"))
+    assert joint.status == dec.status == "optimal"
+    assert math.isclose(joint.cost, dec.cost, abs_tol=1e-6)
+    assert joint.verification.ok and dec.verification.ok
