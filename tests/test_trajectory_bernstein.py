@@ -67,3 +67,21 @@ def test_qp_meets_continuity_boundary_and_regions() -> None:
         # Convex hull property: dense samples stay in the region too.
         assert reg.contains(evaluate(C[j], T[j], np.linspace(0, 1, 200)), tol=1e-6).all()
     assert sol.cost == pytest.approx(trajectory_cost(C, T, 2), rel=1e-9)
+
+
+def test_duration_gradient_matches_finite_differences() -> None:
+    box = Region(A=np.array([[1.0, 0], [-1, 0], [0, 1], [0, -1]]), b=np.array([10.0, 0, 10, 0]))
+    low = Region(A=np.vstack([box.A, [[0, 1]]]), b=np.concatenate([box.b, [2.0]]))
+    right = Region(A=np.vstack([box.A, [[-1, 0]]]), b=np.concatenate([box.b, [-8.0]]))
+    regions = [low, low, right, right]
+    bc = Boundary(start=np.array([1.0, 1.0]), goal=np.array([9.0, 9.0]), start_vel=np.array([0.5, 0.0]),
+                  goal_vel=np.zeros(2))
+    T = np.array([3.0, 2.0, 2.0, 3.0])
+    g = solve_corridor_qp(regions, T, bc, 7, 2, 2, gradient=True).gradient
+    for j in range(4):
+        h = 1e-5
+        Tp, Tm = T.copy(), T.copy()
+        Tp[j] += h
+        Tm[j] -= h
+        fd = (solve_corridor_qp(regions, Tp, bc, 7, 2, 2).cost - solve_corridor_qp(regions, Tm, bc, 7, 2, 2).cost) / (2 * h)
+        assert g[j] == pytest.approx(fd, rel=1e-4)

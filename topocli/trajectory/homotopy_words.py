@@ -149,15 +149,18 @@ def solve_homotopy(ctx: "Context", guide: np.ndarray) -> "ClassSolution | None":
             break
         regions = [arr.region(c) for c in w]
 
-        def solve(T: np.ndarray, regions=regions) -> QPSolution:  # noqa: ANN001
-            return solve_corridor_qp(regions, T, ctx.bc, req.degree, req.order, ctx.continuity)
+        def solve(T: np.ndarray, gradient: bool = False, regions=regions) -> QPSolution:  # noqa: ANN001
+            return solve_corridor_qp(regions, T, ctx.bc, req.degree, req.order, ctx.continuity, gradient)
 
+        t_ref = time.perf_counter() - t0
         tr = refine_durations(solve, sol.durations, req.tf, remaining / (len(top) - idx))
         solves += tr.qp_solves
         iterations += tr.iterations
+        for t_h, c_h in tr.history:
+            if c_h < history[-1][1]:
+                history.append((t_ref + t_h, c_h))
         if tr.best.status == "optimal" and tr.best.cost < best_cost:
             best_cost, best_word, best = tr.best.cost, w, tr.best
-            history.append((time.perf_counter() - t0, best_cost))
     elapsed = time.perf_counter() - t0
     return ClassSolution(
         control=best.control, durations=best.durations, cost=best.cost, cost_initial=first_cost,

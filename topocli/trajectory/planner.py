@@ -277,8 +277,8 @@ def _guided(ctx: Context, guide: np.ndarray, time_limit: float,
     T0 = np.maximum(lengths, 0.2 * lengths.mean())
     T0 = T0 * (req.tf / T0.sum())
 
-    def solve(T: np.ndarray) -> QPSolution:
-        return solve_corridor_qp(corridor.regions, T, ctx.bc, req.degree, req.order, ctx.continuity)
+    def solve(T: np.ndarray, gradient: bool = False) -> QPSolution:
+        return solve_corridor_qp(corridor.regions, T, ctx.bc, req.degree, req.order, ctx.continuity, gradient)
 
     t0 = time.perf_counter()
     tr = refine_durations(solve, T0, req.tf, time_limit)

@@ -51,10 +51,11 @@ class QPSolution:
     control: np.ndarray | None  # (N_s, p + 1, 2)
     durations: np.ndarray
     solve_time: float
+    gradient: np.ndarray | None = None  # dJ*/dT_j by the envelope theorem (when asked for)
 
 
 def solve_corridor_qp(regions: list[Region], durations: np.ndarray, bc: Boundary, degree: int,
-                      r: int, continuity: int) -> QPSolution:
+                      r: int, continuity: int, gradient: bool = False) -> QPSolution:
     """Solve the corridor QP for a fixed time allocation.
 
     Parameters
@@ -71,6 +72,9 @@ def solve_corridor_qp(regions: list[Region], durations: np.ndarray, bc: Boundary
         Derivative order of the cost.
     continuity
         The trajectory is ``continuity`` times continuously differentiable at junctions.
+    gradient
+        Also return ``dJ*/dT`` from the multipliers (envelope theorem: only the cost and the
+        equality rows depend on the durations; the region constraints do not).
 
     Returns
     -------
@@ -139,7 +143,19 @@ def solve_corridor_qp(regions: list[Region], durations: np.ndarray, bc: Boundary
     x = np.asarray(sol.x)
     ctrl = x.reshape(ns, nb, 2)
     cost = float(x @ (P @ x)) / 2.0
-    return QPSolution("optimal", cost, ctrl, T, dt)
+    grad = None
+    if gradient:
+        z = np.asarray(sol.z)[: Aeq.shape[0]]
+        grad = np.zeros(ns)
+        for j in range(ns):
+            seg_cost = sum(float(ctrl[j, :, c] @ cost_matrix(p, r, float(T[j])) @ ctrl[j, :, c]) for c in range(2))
+            h = 1e-6 * float(T[j])
+            Tp = T.copy()
+            Tp[j] += h
+            Ap, bp = equality_system(ns, p, Tp, bc, continuity)
+            dres = ((Ap @ x - bp) - (Aeq @ x - beq)) / h
+            grad[j] = (1 - 2 * r) / float(T[j]) * seg_cost + float(z @ dres)
+    return QPSolution("optimal", cost, ctrl, T, dt, grad)
 
 
 def equality_system(ns: int, p: int, T: np.ndarray, bc: Boundary, continuity: int) -> tuple[sp.csr_matrix, np.ndarray]:

@@ -27,15 +27,16 @@ class TimingResult:
     qp_solves: int = 0
 
 
-def refine_durations(solve: Callable[[np.ndarray], QPSolution], durations0: np.ndarray, tf: float,
-                     time_limit: float, max_iter: int = 40, min_fraction: float = 0.02,
-                     rel_tol: float = 1e-4) -> TimingResult:
+def refine_durations(solve: Callable[..., QPSolution], durations0: np.ndarray, tf: float,
+                     time_limit: float, max_iter: int = 300, min_fraction: float = 0.02,
+                     rel_tol: float = 1e-5) -> TimingResult:
     """Improve the durations of a fixed-corridor QP.
 
     Parameters
     ----------
     solve
-        Maps durations to the QP solution.
+        Maps durations (and ``gradient=True``) to the QP solution, with ``dJ*/dT`` when it can;
+        otherwise the gradient is taken by finite differences.
     durations0
         Initial durations (positive, summing to ``tf``).
     tf
@@ -55,7 +56,7 @@ def refine_durations(solve: Callable[[np.ndarray], QPSolution], durations0: np.n
     """
     t0 = time.perf_counter()
     T = np.asarray(durations0, dtype=float) * (tf / float(np.sum(durations0)))
-    best = solve(T)
+    best = solve(T, gradient=True)
     res = TimingResult(best=best, qp_solves=1)
     if best.status != "optimal":
         return res
@@ -70,17 +71,20 @@ def refine_durations(solve: Callable[[np.ndarray], QPSolution], durations0: np.n
     for it in range(max_iter):
         if time.perf_counter() - t0 > time_limit:
             break
-        g = np.zeros(n)
-        for j in range(n):
-            zz = z.copy()
-            zz[j] += h
-            Tj = _normalise(np.exp(zz), tf, tmin)
-            sj = solve(Tj)
-            res.qp_solves += 1
-            g[j] = (sj.cost - best.cost) / h if sj.status == "optimal" else np.inf
-        if not np.all(np.isfinite(g)):
-            g = np.where(np.isfinite(g), g, 0.0)
-        g -= g.mean()
+        if best.gradient is not None:
+            # z = log-weights, T = tf softmax(z): dJ/dz_k = T_k (dJ/dT_k - sum_j T_j dJ/dT_j / tf)
+            dT = best.gradient
+            Tb = best.durations
+            g = Tb * (dT - float(Tb @ dT) / tf)
+        else:
+            g = np.zeros(n)
+            for j in range(n):
+                zz = z.copy()
+                zz[j] += h
+                sj = solve(_normalise(np.exp(zz), tf, tmin))
+                res.qp_solves += 1
+                g[j] = (sj.cost - best.cost) / h if sj.status == "optimal" else 0.0
+            g -= g.mean()
         gn = np.linalg.norm(g)
         if gn == 0:
             break
@@ -90,7 +94,7 @@ def refine_durations(solve: Callable[[np.ndarray], QPSolution], durations0: np.n
             if time.perf_counter() - t0 > time_limit:
                 break
             zt = np.log(_normalise(np.exp(z + step * d), tf, tmin))
-            st = solve(np.exp(zt))
+            st = solve(np.exp(zt), gradient=True)
             res.qp_solves += 1
             if st.status == "optimal" and st.cost < best.cost:
                 rel = (best.cost - st.cost) / max(best.cost, 1e-300)

@@ -1,0 +1,88 @@
+"""The homotopy (3.3) and MIQP (3.2) methods, the cell arrangement and the MIQP's ray counts."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from topocli.trajectory.cells import build_arrangement, path_word
+from topocli.trajectory.homotopy_words import cancel_backtracks, expand_words
+from topocli.trajectory.miqp import _run_watchdog, ray_crossings, thesis_rays
+from topocli.trajectory.model import TrajectoryRequest
+from topocli.trajectory.obstacles import convex_obstacles
+from topocli.trajectory.planner import plan_trajectory
+from topocli.world.model import World
+
+MAPS = Path(__file__).resolve().parents[1] / "maps" / "trajectory"
+
+
+def _world(name: str) -> World:
+    return World.model_validate(yaml.safe_load((MAPS / name).read_text()))
+
+
+def test_path_word_steps_one_bit_and_expansion_keeps_cells_free() -> None:
+    w = _world("fig3_6.yaml")
+    obs, _ = convex_obstacles(w)
+    arr = build_arrangement(obs, w.workspace, 0.01)
+    path = np.array([[1.0, 1.0], [6.5, 2.0], [9.0, 6.0], [9.0, 9.0]])
+    word = path_word(arr, path)
+    assert word[0] == arr.letter(path[0]) and word[-1] == arr.letter(path[-1])
+    for a, b in zip(word[:-1], word[1:]):
+        assert sum(x != y for x, y in zip(a, b)) == 1
+    assert all(arr.is_free(c) for c in word)
+    words = expand_words(arr, word, 30, 1e-8)
+    assert words[0] == tuple(cancel_backtracks(word)) and len(set(words)) == len(words) > 1
+    for wd in words:
+        assert wd[0] == word[0] and wd[-1] == word[-1]
+        assert all(arr.is_free(c) for c in wd)
+        for a, b in zip(wd[:-1], wd[1:]):
+            assert sum(x != y for x, y in zip(a, b)) == 1
+
+
+def test_cancel_backtracks() -> None:
+    a, b, c = (0, 0), (0, 1), (1, 1)
+    assert cancel_backtracks([a, b, a, b, c]) == [a, b, c]
+    assert cancel_backtracks([a, b, c, b, a]) == [a]
+
+
+def test_homotopy_method_two_classes() -> None:
+    w = _world("fig3_6.yaml")
+    for spec, h in (("r1+ r2+", [1, 2]), ("e", [])):
+        res = plan_trajectory(w, TrajectoryRequest(class_spec=spec, method="homotopy", time_limit=1.0))
+        assert res.status == "ok"
+        t = res.trajectories[0]
+        assert t.h == h and t.verification.ok and t.solver.words_tried >= 1
+        assert all(s.region is not None for s in t.segments)  # one cell per segment
+
+
+def test_thesis_rays_count_like_the_world_rays_up_to_a_constant() -> None:
+    # Two paths of one class cross the thesis's rays equally often; different classes differ.
+    w = _world("fig3_6.yaml")
+    obs, _ = convex_obstacles(w)
+    arr = build_arrangement(obs, w.workspace, 0.01)
+    rays = thesis_rays(arr, obs)
+    below = np.array([[1.0, 1.0], [6.0, 1.0], [9.5, 4.0], [9.0, 9.0]])
+    below2 = np.array([[1.0, 1.0], [7.5, 2.0], [9.0, 9.0]])
+    above = np.array([[1.0, 1.0], [1.0, 9.5], [9.0, 9.0]])
+    hb = [ray_crossings(below, r) for r in rays]
+    assert hb == [ray_crossings(below2, r) for r in rays]
+    assert hb != [ray_crossings(above, r) for r in rays]
+
+
+def test_watchdog_kills_a_hung_solver() -> None:
+    payload, code = _run_watchdog({"never": "read"}, timeout=0.01)
+    assert payload is None
+
+
+@pytest.mark.slow
+def test_miqp_on_fig36_reports_status_gap_and_verifies() -> None:
+    w = _world("fig3_6.yaml")
+    res = plan_trajectory(w, TrajectoryRequest(class_spec="[0,0]", method="miqp", time_limit=20))
+    assert res.status == "ok"
+    t = res.trajectories[0]
+    assert t.verification.ok and "SCIP" in t.solver.name
+    assert t.solver.gap is not None and t.solver.bound is not None
+    assert t.cost <= t.cost_initial + 1e-9
