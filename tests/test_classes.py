@@ -180,8 +180,8 @@ def test_verification_flags_a_wrong_signature():
 
     world = load_world(ROOT / "maps" / "two_blocks.yaml")
     graph = build_graph(world, None, None, 0.0)
-    r = find_classes(world, ClassesRequest(k=2))
-    path = np.array(r.classes[1].path)
+    r = find_classes(world, ClassesRequest(k=3))
+    path = np.array(next(c for c in r.classes if any(c.H)).path)
     bad = check_path(world, graph.rays, path, [0, 0], [], 0.0)
     assert not bad.signature_ok
     through = check_path(world, graph.rays, np.array([[1, 1], [9, 9.0]]), [1, 1], [1, 2], 0.0)

@@ -138,8 +138,20 @@ class ClassSearch:
         expanded = 0
         pushed = 1
         pruned = 0
-        while heap:
-            f, ng, key = heappop(heap)
+        # States whose f equals the current minimum go on a LIFO stack instead of the heap: with
+        # a consistent heuristic their g is already optimal, and with the exact-distance
+        # heuristic most moves keep f unchanged, so this skips most heap operations.
+        stack: list[tuple[float, float, int]] = []
+        pop_stack = stack.append.__self__.pop
+        push_stack = stack.append
+        while True:
+            if stack:
+                f, ng, key = pop_stack()
+            elif heap:
+                f, ng, key = heappop(heap)
+            else:
+                break
+            f_flat = f + eps
             gk = -ng
             if gk > g[key]:
                 continue
@@ -198,9 +210,12 @@ class ClassSearch:
                 if old is None or g2 < old - eps:
                     g[k2] = g2
                     parent[k2] = key
-                    heappush(heap, (f2, -g2, k2))
+                    if f2 <= f_flat:
+                        push_stack((f2, -g2, k2))
+                    else:
+                        heappush(heap, (f2, -g2, k2))
                     pushed += 1
-        else:
+        if not (stats.truncated or stats.max_cost_reached):
             stats.exhausted = True
         stats.expanded, stats.pushed, stats.pruned = expanded, pushed, pruned
 

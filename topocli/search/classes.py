@@ -12,7 +12,6 @@ from pydantic import BaseModel, Field
 from topocli.errors import InputError
 from topocli.search.astar import ClassSearch, FoundClass
 from topocli.search.graph import GridGraph, build_grid_graph
-from topocli.topology.exact import cross_sign
 from topocli.topology.homotopy import format_word, hurewicz, parse_word
 from topocli.verify import check_path, winding_check
 from topocli.world.geometry import check_obstacles
@@ -175,31 +174,27 @@ def endpoint_vertex(graph: GridGraph, world: World, p: tuple[float, float], name
     return v
 
 
-def simplify_collinear(points: np.ndarray) -> np.ndarray:
-    """Drop interior vertices that lie exactly on the straight line through their neighbours
-    and continue in the same direction (the geometry, and so every signature, is unchanged)."""
-    pts = np.asarray(points, dtype=float)
-    if len(pts) < 3:
-        return pts
-    keep = [0]
-    for i in range(1, len(pts) - 1):
-        a, b, c = pts[keep[-1]], pts[i], pts[i + 1]
-        straight = cross_sign(b[0], b[1], a[0], a[1], c[0], c[1], b[0], b[1]) == 0
-        forward = np.dot(b - a, c - b) > 0
-        if not (straight and forward):
-            keep.append(i)
-    keep.append(len(pts) - 1)
-    return pts[keep]
+def straight_runs_merged(graph: GridGraph, vertices: list[int]) -> list[int]:
+    """Drop interior vertices where the path keeps its grid step (the same direction on both
+    sides): the geometry, and so every signature, is unchanged. Exact, since steps are integers."""
+    if len(vertices) < 3:
+        return list(vertices)
+    keep = [vertices[0]]
+    for a, b, c in zip(vertices, vertices[1:], vertices[2:]):
+        if b - a != c - b:
+            keep.append(b)
+    keep.append(vertices[-1])
+    return keep
 
 
 def _geometry(graph: GridGraph, found: FoundClass, start, goal) -> np.ndarray:
-    centres = graph.coords(np.asarray(found.vertices))
+    centres = graph.coords(np.asarray(straight_runs_merged(graph, found.vertices)))
     pts = [np.asarray(start, float)] + list(centres) + [np.asarray(goal, float)]
     dedup = [pts[0]]
     for p in pts[1:]:
         if not np.array_equal(p, dedup[-1]):
             dedup.append(p)
-    return simplify_collinear(np.asarray(dedup))
+    return np.asarray(dedup)
 
 
 def find_classes(world: World, req: ClassesRequest, progress=None) -> ClassesResult:

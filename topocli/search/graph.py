@@ -10,10 +10,14 @@ search looks letters up only there.
 from __future__ import annotations
 
 import math
+from fractions import Fraction
 from dataclasses import dataclass, field
 
 import numpy as np
 
+
+
+from topocli.topology.exact import cross_sign
 from topocli.topology.homotopy import inverse
 from topocli.topology.rays import RaySet
 from topocli.world.geometry import point_inside, reference_points
@@ -128,41 +132,64 @@ def _allowed_moves(free: np.ndarray, connectivity: int) -> np.ndarray:
 
 def _clear_ref_points(world_points: np.ndarray, world, vertices: np.ndarray, direction,
                       resolution: float) -> tuple[np.ndarray, list[RefPointMove]]:
-    """Move reference points so that no vertex lies on a ray and no two rays share a line."""
+    """Move reference points so that no vertex lies on a ray and no two rays share a line.
+
+    Candidates are tried across the ray direction at irrational-looking fractions of a cell,
+    alternating sides, and must stay inside their obstacle.
+    """
     points = world_points.copy()
     moves: list[RefPointMove] = []
-    lateral = np.array([direction[1], -direction[0]])
+    dx, dy = float(direction[0]), float(direction[1])
+    lateral = np.array([dy, -dx])
+    lat = dx * vertices[:, 1] - dy * vertices[:, 0]
+    order = np.argsort(lat, kind="stable")
+    lat_sorted = lat[order]
+    slack = 1e-9 * (float(np.abs(vertices).max(initial=0.0)) + float(np.abs(points).max(initial=0.0)) + 1.0)
+    used_lines: set[Fraction] = set()
     for j in range(len(points)):
-        original = tuple(points[j])
-        for k in range(0, 200):
+        original = (float(points[j][0]), float(points[j][1]))
+        for k in range(200):
+            cand = np.array(original)
             if k:
-                # Irrational-ish fractions of a cell, alternating sides, growing slowly.
                 step = resolution * (0.1 + 0.0618 * k) * (1 if k % 2 else -1) / 2.0
-                cand = np.array(original) + step * lateral
+                cand = cand + step * lateral
                 if not point_inside(world.obstacles[j], (float(cand[0]), float(cand[1]))):
                     continue
-                points[j] = cand
-            trial = RaySet(points[: j + 1], direction) if _distinct_lines(points[: j + 1], direction) else None
-            if trial is None:
+            line = Fraction(dx) * Fraction(float(cand[1])) - Fraction(dy) * Fraction(float(cand[0]))
+            if line in used_lines:
                 continue
-            single = RaySet(points[j:j + 1], direction)
-            if not single.on_ray(vertices).any():
+            if not _any_vertex_on_ray(cand, (dx, dy), vertices, order, lat_sorted, slack):
+                points[j] = cand
+                used_lines.add(line)
                 break
         else:
             raise ValueError(f"could not move the reference point of {world.obstacles[j].id!r} "
                              "off the grid's vertices; set its ref_point")
-        if tuple(points[j]) != original:
-            moves.append(RefPointMove(world.obstacles[j].id, original, (float(points[j][0]),
-                                                                         float(points[j][1]))))
+        if (float(points[j][0]), float(points[j][1])) != original:
+            moves.append(RefPointMove(world.obstacles[j].id, original,
+                                      (float(points[j][0]), float(points[j][1]))))
     return points, moves
 
 
-def _distinct_lines(points: np.ndarray, direction) -> bool:
-    try:
-        RaySet(points, direction)
-        return True
-    except ValueError:
-        return False
+def _any_vertex_on_ray(z: np.ndarray, d: tuple[float, float], xy: np.ndarray, order: np.ndarray,
+                       lat_sorted: np.ndarray, slack: float) -> bool:
+    """Whether some vertex lies exactly on the ray from z along d; stops at the first one."""
+    lat_z = d[0] * z[1] - d[1] * z[0]
+    lo = np.searchsorted(lat_sorted, lat_z - slack, side="left")
+    hi = np.searchsorted(lat_sorted, lat_z + slack, side="right")
+    cand = order[lo:hi]
+    # The first chunk is a single vertex: on a lattice either the line misses every vertex or
+    # hits a whole column of them, so one exact test usually settles it.
+    bounds = [0, 1] + list(range(65, len(cand) + 64, 64))
+    for a, b in zip(bounds, bounds[1:]):
+        c = cand[a:b]
+        if len(c) == 0:
+            break
+        on_line = cross_sign(d[0], d[1], 0.0, 0.0, xy[c, 0], xy[c, 1], z[0], z[1]) == 0
+        ahead = (xy[c, 0] - z[0]) * d[0] + (xy[c, 1] - z[1]) * d[1] >= 0
+        if np.any(on_line & ahead):
+            return True
+    return False
 
 
 def build_grid_graph(world, occupancy: Occupancy, connectivity: int = 8) -> GridGraph:
@@ -191,7 +218,7 @@ def build_grid_graph(world, occupancy: Occupancy, connectivity: int = 8) -> Grid
             continue
         dst = src + offs[d]
         xy = lambda v: np.stack([x0 + (v % nx + 0.5) * r, y0 + (v // nx + 0.5) * r], axis=1)  # noqa: E731
-        found = _edge_letters_by_vertex_sides(rays, xy(src), xy(dst))
+        found = rays.edge_letters(xy(src), xy(dst))
         for i, word in found.items():
             a, b = int(src[i]), int(dst[i])
             letters[a * 8 + d] = word
@@ -200,26 +227,3 @@ def build_grid_graph(world, occupancy: Occupancy, connectivity: int = 8) -> Grid
             crosses[b] = 1
     return GridGraph(occupancy=occupancy, connectivity=connectivity, rays=rays,
                      mask=mask.tolist(), letters=letters, crosses=crosses, moves=moves)
-
-
-def _edge_letters_by_vertex_sides(rays: RaySet, P: np.ndarray, Q: np.ndarray) -> dict[int, tuple[int, ...]]:
-    """Letters of many short edges: a cheap float pre-filter keeps only edges near some ray's
-    line, and the exact test runs on those alone."""
-    if rays.n == 0:
-        return {}
-    dx, dy = rays.direction
-    zeta_lat = dx * rays.points[:, 1] - dy * rays.points[:, 0]
-    p_lat = dx * P[:, 1] - dy * P[:, 0]
-    q_lat = dx * Q[:, 1] - dy * Q[:, 0]
-    lo, hi = np.minimum(p_lat, q_lat), np.maximum(p_lat, q_lat)
-    scale = np.abs(P).max() + np.abs(rays.points).max() + 1.0
-    slack = 1e-9 * scale
-    order = np.argsort(zeta_lat)
-    sorted_lat = zeta_lat[order]
-    first = np.searchsorted(sorted_lat, lo - slack, side="left")
-    last = np.searchsorted(sorted_lat, hi + slack, side="right")
-    near = np.nonzero(last > first)[0]
-    if len(near) == 0:
-        return {}
-    found = rays.edge_letters(P[near], Q[near])
-    return {int(near[i]): word for i, word in found.items()}

@@ -7,8 +7,6 @@ recomputed exactly with rationals made from the same floats.
 
 from __future__ import annotations
 
-from fractions import Fraction
-
 import numpy as np
 
 # A generous multiple of the float64 unit roundoff for a 2x2 determinant of differences.
@@ -17,9 +15,16 @@ _REL_BOUND = 16 * np.finfo(float).eps
 
 def _exact_cross_sign(ax: float, ay: float, bx: float, by: float, cx: float, cy: float,
                       dx: float, dy: float) -> int:
-    """Exact sign of (a - b) x (c - d) = (ax-bx)(cy-dy) - (ay-by)(cx-dx)."""
-    v = ((Fraction(ax) - Fraction(bx)) * (Fraction(cy) - Fraction(dy))
-         - (Fraction(ay) - Fraction(by)) * (Fraction(cx) - Fraction(dx)))
+    """Exact sign of (a - b) x (c - d) = (ax-bx)(cy-dy) - (ay-by)(cx-dx).
+
+    Every float is an integer over a power of two; over their common denominator the whole
+    expression is an integer polynomial, evaluated exactly with Python ints (much faster than
+    Fraction, which normalises after every operation).
+    """
+    ratios = [float(v).as_integer_ratio() for v in (ax, ay, bx, by, cx, cy, dx, dy)]
+    den = max(d for _, d in ratios)
+    n = [num * (den // d) for num, d in ratios]
+    v = (n[0] - n[2]) * (n[5] - n[7]) - (n[1] - n[3]) * (n[4] - n[6])
     return (v > 0) - (v < 0)
 
 

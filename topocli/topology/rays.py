@@ -75,18 +75,29 @@ class RaySet:
         rank = np.empty(self.n, dtype=int)
         rank[self._lateral_order] = np.arange(self.n)
         dx, dy = self.direction
+        # Float pre-filter: only segments whose lateral extent (d x p .. d x q) comes near a
+        # ray's line can cross it; the exact test below decides for those. The slack is far
+        # above float rounding of the lateral coordinates, so no crossing is missed.
+        lat_p, lat_q = dx * P[:, 1] - dy * P[:, 0], dx * Q[:, 1] - dy * Q[:, 0]
+        lo, hi = np.minimum(lat_p, lat_q), np.maximum(lat_p, lat_q)
+        slack = 1e-9 * (np.abs(P).max() + np.abs(Q).max() + np.abs(self.points).max() + 1e-300)
+        zeta_lat = dx * self.points[:, 1] - dy * self.points[:, 0]
         for j in range(self.n):
             zx, zy = self.points[j]
-            sp = cross_sign(dx, dy, 0.0, 0.0, P[:, 0], P[:, 1], zx, zy)
-            sq = cross_sign(dx, dy, 0.0, 0.0, Q[:, 0], Q[:, 1], zx, zy)
+            near = np.nonzero((lo <= zeta_lat[j] + slack) & (hi >= zeta_lat[j] - slack))[0]
+            if len(near) == 0:
+                continue
+            sp = cross_sign(dx, dy, 0.0, 0.0, P[near, 0], P[near, 1], zx, zy)
+            sq = cross_sign(dx, dy, 0.0, 0.0, Q[near, 0], Q[near, 1], zx, zy)
             lp, lq = sp >= 0, sq >= 0
-            cand = np.nonzero(lp != lq)[0]
+            differ = lp != lq
+            cand = near[differ]
             if len(cand) == 0:
                 continue
             # The segment meets the ray's line at zeta + s d with s of the sign of
             # (p - zeta) x (q - zeta) times that of d x (q - p); s > 0 is a ray crossing.
             o = cross_sign(P[cand, 0], P[cand, 1], zx, zy, Q[cand, 0], Q[cand, 1], zx, zy)
-            going_right = lp[cand]  # from left to right: d x (q - p) < 0
+            going_right = lp[differ]  # from left to right: d x (q - p) < 0
             on_ray = np.where(going_right, o < 0, o > 0)
             through_point = o == 0
             if np.any(through_point):
@@ -124,9 +135,17 @@ class RaySet:
         xy = np.asarray(xy, dtype=float).reshape(-1, 2)
         dx, dy = self.direction
         hit = np.zeros((len(xy), self.n), dtype=bool)
+        if len(xy) == 0 or self.n == 0:
+            return hit
+        lat = dx * xy[:, 1] - dy * xy[:, 0]
+        zeta_lat = dx * self.points[:, 1] - dy * self.points[:, 0]
+        slack = 1e-9 * (np.abs(xy).max() + np.abs(self.points).max() + 1e-300)
         for j in range(self.n):
             zx, zy = self.points[j]
-            line = cross_sign(dx, dy, 0.0, 0.0, xy[:, 0], xy[:, 1], zx, zy) == 0
-            ahead = (xy[:, 0] - zx) * dx + (xy[:, 1] - zy) * dy >= 0
-            hit[:, j] = line & ahead
+            near = np.nonzero(np.abs(lat - zeta_lat[j]) <= slack)[0]  # float pre-filter
+            if len(near) == 0:
+                continue
+            line = cross_sign(dx, dy, 0.0, 0.0, xy[near, 0], xy[near, 1], zx, zy) == 0
+            ahead = (xy[near, 0] - zx) * dx + (xy[near, 1] - zy) * dy >= 0
+            hit[near[line & ahead], j] = True
         return hit
