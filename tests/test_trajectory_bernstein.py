@@ -42,15 +42,18 @@ def test_end_derivative_rows_match_evaluation(p: int, m: int, T: float) -> None:
     assert a1 @ P[:, 0] == pytest.approx(evaluate(P, T, np.array([1.0]), m)[0, 0], rel=1e-9, abs=1e-9)
 
 
-def test_qp_meets_continuity_boundary_and_regions() -> None:
+def _l_corridor() -> tuple[list[Region], Boundary, np.ndarray]:
+    """An L-shaped corridor: right along the bottom, then up the right side."""
     box = Region(A=np.array([[1.0, 0], [-1, 0], [0, 1], [0, -1]]), b=np.array([10.0, 0, 10, 0]))
-    # An L-shaped corridor: right along the bottom, then up the right side.
     low = Region(A=np.vstack([box.A, [[0, 1]]]), b=np.concatenate([box.b, [2.0]]))
     right = Region(A=np.vstack([box.A, [[-1, 0]]]), b=np.concatenate([box.b, [-8.0]]))
-    regions = [low, low, right, right]
     bc = Boundary(start=np.array([1.0, 1.0]), goal=np.array([9.0, 9.0]), start_vel=np.array([0.5, 0.0]),
                   goal_vel=np.zeros(2))
-    T = np.array([3.0, 2.0, 2.0, 3.0])
+    return [low, low, right, right], bc, np.array([3.0, 2.0, 2.0, 3.0])
+
+
+def test_qp_meets_continuity_boundary_and_regions() -> None:
+    regions, bc, T = _l_corridor()
     sol = solve_corridor_qp(regions, T, bc, degree=7, r=2, continuity=2)
     assert sol.status == "optimal"
     C = sol.control
@@ -70,13 +73,7 @@ def test_qp_meets_continuity_boundary_and_regions() -> None:
 
 
 def test_duration_gradient_matches_finite_differences() -> None:
-    box = Region(A=np.array([[1.0, 0], [-1, 0], [0, 1], [0, -1]]), b=np.array([10.0, 0, 10, 0]))
-    low = Region(A=np.vstack([box.A, [[0, 1]]]), b=np.concatenate([box.b, [2.0]]))
-    right = Region(A=np.vstack([box.A, [[-1, 0]]]), b=np.concatenate([box.b, [-8.0]]))
-    regions = [low, low, right, right]
-    bc = Boundary(start=np.array([1.0, 1.0]), goal=np.array([9.0, 9.0]), start_vel=np.array([0.5, 0.0]),
-                  goal_vel=np.zeros(2))
-    T = np.array([3.0, 2.0, 2.0, 3.0])
+    regions, bc, T = _l_corridor()
     g = solve_corridor_qp(regions, T, bc, 7, 2, 2, gradient=True).gradient
     for j in range(4):
         h = 1e-5
