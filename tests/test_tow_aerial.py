@@ -137,6 +137,7 @@ def test_inverse_problem_verified_by_direct_problem(name):
     for s in r.inverse:
         assert s.direct_back_tight and s.uniqueness_holds
         assert s.direct_back_error < 1e-5
+        assert s.direct_back_tension_error < 1e-4
         assert min(s.tensions) > 0
 
 

@@ -87,6 +87,8 @@ BAD = {
                   "cable_length: 1}\n", "collinear"),
     "short cable": ("ground", "payload:\n  supports: [[0.3,0],[-0.2,0.2],[-0.2,-0.2]]\nrobots:\n  - {anchor: "
                     "[0.3, 0], cable_length: 0.5, start: [2, 0]}\n", "shorter than the distance"),
+    "robot inside": ("ground", "payload:\n  supports: [[0.3,0],[-0.2,0.2],[-0.2,-0.2]]\nrobots:\n  - {anchor: "
+                     "[0.3, 0], cable_length: 1, start: [0.0, 0.05]}\n", "would have to push"),
     "push": ("aerial", "n: 1\ncable_length: 1\npose: [0, 0, 0.5]\n", "pushing"),
     "too far": ("aerial", "n: 2\ncable_length: 0.4\nrobots: [[0, 0], [5, 0]]\n", "anchor distance"),
     "no motion": ("ground", "payload:\n  supports: [[0.3,0],[-0.2,0.2],[-0.2,-0.2]]\nrobots:\n  - {anchor: "

@@ -64,6 +64,8 @@ class InverseSample(BaseModel):
     robots: list[list[float]]
     tensions: list[float]
     direct_back_error: float = Field(description="max distance between desired and direct-problem anchors")
+    direct_back_tension_error: float = Field(description="max |inverse tension - direct-problem "
+                                             "multiplier| / (m g)")
     direct_back_tight: bool
     uniqueness_holds: bool
 

@@ -191,10 +191,13 @@ def solve_inverse(scene: AerialScene) -> AerialResult:
         P, C = pose_anchors(scene, pose)
         q, T = inverse_robots(P, C, scene.cable_length, pl.mass, pl.gravity, scene.spread)
         info, sol = direct_info(scene, q)
-        err = float(np.max(np.linalg.norm(sol.anchors - P, axis=1))) if np.isfinite(sol.anchors).all() else math.inf
+        solved = bool(np.isfinite(sol.anchors).all())
+        err = float(np.max(np.linalg.norm(sol.anchors - P, axis=1))) if solved else math.inf
         worst = max(worst, err)
-        samples.append(InverseSample(pose=list(pose), anchors=P.tolist(), com=C.tolist(), robots=q.tolist(), tensions=T.tolist(),
-                                     direct_back_error=err, direct_back_tight=sol.tight,
+        t_err = float(np.max(np.abs(sol.tensions - T))) / mg if solved else math.inf
+        samples.append(InverseSample(pose=list(pose), anchors=P.tolist(), com=C.tolist(),
+                                     robots=q.tolist(), tensions=T.tolist(), direct_back_error=err,
+                                     direct_back_tension_error=t_err, direct_back_tight=sol.tight,
                                      uniqueness_holds=info.uniqueness.holds))
         last_info = info
     assert last_info is not None

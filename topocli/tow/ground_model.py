@@ -131,9 +131,21 @@ class GroundScene(Strict):
             raise ValueError(f"robot ids must be unique, got {ids}")
         x, y, th = self.payload.pose
         c, s = math.cos(th), math.sin(th)
+        from shapely.geometry import Point as _P
+        from shapely.geometry import Polygon
+
+        from topocli.tow.simulate import default_outline
+
+        body = Polygon(default_outline(self))
         for j, r in enumerate(self.robots):
             if r.start is None:
                 continue
+            bx = c * (r.start[0] - x) + s * (r.start[1] - y)
+            by = -s * (r.start[0] - x) + c * (r.start[1] - y)
+            if body.buffer(-1e-9).contains(_P(bx, by)):
+                raise ValueError(f"robots[{j}] ({r.id}) starts inside the payload's footprint: a "
+                                 "cable can only pull, so the robot would have to push; start it "
+                                 "outside the payload")
             px = x + c * r.anchor[0] - s * r.anchor[1]
             py = y + s * r.anchor[0] + c * r.anchor[1]
             d = math.hypot(r.start[0] - px, r.start[1] - py)
