@@ -13,13 +13,13 @@ robots:
     cable_length: 1.0
     start: [1.4, 0.6]
     motion:
-      - {kind: line, velocity: [0.5, 0.0], duration: 40.0}
+      - {kind: line, velocity: [0.5, 0.0], duration: 15.0}
   - id: right
     anchor: [0.3, -0.3]
     cable_length: 1.2
     start: [1.4, -0.6]
     motion:
-      - {kind: line, velocity: [0.5, 0.0], duration: 40.0}
+      - {kind: line, velocity: [0.5, 0.0], duration: 15.0}
 simulation:
   dt: 0.02
   record_every: 5

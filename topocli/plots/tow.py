@@ -109,6 +109,21 @@ def _draw_config(ax: Any, robots: np.ndarray, conf: Any, style: str = "-", label
     ax.plot(C[0], C[-1], "kx")
 
 
+def _square_limits(ax: Any, margin: float = 0.15) -> None:
+    """Equal axes that show all drawn data with a margin, never narrower than the other side."""
+    xs, ys = [], []
+    for line in ax.lines:
+        x, y = np.asarray(line.get_xdata(), dtype=float), np.asarray(line.get_ydata(), dtype=float)
+        xs.extend(x[np.isfinite(x)])
+        ys.extend(y[np.isfinite(y)])
+    if not xs:
+        return
+    cx, cy = (min(xs) + max(xs)) / 2, (min(ys) + max(ys)) / 2
+    half = max(max(xs) - min(xs), max(ys) - min(ys), 1e-3) * (0.5 + margin)
+    ax.set_xlim(cx - half, cx + half)
+    ax.set_ylim(cy - half, cy + half)
+
+
 def render_aerial(result: Any, path: Path) -> None:
     """The payload configuration(s) with cables and tensions (x against the vertical axis)."""
     plt = _plt()
@@ -131,10 +146,13 @@ def render_aerial(result: Any, path: Path) -> None:
         ax.plot(q[:, 0], q[:, -1], "^", color="tab:green", ms=8, label="robots")
         if result.direct.configuration is not None:
             _draw_config(ax, q, result.direct.configuration)
-        for e in result.equilibria:
-            if e.stable and e.configuration is not result.direct.configuration:
+        chosen = result.direct.configuration
+        for e in result.equilibria:  # the other stable equilibria (cf. Fig. 5.7), dotted
+            if e.stable and (chosen is None or
+                             not np.allclose(e.configuration.com, chosen.com, atol=1e-6)):
                 _draw_config(ax, q, e.configuration, style=":", label=False)
     ax.set_aspect("equal")
+    _square_limits(ax)
     ax.set_xlabel("x (m)")
     ax.set_ylabel("z (m)" if result.dim == 3 else "y (m)")
     ax.set_title(f"{result.scene}: n = {result.n}, {result.mode}, {result.status}")
