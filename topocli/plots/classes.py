@@ -15,7 +15,7 @@ def plot_classes(result: ClassesResult, world: World, path: Path) -> None:
     """Render ``result`` over ``world`` to a PNG at ``path``."""
     import matplotlib
 
-    fig, ax = new_figure(world)
+    fig, ax = new_figure(world, legend_width=4.0)
     refs = np.array([r.point for r in result.reference_points]).reshape(-1, 2)
     draw_world(ax, world, refs, result.ray_direction)
     cmap = matplotlib.colormaps["tab10" if len(result.classes) <= 10 else "tab20"]

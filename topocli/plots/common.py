@@ -11,8 +11,9 @@ from topocli.world.model import DiskObstacle, World
 KIND_COLOURS = {"red": "#d62728", "blue": "#1f77b4"}
 
 
-def new_figure(world: World, size: float = 7.0) -> tuple[Any, Any]:
-    """A figure with equal axes over the workspace (Agg backend, no screen needed)."""
+def new_figure(world: World, size: float = 7.0, legend_width: float = 0.0) -> tuple[Any, Any]:
+    """A figure with equal axes over the workspace (Agg backend, no screen needed), with
+    ``legend_width`` inches to its right for a legend."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -20,7 +21,7 @@ def new_figure(world: World, size: float = 7.0) -> tuple[Any, Any]:
 
     ws = world.workspace
     aspect = ws.height / ws.width
-    fig, ax = plt.subplots(figsize=(size, max(3.0, size * aspect)))
+    fig, ax = plt.subplots(figsize=(size + legend_width, max(3.0, size * aspect)))
     ax.set_xlim(ws.xmin, ws.xmax)
     ax.set_ylim(ws.ymin, ws.ymax)
     ax.set_aspect("equal")
