@@ -5,8 +5,10 @@
     .venv/bin/python benchmarks/separate.py --make-maps    # rewrite maps/separate/*.yaml (seeded)
 
 Each row runs one planner on one world in a fresh process (so peak memory is that run's alone:
-``resource.getrusage`` max RSS of the child) and prints states expanded per search, seconds and
-peak memory beside the thesis's figures.
+``resource.getrusage`` max RSS of the child and of its worker processes) and prints states
+expanded per search, the planner's seconds (grid and graph set-up included; tightening,
+verification excluded), the whole library call's seconds, and peak memory beside the thesis's
+figures.
 """
 
 from __future__ import annotations
@@ -118,19 +120,21 @@ def main() -> None:
             (MAPS / f"{spec[0]}.yaml").write_text(make_world(*spec), encoding="utf-8")
             print(f"wrote {MAPS / (spec[0] + '.yaml')}")
         return
-    header = ("world", "planner", "order", "status", "cost", "states per search", "s", "peak MiB", "ok", "thesis")
+    header = ("world", "planner", "order", "status", "cost", "states per search", "search s", "total s",
+              "peak MiB", "verified", "thesis")
     rows = []
     for world, planner, order, thesis in ROWS:
         if args.quick and planner == "joint":
             continue
         m = run_one(world, planner, order)
         if "error" in m:
-            rows.append((world, planner, order, "error", "-", m["error"][:60], "-", "-", "-", thesis))
+            rows.append((world, planner, order, "error", "-", m["error"][:60], "-", "-", "-", "-", thesis))
         else:
             st = m["states"]
             states = " + ".join(f"{s:,}" for s in st) if len(st) <= 2 else f"{sum(st):,} in {len(st)} class searches"
             rows.append((world, planner, order, m["status"], f"{m['cost']:.3f}" if m["cost"] else "-", states,
-                         f"{m['seconds']:.2f}", f"{m['peak_mb']:.0f}", "yes" if m["verified"] else "NO", thesis))
+                         f"{m['search_seconds']:.2f}", f"{m['seconds']:.2f}", f"{m['peak_mb']:.0f}",
+                         "yes" if m["verified"] else "NO", thesis))
         print(" | ".join(rows[-1]), file=sys.stderr, flush=True)
     if args.markdown:
         print("| " + " | ".join(header) + " |")
