@@ -203,3 +203,44 @@ def test_simulation_reports_collision_with_obstacle():
     base["obstacles"] = [dict(type="disk", center=[2.5, 2.0], radius=0.3)]
     r = simulate_checked(GroundScene.model_validate(base))
     assert r.status == "ok" and r.verification.collision_free is True and len(r.obstacles) == 1
+
+
+def test_two_robot_formation_plan_reaches_goal():
+    from pathlib import Path
+
+    from topocli.commands.tow import load_scene
+
+    sc = load_scene(Path(__file__).parent.parent / "maps/tow/plan_two_robots.yaml", GroundScene)
+    r = plan_to_goal(sc, sc.goal)
+    assert r.status == "ok", r.message
+    assert r.plan.final_error_xy <= sc.goal.tolerance_xy
+    assert r.plan.final_error_theta <= sc.goal.tolerance_theta
+    assert r.verification.passed and r.verification.collision_free
+    # the robots move together: every line starts and ends at the same time for both
+    assert len(r.plan.robot_waypoints[0]) == len(r.plan.robot_waypoints[1])
+
+
+def test_formation_equilibrium_matches_theorems():
+    from topocli.tow.planning import formation
+    from topocli.tow.simulate import TowSystem, eq_5_1_23_residual
+
+    sc = one_robot(1.0)
+    system = TowSystem.from_scene(sc)
+    delta, w, _ = formation(sc, system, np.array([sc.robots[0].start]), 0.5)
+    assert delta == pytest.approx(0.0) and np.allclose(w, [[1.4, 0.0]])  # alpha = 0, |rho| + L
+    from pathlib import Path
+
+    from topocli.commands.tow import load_scene
+
+    sc2 = load_scene(Path(__file__).parent.parent / "maps/tow/plan_two_robots.yaml", GroundScene)
+    s2 = TowSystem.from_scene(sc2)
+    starts = np.array([r.start for r in sc2.robots])
+    delta, w, rate = formation(sc2, s2, starts, 0.5)
+    assert abs(rate) < 1e-4
+    # rebuild the equilibrium for a new direction psi and check eq. 5.1.23 there
+    psi = 1.1
+    pose = np.array([0.0, 0.0, psi - delta])
+    Rm = np.array([[math.cos(psi), -math.sin(psi)], [math.sin(psi), math.cos(psi)]])
+    robots = w @ Rm.T
+    v = 0.5 * np.array([math.cos(psi), math.sin(psi)])
+    assert eq_5_1_23_residual(s2, pose, robots, v) < 5e-3

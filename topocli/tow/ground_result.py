@@ -58,11 +58,14 @@ class PlanInfo(BaseModel):
     goal: Pose
     tolerance_xy: float
     tolerance_theta: float
-    robot_waypoints: list[Point] = Field(description="the towing robot's straight-line waypoints")
+    robot_waypoints: list[list[Point]] = Field(description="each robot's straight-line waypoints "
+                                               "(all robots start each line together)")
     payload_route: list[Point] = Field(description="obstacle-free route of the centre of mass")
     final_error_xy: float
     final_error_theta: float
     iterations: int
+    equilibrium_heading_offset: float = Field(description="delta: on a straight line the payload "
+                                              "settles at heading psi - delta (alpha for one robot)")
 
 
 class GroundResult(BaseModel):

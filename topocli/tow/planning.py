@@ -1,5 +1,5 @@
 """Planning towing motion to a goal pose from straight-line primitives (the stable motion of
-Theorem 5.1.1), verified by simulating the plan.
+Theorems 5.1.1 and 5.1.2), verified by simulating the plan.
 
 With one robot moving along a straight line in direction psi, the payload converges to pure
 translation with robot, cable, anchor and centre of mass aligned: theta = psi - alpha, where
@@ -11,6 +11,10 @@ is simulated; the final target is corrected by the remaining position error and 
 lengthened while the orientation has not converged, until the goal tolerance is met. A towed
 payload cuts corners, so when the simulated footprints touch an obstacle the route is planned
 again with the obstacles inflated further.
+
+Several robots keep the formation of their starts and move together along parallel lines
+(Theorem 5.1.2); the equilibrium heading offset and each robot's place relative to the centre
+of mass are found once by simulating the formation along a straight line.
 """
 
 from __future__ import annotations
@@ -29,7 +33,8 @@ from topocli.tow.ground_result import GroundResult, PlanInfo
 from topocli.tow.simulate import (TowSystem, build_result, default_outline, default_start,
                                   robot_trajectories, simulate_arrays, wrap)
 
-__all__ = ["plan_to_goal", "simulate_checked", "obstacle_shapes", "route", "collision_free"]
+__all__ = ["plan_to_goal", "formation", "simulate_checked", "obstacle_shapes", "route",
+           "collision_free"]
 
 
 def obstacle_shapes(scene: GroundScene) -> list:
@@ -40,6 +45,18 @@ def obstacle_shapes(scene: GroundScene) -> list:
             out.append(Polygon(ob.points).buffer(0))
         else:
             out.append(Point(ob.center).buffer(ob.radius, quad_segs=16))
+    return out
+
+
+def inflate(scene: GroundScene, d: float) -> list:
+    """Obstacles grown by ``d`` with few vertices (disks as circumscribed octagons, polygons with
+    mitred corners), so that the visibility graph stays small."""
+    out = []
+    for ob in scene.obstacles:
+        if ob.type == "polygon":
+            out.append(Polygon(ob.points).buffer(0).buffer(d, join_style="mitre", mitre_limit=3.0))
+        else:
+            out.append(Point(ob.center).buffer((ob.radius + d) / math.cos(math.pi / 8), quad_segs=2))
     return out
 
 
@@ -91,27 +108,83 @@ def collision_free(scene: GroundScene, outline: list, poses: np.ndarray, robots:
     return True
 
 
-def _robot_waypoints(com_route: list[np.ndarray], lead: float) -> list[np.ndarray]:
-    """Robot waypoints leading the centre of mass by ``lead`` along each segment."""
-    pts: list[np.ndarray] = []
+def _rot(a: float) -> np.ndarray:
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, -s], [s, c]])
+
+
+def _robot_waypoints(com_route: list[np.ndarray], w: np.ndarray) -> list[list[np.ndarray]]:
+    """Each robot's waypoints: ahead of the centre of mass by its lead vector ``w_j`` (given in
+    the frame of the direction of motion) along every segment of the route."""
+    out: list[list[np.ndarray]] = [[] for _ in range(len(w))]
     for k in range(len(com_route) - 1):
         d = com_route[k + 1] - com_route[k]
-        n = float(np.linalg.norm(d))
-        if n < 1e-9:
+        if float(np.linalg.norm(d)) < 1e-9:
             continue
-        d = d / n
-        pts.append(com_route[k] + lead * d)
-        pts.append(com_route[k + 1] + lead * d)
-    return pts
+        R = _rot(math.atan2(d[1], d[0]))
+        for j, wj in enumerate(w):
+            out[j].append(com_route[k] + R @ wj)
+            out[j].append(com_route[k + 1] + R @ wj)
+    return out
 
 
-def _attempt(scene: GroundScene, system: TowSystem, goal: Goal, start: np.ndarray, S: np.ndarray,
-             G: np.ndarray, u: np.ndarray, lead: float, inflated: list, approach_free,
+def _synchronised_motion(wps: list[list[np.ndarray]], speed: float) -> list[list[GotoMotion]]:
+    """Timed straight lines, one list per robot, every robot starting each line together."""
+    motions: list[list[GotoMotion]] = [[] for _ in wps]
+    for i in range(len(wps[0]) - 1):
+        length = max(float(np.linalg.norm(w[i + 1] - w[i])) for w in wps)
+        if length < 1e-9:
+            continue
+        for j, w in enumerate(wps):
+            motions[j].append(GotoMotion(to=tuple(w[i + 1]), duration=length / speed))
+    return motions
+
+
+def formation(scene: GroundScene, system: TowSystem, starts: np.ndarray, speed: float,
+              ) -> tuple[float, np.ndarray, float]:
+    """The straight-line equilibrium of the robots' formation (Theorems 5.1.1 and 5.1.2).
+
+    One robot: theta = psi - alpha with the robot |rho| + L ahead of the centre of mass.
+    Several robots: found by simulating the formation (the robots' starting offsets) towing
+    along a straight line until the payload translates; by rotation invariance the same
+    relative configuration is reached for every direction psi.
+
+    Returns
+    -------
+    tuple
+        (delta, w, theta_rate): theta = psi - delta at equilibrium; ``w[j]`` is robot j's
+        position relative to the centre of mass in the frame of the motion; the payload's
+        angular rate at the end of the calibration (0 when it converged).
+    """
+    if len(starts) == 1:
+        a = system.anchors[0]
+        lead = float(np.linalg.norm(a)) + float(system.lengths[0])
+        return math.atan2(a[1], a[0]), np.array([[lead, 0.0]]), 0.0
+    pose0 = np.asarray(scene.payload.pose, dtype=float)
+    d = starts.mean(axis=0) - pose0[:2]
+    psi = math.atan2(d[1], d[0])
+    u = np.array([math.cos(psi), math.sin(psi)])
+    dt = scene.simulation.dt
+    dist = 15.0 * float(np.max(np.linalg.norm(system.anchors, axis=1) + system.lengths))
+    n = int(math.ceil(dist / (speed * dt)))
+    robots = starts[None, :, :] + (np.arange(n + 1) * dt * speed)[:, None, None] * u
+    trace = simulate_arrays(system, pose0, robots, dt)
+    if trace.stopped is not None:
+        raise InputError("the robots' starting formation cannot tow along a straight line: "
+                         + trace.stopped, field="robots", hint="give starts that keep every cable "
+                         "within its length when the robots move together")
+    end = trace.poses[-1]
+    w = (trace.robots[-1] - end[:2]) @ _rot(psi)
+    return wrap(psi - end[2]), w, float(trace.xis[-1, 2])
+
+
+def _attempt(scene: GroundScene, system: TowSystem, goal: Goal, starts: np.ndarray, S: np.ndarray,
+             G: np.ndarray, u: np.ndarray, w: np.ndarray, inflated: list, approach_free,
              max_iterations: int) -> tuple | None:
     """Simulate-and-correct rounds for one obstacle inflation; the best round or None."""
-    robot = scene.robots[0]
     gth = goal.pose[2]
     dt = scene.simulation.dt
+    lead = float(np.max(np.linalg.norm(w, axis=1)))
     approach = 3.0 * lead
     shift = np.zeros(2)
     best = None
@@ -124,25 +197,23 @@ def _attempt(scene: GroundScene, system: TowSystem, goal: Goal, start: np.ndarra
                 return best
             continue
         com_route = pre + [G + shift]
-        wps = [start] + _robot_waypoints(com_route, lead)
-        motion = []
-        for p0, p1 in zip(wps[:-1], wps[1:]):
-            length = float(np.linalg.norm(p1 - p0))
-            if length > 1e-9:
-                motion.append(GotoMotion(to=tuple(p1), duration=length / goal.speed))
-        trajs = robot_trajectories(scene.model_copy(update={"robots": [robot.model_copy(update={
-            "motion": motion, "start": tuple(start)})]}))
-        n = max(1, int(math.ceil(trajs[0].duration / dt)))
-        robots = trajs[0].positions(np.arange(n + 1) * dt)[:, None, :]
+        wps = [[st] + way for st, way in zip(starts, _robot_waypoints(com_route, w))]
+        motions = _synchronised_motion(wps, goal.speed)
+        robots_cfg = [r.model_copy(update={"motion": mo, "start": tuple(st)})
+                      for r, mo, st in zip(scene.robots, motions, starts)]
+        trajs = robot_trajectories(scene.model_copy(update={"robots": robots_cfg}))
+        n = max(1, int(math.ceil(max(t.duration for t in trajs) / dt)))
+        times = np.arange(n + 1) * dt
+        robots = np.stack([t.positions(times) for t in trajs], axis=1)
         trace = simulate_arrays(system, scene.payload.pose, robots, dt)
         end = trace.poses[-1]
         err_xy = float(np.linalg.norm(end[:2] - G))
         err_th = abs(wrap(end[2] - gth))
-        cand = (err_xy <= goal.tolerance_xy and err_th <= goal.tolerance_theta, err_xy + err_th,
-                it, trace, wps, com_route)
+        ok = trace.stopped is None and err_xy <= goal.tolerance_xy and err_th <= goal.tolerance_theta
+        cand = (ok, err_xy + err_th, it, trace, wps, com_route)
         if best is None or (cand[0], -cand[1]) > (best[0], -best[1]):
             best = cand
-        if cand[0]:
+        if ok or trace.stopped is not None:
             break
         shift = shift - (end[:2] - G)
         if err_th > goal.tolerance_theta:
@@ -156,7 +227,8 @@ def plan_to_goal(scene: GroundScene, goal: Goal, max_iterations: int = 8) -> Gro
     Parameters
     ----------
     scene
-        The scene (one towing robot; its ``motion`` is ignored).
+        The scene (its robots' ``motion`` is ignored). With several robots they keep the
+        formation of their starts, moving together along parallel lines (Theorem 5.1.2).
     goal
         Goal pose, tolerances, speed and obstacle clearance.
     max_iterations
@@ -166,20 +238,17 @@ def plan_to_goal(scene: GroundScene, goal: Goal, max_iterations: int = 8) -> Gro
     -------
     GroundResult
         ``status`` is ``ok`` when the simulated plan ends within tolerance without collision,
-        ``not_converged`` or ``collision`` otherwise.
+        ``infeasible`` when the robots' motion would stretch a cable, ``not_converged`` or
+        ``collision`` otherwise.
     """
-    if len(scene.robots) != 1:
-        raise InputError("goal planning uses one towing robot (the primitive of Theorem 5.1.1); "
-                         f"the scene has {len(scene.robots)}", field="robots",
-                         hint="keep one robot in the scene for --goal")
-    robot = scene.robots[0]
-    a = np.asarray(robot.anchor, dtype=float)
-    rho = float(np.linalg.norm(a))
-    if rho < 1e-6:
+    system = TowSystem.from_scene(scene)
+    rho = np.linalg.norm(system.anchors, axis=1)
+    if len(scene.robots) == 1 and rho[0] < 1e-6:
         raise InputError("the anchor is at the centre of mass, so towing cannot orient the payload",
                          field="robots.0.anchor", hint="attach the cable away from the centre of mass")
-    alpha = math.atan2(a[1], a[0])
-    lead = rho + robot.cable_length
+    starts = np.array([r.start if r.start is not None else
+                       default_start(scene.payload.pose, r.anchor, r.cable_length)
+                       for r in scene.robots], dtype=float)
     outline = default_outline(scene)
     radius = max(math.hypot(*p) for p in outline)
     shapes = obstacle_shapes(scene)
@@ -194,28 +263,27 @@ def plan_to_goal(scene: GroundScene, goal: Goal, max_iterations: int = 8) -> Gro
             if fp.intersects(obs):
                 raise InputError(f"the payload at {name} {tuple(round(v, 3) for v in pose)} overlaps an "
                                  "obstacle", field=name, hint="move the pose into free space")
-    psi = gth + alpha
+    delta, w, _ = formation(scene, system, starts, goal.speed)
+    psi = gth + delta
     u = np.array([math.cos(psi), math.sin(psi)])
-    system = TowSystem.from_scene(scene)
-    start = np.asarray(robot.start if robot.start is not None else
-                       default_start(scene.payload.pose, robot.anchor, robot.cable_length), dtype=float)
+    Rg = _rot(psi)
     obs_clear = prep(unary_union([s.buffer(goal.clearance) for s in shapes])) if shapes else None
 
     def approach_free(A: np.ndarray) -> bool:
-        """The payload's swept footprint and the cable ahead of it on the final straight line."""
+        """The payload's swept footprint and the robots and cables ahead of it on the final line."""
         if obs_clear is None:
             return True
         c, s_ = math.cos(gth), math.sin(gth)
         body = np.asarray(outline) @ np.array([[c, s_], [-s_, c]])
-        sweep = unary_union([Polygon(body + A), Polygon(body + G)]).convex_hull
-        ahead = LineString([tuple(A), tuple(G + lead * u)])
-        return not (obs_clear.intersects(sweep) or obs_clear.intersects(ahead))
+        pts = np.vstack([body + A, body + G, A + w @ Rg.T, G + w @ Rg.T])
+        from shapely.geometry import MultiPoint
+
+        return not obs_clear.intersects(MultiPoint([tuple(p) for p in pts]).convex_hull)
 
     best = None
     for grow in (1.0, 1.6, 2.4):  # re-plan with a wider berth while the towed payload cuts a corner
-        inflated = [s.buffer(grow * radius + goal.clearance, quad_segs=4, join_style="mitre")
-                    for s in shapes]
-        attempt = _attempt(scene, system, goal, start, S, G, u, lead, inflated, approach_free,
+        inflated = inflate(scene, grow * radius + goal.clearance)
+        attempt = _attempt(scene, system, goal, starts, S, G, u, w, inflated, approach_free,
                            max_iterations)
         if attempt is None:
             continue
@@ -223,7 +291,7 @@ def plan_to_goal(scene: GroundScene, goal: Goal, max_iterations: int = 8) -> Gro
         cand = (free,) + attempt
         if best is None or (cand[0], cand[1], -cand[2]) > (best[0], best[1], -best[2]):
             best = cand
-        if free or not shapes:
+        if (free and cand[1]) or not shapes:
             break
     if best is None:
         raise InputError("no obstacle-free route and straight final approach for the payload to "
@@ -234,16 +302,19 @@ def plan_to_goal(scene: GroundScene, goal: Goal, max_iterations: int = 8) -> Gro
     err_xy = float(np.linalg.norm(end[:2] - G))
     err_th = abs(wrap(end[2] - gth))
     plan = PlanInfo(goal=tuple(goal.pose), tolerance_xy=goal.tolerance_xy,
-                    tolerance_theta=goal.tolerance_theta, robot_waypoints=[tuple(p) for p in wps],
+                    tolerance_theta=goal.tolerance_theta,
+                    robot_waypoints=[[tuple(p) for p in way] for way in wps],
                     payload_route=[tuple(p) for p in com_route], final_error_xy=err_xy,
-                    final_error_theta=err_th, iterations=it)
+                    final_error_theta=err_th, iterations=it,
+                    equilibrium_heading_offset=delta)
+    status = None
     if not free:
         status, msg = "collision", "the simulated plan touches an obstacle"
+    elif trace.stopped is not None:
+        msg = trace.stopped
     elif not ok:
         status, msg = "not_converged", (f"after {it} rounds the simulated plan ends {err_xy:.3g} m / "
                                         f"{err_th:.3g} rad from the goal")
-    elif trace.failures:
-        status, msg = "solver_failed", f"the SOCP solver failed on {trace.failures} steps"
     else:
         status, msg = "ok", f"goal reached within tolerance after {it} round(s)"
     polys = [[tuple(c) for c in list(s.exterior.coords)[:-1]] for s in shapes]
