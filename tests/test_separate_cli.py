@@ -83,3 +83,35 @@ def test_no_configuration_within_limits_exits_3(app, tmp_path: Path) -> None:
 def test_schema_hook() -> None:
     schema = cmd.schemas()["separate-result"].model_json_schema(by_alias=True)
     assert "verification" in schema["properties"] and "schema" in schema["properties"]
+
+
+def test_geojson_world_with_cable_role(app, tmp_path: Path) -> None:
+    from test_separate_fixtures import world_from
+
+    w = world_from(SMALL)
+    feats = [{"type": "Feature", "properties": {"role": "workspace", "resolution": 1.0},
+              "geometry": {"type": "Polygon", "coordinates": [[[0, 0], [16, 0], [16, 16], [0, 16], [0, 0]]]}}]
+    for ob in w.obstacles:
+        props = {"role": "obstacle", "id": ob.id, "kind": ob.kind}
+        if ob.type == "disk":
+            props["radius"] = ob.radius
+            geom = {"type": "Point", "coordinates": list(ob.center)}
+        else:
+            geom = {"type": "Polygon", "coordinates": [[list(p) for p in ob.points] + [list(ob.points[0])]]}
+        feats.append({"type": "Feature", "properties": props, "geometry": geom})
+    for r in w.robots:
+        feats.append({"type": "Feature", "properties": {"role": "start", "robot": r.id},
+                      "geometry": {"type": "Point", "coordinates": list(r.start)}})
+    feats.append({"type": "Feature", "properties": {"role": "cable"},
+                  "geometry": {"type": "LineString", "coordinates": [list(p) for p in w.cable]}})
+    f = tmp_path / "w.geojson"
+    f.write_text(json.dumps({"type": "FeatureCollection", "features": feats}), encoding="utf-8")
+    res = CliRunner().invoke(app, ["separate", str(f), "--out", str(tmp_path / "run"), "--workers", "serial"])
+    assert res.exit_code == 0, res.output
+    plan = json.loads((tmp_path / "run" / "plan.json").read_text())
+    from topocli.separate.models import SeparateRequest
+    from topocli.separate.solve import separate
+
+    ref = separate(w, SeparateRequest(workers="serial"))
+    assert plan["verification"]["ok"] and abs(plan["cost"] - ref.cost) < 1e-5
+    assert plan["cable"]["initial_h"] == ref.cable.initial_h
