@@ -122,7 +122,10 @@ def ground(
                 raise InputError("tolerance must be positive", field="--tolerance")
             g = g.model_copy(update={"tolerance_xy": tolerance})
         if g is not None:
-            result = plan_to_goal(sc, g)
+            try:
+                result = plan_to_goal(sc, g)
+            except InputError as err:
+                raise err.with_file(str(scene)) from None
         else:
             if not any(r.motion for r in sc.robots):
                 raise InputError("no robot has a motion and no goal is given", file=str(scene),
