@@ -112,7 +112,7 @@ def main() -> None:
             th = tm = None
             if not args.no_homotopy:
                 t1 = time.perf_counter()
-                hr = plan_trajectory(w, TrajectoryRequest(class_spec=tr.h_text, method="homotopy",
+                hr = plan_trajectory(w, TrajectoryRequest(class_spec=tr.h_text, method="homotopy", allow_loops=True,
                                                           time_limit=args.time_limit))
                 th = time.perf_counter() - t1
                 hom = hr.trajectories[0] if hr.trajectories else None

@@ -125,6 +125,29 @@ def minimum_pieces(guide: np.ndarray, obstacles: list[ConvexObstacle], delta: fl
     return len(_greedy_pieces(pts, _Separator(obstacles, face_normals=face_normals), delta + eps))
 
 
+def regions_around(point_sets: list[np.ndarray], obstacles: list[ConvexObstacle], workspace: Workspace,
+                   delta: float, face_normals: list[np.ndarray] | None = None) -> list[Region] | None:
+    """Max-margin regions around given point sets (e.g. each segment's control points).
+
+    Used to re-grow a corridor around a trajectory: a region that contains a segment's control
+    points contains the segment (convex hull), so the old trajectory stays feasible and the class
+    is kept (the argument of the module docstring, with the old trajectory as the guide).
+
+    Returns
+    -------
+    list of Region or None
+        None when some point set is not separated from an obstacle by at least ``delta``.
+    """
+    sep = _Separator(obstacles, face_normals=face_normals)
+    out = []
+    for pts in point_sets:
+        reg, margin = _region(np.asarray(pts, float).reshape(-1, 2), sep, obstacles, workspace, delta)
+        if obstacles and margin < -1e-9:
+            return None
+        out.append(reg)
+    return out
+
+
 def _greedy_pieces(pts: np.ndarray, sep: _Separator, need: float) -> list[tuple[int, int]]:
     # Greedy is optimal for cutting a sequence into the fewest intervals with a hereditary property.
     proj = pts @ sep.U.T  # (M, K)

@@ -95,7 +95,8 @@ def build_data(ctx: "Context", arr: Arrangement, warm: "ClassSolution", Hd: list
     p = req.degree
     ns = len(warm.control)
     T = np.asarray(warm.durations, float)
-    Aeq, beq = equality_system(ns, p, T, ctx.bc, ctx.continuity)
+    eqs = equality_system(ns, p, T, ctx.bc, ctx.continuity)
+    Aeq, beq = eqs.A, eqs.b
     chol = []
     for j in range(ns):
         Q = cost_matrix(p, req.order, float(T[j]))

@@ -27,7 +27,7 @@ from topocli.topology.homotopy import format_word, has_repeat
 from topocli.topology.rays import RaySet
 from topocli.trajectory.bernstein import to_monomial
 from topocli.trajectory.check import sample, verify
-from topocli.trajectory.corridor import build_corridor, minimum_pieces
+from topocli.trajectory.corridor import build_corridor, minimum_pieces, regions_around
 from topocli.trajectory.flat import feedforward
 from topocli.trajectory.model import (
     FailedClass,
@@ -281,17 +281,47 @@ def _guided(ctx: Context, guide: np.ndarray, time_limit: float,
         return solve_corridor_qp(corridor.regions, T, ctx.bc, req.degree, req.order, ctx.continuity, gradient)
 
     t0 = time.perf_counter()
-    tr = refine_durations(solve, T0, req.tf, time_limit)
-    elapsed = time.perf_counter() - t0
-    best = tr.best
+    regions = corridor.regions
+    best = solve(T0)
     if best.status != "optimal" or best.control is None:
         return None
-    first = tr.history[0][1] if tr.history else best.cost
+    history = [(time.perf_counter() - t0, best.cost)]
+    solves, iterations = 1, 0
+    # Alternate (a) the time-allocation descent in the current corridor and (b) re-growing the
+    # corridor around the trajectory's own control points: the old solution stays feasible for
+    # the new regions, so the cost never increases, and the class is kept.
+    for _ in range(20):
+        left = time_limit - (time.perf_counter() - t0)
+        if left <= 0:
+            break
+        before = best.cost
+
+        def solve_in(T: np.ndarray, gradient: bool = False, regs=regions) -> QPSolution:  # noqa: ANN001
+            return solve_corridor_qp(regs, T, ctx.bc, req.degree, req.order, ctx.continuity, gradient)
+
+        t_ref = time.perf_counter() - t0
+        tr = refine_durations(solve_in, best.durations, req.tf, 0.5 * left)
+        solves += tr.qp_solves
+        iterations += tr.iterations
+        if tr.best.status == "optimal" and tr.best.cost < best.cost:
+            best = tr.best
+            history += [(t_ref + t, c) for t, c in tr.history if c < history[-1][1]]
+        grown = regions_around(list(best.control), ctx.obstacles, ctx.world.workspace, delta, face_normals)
+        if grown is not None:
+            cand = solve_corridor_qp(grown, best.durations, ctx.bc, req.degree, req.order, ctx.continuity)
+            solves += 1
+            if cand.status == "optimal" and cand.cost < best.cost:
+                best, regions = cand, grown
+                history.append((time.perf_counter() - t0, best.cost))
+        if best.cost > before * (1 - 1e-4):
+            break
+    elapsed = time.perf_counter() - t0
+    first = history[0][1] if history else best.cost
     return ClassSolution(control=best.control, durations=best.durations, cost=best.cost, cost_initial=first,
-                         status="locally_optimal", anytime=tr.history, regions=corridor.regions,
-                         solver=SolverInfo(name="clarabel (corridor QP) + time-allocation descent",
-                                           status=best.status, solve_time=elapsed, qp_solves=tr.qp_solves,
-                                           iterations=tr.iterations))
+                         status="locally_optimal", anytime=history, regions=regions,
+                         solver=SolverInfo(name="clarabel (corridor QP) + time-allocation descent + corridor re-growth",
+                                           status=best.status, solve_time=elapsed, qp_solves=solves,
+                                           iterations=iterations))
 
 
 def _solve_class(ctx: Context, guide: np.ndarray, H: list[int], h: list[int] | None,

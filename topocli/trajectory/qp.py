@@ -89,37 +89,37 @@ def solve_corridor_qp(regions: list[Region], durations: np.ndarray, bc: Boundary
     T = np.asarray(durations, dtype=float)
     nv = ns * nb * 2
 
-    def idx(j: int, k: int, c: int) -> int:
-        return ((j * nb) + k) * 2 + c
-
-    # Cost: block diagonal, the same per-segment matrix for x and y.
-    blocks = []
-    for j in range(ns):
-        Q = cost_matrix(p, r, float(T[j]))
-        blocks.append(np.kron(Q, np.eye(2)))
-    P = sp.block_diag(blocks, format="csc")
-    P = 2.0 * P  # Clarabel minimises 1/2 x'Px
+    # Cost: block diagonal, the same per-segment matrix for x and y (assembled as COO directly).
+    bs = 2 * nb
+    li, lj = np.meshgrid(np.arange(bs), np.arange(bs), indexing="ij")
+    vals = np.concatenate([np.kron(cost_matrix(p, r, float(T[j])), np.eye(2)).ravel() for j in range(ns)])
+    offs = np.repeat(np.arange(ns) * bs, bs * bs)
+    P = sp.csc_matrix((2.0 * vals, (np.tile(li.ravel(), ns) + offs, np.tile(lj.ravel(), ns) + offs)),
+                      shape=(nv, nv))  # Clarabel minimises 1/2 x'Px
     q = np.zeros(nv)
 
-    Aeq, beq = equality_system(ns, p, T, bc, continuity)
+    eqs = equality_system(ns, p, T, bc, continuity)
+    Aeq, beq = eqs.A, eqs.b
 
-    # Inequalities: every control point of segment j in region j.
-    g_rows, g_cols, g_vals, h = [], [], [], []
+    # Inequalities: every control point of segment j in region j (COO assembled directly).
+    rows_l, cols_l, vals_l, h_parts = [], [], [], []
     r0 = 0
     for j, reg in enumerate(regions):
         A = np.asarray(reg.A, float)
-        b = np.asarray(reg.b, float)
         norms = np.linalg.norm(A, axis=1)
         A = A / norms[:, None]
-        b = b / norms
-        for k in range(nb):
-            for f in range(len(A)):
-                g_rows += [r0, r0]
-                g_cols += [idx(j, k, 0), idx(j, k, 1)]
-                g_vals += [A[f, 0], A[f, 1]]
-                h.append(b[f])
-                r0 += 1
-    G = sp.csr_matrix((g_vals, (g_rows, g_cols)), shape=(r0, nv))
+        b = np.asarray(reg.b, float) / norms
+        mj = len(A)
+        kk, ff = np.meshgrid(np.arange(nb), np.arange(mj), indexing="ij")
+        rr = (r0 + kk * mj + ff).ravel()
+        base = ((j * nb) + kk.ravel()) * 2
+        rows_l += [rr, rr]
+        cols_l += [base, base + 1]
+        vals_l += [np.tile(A[:, 0], nb), np.tile(A[:, 1], nb)]
+        h_parts.append(np.tile(b, nb))
+        r0 += nb * mj
+    G = sp.csr_matrix((np.concatenate(vals_l), (np.concatenate(rows_l), np.concatenate(cols_l))), shape=(r0, nv))
+    h = np.concatenate(h_parts)
     Afull = sp.vstack([Aeq, G], format="csc")
     bfull = np.concatenate([beq, np.asarray(h)])
     cones = [clarabel.ZeroConeT(Aeq.shape[0]), clarabel.NonnegativeConeT(r0)]
@@ -146,72 +146,90 @@ def solve_corridor_qp(regions: list[Region], durations: np.ndarray, bc: Boundary
     grad = None
     if gradient:
         z = np.asarray(sol.z)[: Aeq.shape[0]]
-        grad = np.zeros(ns)
-        for j in range(ns):
-            seg_cost = sum(float(ctrl[j, :, c] @ cost_matrix(p, r, float(T[j])) @ ctrl[j, :, c]) for c in range(2))
-            h = 1e-6 * float(T[j])
-            Tp = T.copy()
-            Tp[j] += h
-            Ap, bp = equality_system(ns, p, Tp, bc, continuity)
-            dres = ((Ap @ x - bp) - (Aeq @ x - beq)) / h
-            grad[j] = (1 - 2 * r) / float(T[j]) * seg_cost + float(z @ dres)
+        seg_cost = np.array([sum(float(ctrl[j, :, c] @ cost_matrix(p, r, float(T[j])) @ ctrl[j, :, c])
+                                 for c in range(2)) for j in range(ns)])
+        grad = (1 - 2 * r) / T * seg_cost + eqs.residual_derivative(x, T).T @ z
     return QPSolution("optimal", cost, ctrl, T, dt, grad)
 
 
-def equality_system(ns: int, p: int, T: np.ndarray, bc: Boundary, continuity: int) -> tuple[sp.csr_matrix, np.ndarray]:
+@dataclass(frozen=True)
+class EqualitySystem:
+    """``A x = b`` plus its rows split into parts that scale as ``T_seg^-m`` (for dJ*/dT)."""
+
+    A: sp.csr_matrix
+    b: np.ndarray
+    parts: sp.csr_matrix
+    part_row: np.ndarray
+    part_seg: np.ndarray
+    part_m: np.ndarray
+
+    def residual_derivative(self, x: np.ndarray, T: np.ndarray) -> sp.csr_matrix:
+        """``d(A x - b)/dT`` as an (n_rows, N_s) matrix at ``x``: a part of order m changes by
+        ``-m / T_seg`` times its value (the row scaling does not matter where ``A x = b``)."""
+        vals = (self.parts @ x) * (-self.part_m / T[self.part_seg])
+        return sp.csr_matrix((vals, (self.part_row, self.part_seg)), shape=(self.A.shape[0], len(T)))
+
+
+def equality_system(ns: int, p: int, T: np.ndarray, bc: Boundary, continuity: int) -> EqualitySystem:
     """Boundary conditions and junction continuity as ``A x = b`` over the stacked control points.
 
     ``x[((j * (p + 1)) + k) * 2 + c]`` is coordinate c of control point k of segment j.
+    Junction rows are scaled by their largest entry for conditioning.
 
     Returns
     -------
-    (scipy.sparse.csr_matrix, numpy.ndarray)
+    EqualitySystem
     """
     nb = p + 1
     nv = ns * nb * 2
-
-    def idx(j: int, k: int, c: int) -> int:
-        return ((j * nb) + k) * 2 + c
-
-    rows: list[np.ndarray] = []
+    ks = np.arange(nb)
+    prow, pcol, pval, part_row, part_seg, part_m = [], [], [], [], [], []
     rhs: list[float] = []
 
-    def eq(coeffs: dict[int, float], value: float) -> None:
-        row = np.zeros(nv)
-        for i, v in coeffs.items():
-            row[i] += v
-        rows.append(row)
+    def eq(parts: list[tuple[int, int, np.ndarray, int]], value: float) -> None:
+        r = len(rhs)
+        for seg, m, coef, c in parts:
+            nz = np.nonzero(coef)[0]
+            k = len(part_seg)
+            prow.extend([k] * len(nz))
+            pcol.extend(((seg * nb + ks[nz]) * 2 + c).tolist())
+            pval.extend(coef[nz].tolist())
+            part_row.append(r)
+            part_seg.append(seg)
+            part_m.append(m)
         rhs.append(value)
 
+    one = np.zeros(nb)
+    one[0] = 1.0
+    last = np.zeros(nb)
+    last[-1] = 1.0
     for c in range(2):
-        eq({idx(0, 0, c): 1.0}, float(bc.start[c]))
-        eq({idx(ns - 1, p, c): 1.0}, float(bc.goal[c]))
-    for c in range(2):
-        a0, _ = end_derivative_rows(p, 1, float(T[0]))
-        eq({idx(0, k, c): a0[k] for k in range(nb) if a0[k] != 0}, float(bc.start_vel[c]))
-        _, a1 = end_derivative_rows(p, 1, float(T[-1]))
-        eq({idx(ns - 1, k, c): a1[k] for k in range(nb) if a1[k] != 0}, float(bc.goal_vel[c]))
-        if bc.start_acc is not None and p >= 2:
-            a0, _ = end_derivative_rows(p, 2, float(T[0]))
-            eq({idx(0, k, c): a0[k] for k in range(nb) if a0[k] != 0}, float(bc.start_acc[c]))
-        if bc.goal_acc is not None and p >= 2:
-            _, a1 = end_derivative_rows(p, 2, float(T[-1]))
-            eq({idx(ns - 1, k, c): a1[k] for k in range(nb) if a1[k] != 0}, float(bc.goal_acc[c]))
+        eq([(0, 0, one, c)], float(bc.start[c]))
+        eq([(ns - 1, 0, last, c)], float(bc.goal[c]))
+    ends = [(1, bc.start_vel, bc.goal_vel)]
+    if p >= 2:
+        ends.append((2, bc.start_acc, bc.goal_acc))
+    for m, v_start, v_goal in ends:
+        a0, _ = end_derivative_rows(p, m, float(T[0]))
+        _, a1 = end_derivative_rows(p, m, float(T[-1]))
+        for c in range(2):
+            if v_start is not None:
+                eq([(0, m, a0, c)], float(v_start[c]))
+            if v_goal is not None:
+                eq([(ns - 1, m, a1, c)], float(v_goal[c]))
     for j in range(ns - 1):
         for m in range(continuity + 1):
             _, a1 = end_derivative_rows(p, m, float(T[j]))
             a0, _ = end_derivative_rows(p, m, float(T[j + 1]))
-            # Normalise each row by its largest entry for conditioning.
             s = max(np.abs(a1).max(), np.abs(a0).max())
             for c in range(2):
-                coeffs: dict[int, float] = {}
-                for k in range(nb):
-                    if a1[k] != 0:
-                        coeffs[idx(j, k, c)] = coeffs.get(idx(j, k, c), 0.0) + a1[k] / s
-                    if a0[k] != 0:
-                        coeffs[idx(j + 1, k, c)] = coeffs.get(idx(j + 1, k, c), 0.0) - a0[k] / s
-                eq(coeffs, 0.0)
-    return sp.csr_matrix(np.vstack(rows)), np.asarray(rhs)
+                eq([(j, m, a1 / s, c), (j + 1, m, -a0 / s, c)], 0.0)
+    parts = sp.csr_matrix((pval, (prow, pcol)), shape=(len(part_seg), nv))
+    part_row_a = np.asarray(part_row)
+    A = sp.csr_matrix((np.ones(len(part_row)), (part_row_a, np.arange(len(part_row)))),
+                      shape=(len(rhs), len(part_row))) @ parts
+    return EqualitySystem(A=sp.csr_matrix(A), b=np.asarray(rhs), parts=parts, part_row=part_row_a,
+                          part_seg=np.asarray(part_seg), part_m=np.asarray(part_m, dtype=float))
 
 
 def trajectory_cost(control: np.ndarray, durations: np.ndarray, r: int) -> float:

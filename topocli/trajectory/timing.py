@@ -65,6 +65,8 @@ def refine_durations(solve: Callable[..., QPSolution], durations0: np.ndarray, t
     if n < 2:
         return res
     tmin = min_fraction * tf / n
+    if best.gradient is not None and np.all(T > tmin):
+        return _lbfgs(solve, res, T, tf, tmin, t0, time_limit, max_iter, rel_tol)
     z = np.log(T)
     step = 0.5
     h = 1e-4
@@ -108,6 +110,47 @@ def refine_durations(solve: Callable[..., QPSolution], durations0: np.ndarray, t
         if not improved or rel < rel_tol:
             break
     res.best = best
+    return res
+
+
+def _lbfgs(solve: Callable[..., QPSolution], res: TimingResult, T: np.ndarray, tf: float, tmin: float,
+           t0: float, time_limit: float, max_iter: int, rel_tol: float) -> TimingResult:
+    """L-BFGS on ``T = tmin + (tf - n tmin) softmax(z)`` with the exact gradient dJ*/dT."""
+    from scipy.optimize import minimize
+
+    n = len(T)
+    span = tf - n * tmin
+    z0 = np.log(np.maximum(T - tmin, 1e-12 * tf) / span)
+
+    def durations(z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        e = np.exp(z - z.max())
+        sig = e / e.sum()
+        return tmin + span * sig, sig
+
+    def fun(z: np.ndarray) -> tuple[float, np.ndarray]:
+        if time.perf_counter() - t0 > time_limit:
+            raise StopIteration
+        Tz, sig = durations(z)
+        sol = solve(Tz, gradient=True)
+        res.qp_solves += 1
+        if sol.status != "optimal" or sol.gradient is None:
+            return 1e30, np.zeros(n)
+        if sol.cost < res.best.cost:
+            res.best = sol
+            res.history.append((time.perf_counter() - t0, sol.cost))
+        g = sol.gradient
+        return sol.cost, span * sig * (g - float(sig @ g))
+
+    def callback(*_args: object) -> None:
+        res.iterations += 1
+        if time.perf_counter() - t0 > time_limit:
+            raise StopIteration
+
+    try:
+        minimize(fun, z0, jac=True, method="L-BFGS-B", callback=callback,
+                 options={"maxiter": max_iter, "ftol": rel_tol * 1e-2, "gtol": 1e-9})
+    except StopIteration:
+        pass
     return res
 
 
