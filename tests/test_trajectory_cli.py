@@ -51,3 +51,20 @@ def test_cli_exit_codes(tmp_path: Path) -> None:
     missing = CliRunner().invoke(app, ["plan-trajectory", str(tmp_path / "nope.yaml"), "--out", str(tmp_path / "d")])
     assert missing.exit_code == 2
     assert trajectory.schemas()["trajectory-result"].model_json_schema(by_alias=True)["title"] == "TrajectoryResult"
+
+
+def test_cli_unreachable_class_is_infeasible_exit_3(tmp_path: Path) -> None:
+    world = tmp_path / "wall.yaml"
+    world.write_text("workspace: {xmin: 0, ymin: 0, xmax: 10, ymax: 10}\n"
+                     "grid: {resolution: 0.2}\n"
+                     "obstacles:\n  - {type: polygon, points: [[4, 0], [6, 0], [6, 8], [4, 8]]}\n"
+                     "robots:\n  - {start: [1, 1], goal: [9, 1]}\n")
+    out = tmp_path / "run"
+    r = CliRunner().invoke(_app(), ["plan-trajectory", str(world), "--class", "[0]", "--out", str(out)])
+    assert r.exit_code == 3, r.output
+    data = json.loads((out / "plan.json").read_text())
+    assert data["status"] == "infeasible" and data["trajectories"] == []
+    ok = CliRunner().invoke(_app(), ["plan-trajectory", str(world), "--class", "all", "--time-limit", "0.3",
+                                     "--out", str(tmp_path / "run2")])
+    assert ok.exit_code == 0, ok.output
+    assert (tmp_path / "run2" / "speed.png").is_file()

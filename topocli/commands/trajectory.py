@@ -105,12 +105,17 @@ def register(app: typer.Typer) -> None:
 
                 plot_trajectories(w, result, path)
 
+            def render_speed(path: Path) -> None:
+                from topocli.plots.trajectory import plot_trajectories
+
+                plot_trajectories(w, result, path, color_by="speed")
+
             def render_anytime(path: Path) -> None:
                 from topocli.plots.trajectory import plot_anytime
 
                 plot_anytime(result, path)
 
-            return result, {"plot.png": render, "anytime.png": render_anytime}
+            return result, {"plot.png": render, "speed.png": render_speed, "anytime.png": render_anytime}
 
         execute("plan-trajectory", compute, inputs=[world] if world.is_file() else [], options=options, out=out,
                 json_out=json_out, seed=seed)
