@@ -11,6 +11,8 @@ $(STAMP): requirements.lock pyproject.toml
 	$(BIN)/python -m pip install -q --upgrade pip >/dev/null 2>&1 || true
 	$(BIN)/python -m pip install -q -r requirements.lock
 	$(BIN)/python -m pip install -q --no-deps -e .
+	@echo "compiling the search kernel once (numba, cached on disk)..."
+	$(BIN)/python -m topocli.search.fast
 	touch $(STAMP)
 
 demo: $(STAMP)

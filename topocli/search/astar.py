@@ -70,6 +70,7 @@ class ClassSearch:
     goal_letters: dict[int, tuple[int, ...]] = field(default_factory=dict)
     per_goal: bool = False
     progress: Callable[[int], None] | None = None
+    engine: str = "auto"  # "python", "compiled" (numba) or "auto": compiled where it applies
     table: WordTrie | VectorTable = field(init=False)
     stats: SearchStats = field(init=False, default_factory=SearchStats)
 
@@ -79,22 +80,72 @@ class ClassSearch:
             raise ValueError(f"unknown invariant {self.invariant!r}")
         self.table = WordTrie(n) if self.invariant == "homotopy" else VectorTable(n)
 
-    def heuristic_values(self) -> list[float]:
+    def heuristic_values(self) -> np.ndarray:
         """Admissible, consistent estimate of the cost to the nearest goal, per cell."""
         g = self.graph
         if self.heuristic == "none":
-            return [0.0] * g.n_cells
+            return np.zeros(g.n_cells)
         if self.heuristic == "euclid":
             xy = g.coords(np.arange(g.n_cells))
             gx = g.coords(np.asarray(self.goals))
             d = np.full(g.n_cells, np.inf)
             for p in gx:
                 d = np.minimum(d, np.hypot(xy[:, 0] - p[0], xy[:, 1] - p[1]))
-            return d.tolist()
-        return plain_distances(g, self.goals).tolist()
+            return d
+        return plain_distances(g, self.goals)
 
     def __iter__(self) -> Iterator[FoundClass]:
-        return self._run()
+        return self._run_compiled() if self._use_compiled() else self._run()
+
+    def _use_compiled(self) -> bool:
+        applies = self.invariant == "homotopy" and self.k is not None and not self.per_goal
+        if self.engine == "python" or not applies:
+            if self.engine == "compiled" and not applies:
+                raise ValueError("the compiled engine does homotopy searches with a finite k, "
+                                 "one class per goal")
+            return False
+        try:
+            import numba  # noqa: F401
+        except ImportError:
+            if self.engine == "compiled":
+                raise
+            return False
+        return True
+
+    def _run_compiled(self) -> Iterator[FoundClass]:
+        from topocli.search import fast
+
+        g_graph = self.graph
+        N = g_graph.n_cells
+        let_idx, let_ptr, let_vals = fast.flat_letters(g_graph.letters, N * 8)
+        tail_idx, tail_ptr, tail_vals = fast.flat_letters(
+            {v: tuple(t) for v, t in self.goal_letters.items() if t}, N)
+        is_goal = np.zeros(N, dtype=np.bool_)
+        is_goal[np.asarray(self.goals, dtype=np.int64)] = True
+        k = int(self.k)
+        prune = bool(self.prune and not self.exclude and self.target is None and not self.no_repeat)
+        table = self.table
+        target = np.asarray(table.word(self.target) if self.target is not None else (), dtype=np.int64)
+        excl_ptr, excl_vals = fast.flat_words([table.word(w) for w in sorted(self.exclude)])
+        h = np.asarray(self.heuristic_values(), dtype=np.float64)
+        cost, goal, word, path_ptr, path_vals, st, parent, last = fast.search_homotopy(
+            np.asarray(g_graph.mask, dtype=np.int64), np.asarray(g_graph.offsets(), dtype=np.int64),
+            np.asarray(g_graph.step_costs(), dtype=np.float64), let_idx, let_ptr, let_vals, h,
+            np.int64(self.start), np.asarray(self.start_letters, dtype=np.int64), is_goal, tail_idx,
+            tail_ptr, tail_vals, np.int64(g_graph.rays.n), np.int64(k), prune, bool(self.no_repeat),
+            np.int64(self.max_states if self.max_states is not None else np.iinfo(np.int64).max),
+            float(self.max_cost), 1e-9 * g_graph.occupancy.resolution, target, self.target is not None,
+            excl_ptr, excl_vals)
+        stats = self.stats
+        stats.expanded, stats.pushed, stats.pruned = int(st[0]), int(st[1]), int(st[2])
+        stats.truncated, stats.exhausted, stats.max_cost_reached = bool(st[3]), bool(st[4]), bool(st[5])
+        vals = np.asarray(path_vals, dtype=np.int64)
+        ptr = np.asarray(path_ptr, dtype=np.int64)
+        parent_a, last_a = np.asarray(parent), np.asarray(last)
+        for i in range(len(cost)):
+            wid = table.intern(fast.word_of(int(word[i]), parent_a, last_a))
+            yield FoundClass(cost=float(cost[i]), signature_id=wid, goal=int(goal[i]),
+                             vertices=vals[ptr[i]:ptr[i + 1]].tolist())
 
     def _run(self) -> Iterator[FoundClass]:  # noqa: C901 - the hot loop, kept flat on purpose
         g_graph = self.graph
@@ -108,7 +159,7 @@ class ClassSearch:
         offs = g_graph.offsets()
         costs = g_graph.step_costs()
         dirs_of = [tuple((d * 1, offs[d], costs[d]) for d in range(8) if m >> d & 1) for m in range(256)]
-        h = self.heuristic_values()
+        h = self.heuristic_values().tolist()
         is_goal = bytearray(N)
         for v in self.goals:
             is_goal[v] = 1

@@ -1,0 +1,66 @@
+"""The compiled (numba) search and the reference Python search agree exactly."""
+
+from pathlib import Path
+
+import pytest
+
+from topocli.search.astar import ClassSearch
+from topocli.search.classes import build_graph
+from topocli.world.load import load_world
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def both(graph, s, g, **kw):
+    out = []
+    for engine in ("python", "compiled"):
+        S = ClassSearch(graph, s, [g], engine=engine, **kw)
+        found = [(round(f.cost, 9), S.table.word(f.signature_id), tuple(f.vertices)) for f in S]
+        st = S.stats
+        out.append((found, (st.expanded, st.pushed, st.pruned, st.truncated, st.exhausted)))
+    return out
+
+
+@pytest.mark.parametrize("world,k,opts", [
+    ("maps/fig2_3.yaml", 9, {}),
+    ("maps/single_obstacle.yaml", 7, {}),
+    ("maps/corridor_disk_robot.yaml", 6, {"no_repeat": True}),
+    ("maps/two_blocks.yaml", 5, {"max_states": 500}),
+    ("maps/fig2_2.yaml", 4, {"max_cost": 12.5}),
+    ("maps/real/movingai/random-32-32-20.map", 12, {}),
+])
+def test_engines_agree(world, k, opts):
+    w = load_world(ROOT / world)
+    radius = w.robots[0].radius if w.robots else 0.0
+    graph = build_graph(w, None, None, radius)
+    if w.robots:
+        s, g = graph.vertex_at(w.robots[0].start), graph.vertex_at(w.robots[0].goal)
+    else:  # the free cell farthest from the first free cell
+        import numpy as np
+        from topocli.search.astar import plain_distances
+
+        s = int(np.nonzero(graph.free)[0][0])
+        d = plain_distances(graph, [s])
+        g = int(np.argmax(np.where(np.isfinite(d), d, -1)))
+    py, nb = both(graph, s, g, k=k, **opts)
+    assert py[0], "the search found nothing"
+    assert py == nb
+
+
+def test_engines_agree_on_target_and_exclusion():
+    w = load_world(ROOT / "maps/fig2_3.yaml")
+    graph = build_graph(w, None, None, 0.0)
+    s, g = graph.vertex_at(w.robots[0].start), graph.vertex_at(w.robots[0].goal)
+    ref = ClassSearch(graph, s, [g], k=4, engine="python")
+    words = [ref.table.word(f.signature_id) for f in ref]
+    for engine_kw in ({"target": words[2]}, {"exclude": words[:2]}):
+        res = []
+        for engine in ("python", "compiled"):
+            S = ClassSearch(graph, s, [g], k=2, engine=engine)
+            if "target" in engine_kw:
+                S.target = S.table.intern(engine_kw["target"])
+            else:
+                S.exclude = frozenset(S.table.intern(x) for x in engine_kw["exclude"])
+            res.append([(round(f.cost, 9), S.table.word(f.signature_id)) for f in S])
+        assert res[0] == res[1]
+    assert res[0][0][1] == words[2]

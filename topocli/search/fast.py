@@ -1,0 +1,257 @@
+"""The homotopy A* of ``astar.ClassSearch`` compiled with numba: the same algorithm, state
+encoding, tie-breaking, equal-f stack and per-vertex pruning, over flat arrays.
+
+Why by hand and compiled: this loop is the whole cost of `topocli classes`, and pure Python
+tops out near 100,000 expansions per second; no library offers A* over a lazily built product
+graph with interned words. ``astar.ClassSearch`` stays the reference (and the engine for
+homology, for incremental consumers, and where numba is missing); tests check both agree.
+The compiled code is cached on disk (``cache=True``), so only the first run pays for it.
+"""
+
+from __future__ import annotations
+
+import heapq
+
+import numpy as np
+from numba import njit, types
+from numba.typed import Dict, List
+
+
+_I64 = types.int64
+_APPEND_SIG = _I64(_I64, _I64, types.ListType(_I64), types.ListType(_I64), types.ListType(types.boolean),
+                   types.DictType(_I64, _I64), _I64, _I64)
+
+
+# An explicit signature: numba cannot infer the type of a loop-carried word id otherwise.
+@njit(_APPEND_SIG, cache=True)
+def _append(w, x, parent, last, repeat, children, n, stride):
+    if last[w] == -x:
+        return parent[w]
+    key = w * stride + x + n
+    c = children.get(key, -1)
+    if c == -1:
+        c = len(parent)
+        rep = repeat[w]
+        if not rep:
+            ax = abs(x)
+            u = w
+            while u > 0:
+                if abs(last[u]) == ax:
+                    rep = True
+                    break
+                u = parent[u]
+        parent.append(w)
+        last.append(x)
+        repeat.append(rep)
+        children[key] = c
+    return c
+
+
+@njit(cache=True)
+def _intern(letters, lo, hi, parent, last, repeat, children, n, stride):
+    w = np.int64(0)
+    for i in range(lo, hi):
+        w = _append(w, letters[i], parent, last, repeat, children, n, stride)
+    return w
+
+
+@njit(cache=True)
+def _ints(lst):
+    out = np.empty(len(lst), dtype=np.int64)
+    for i in range(len(lst)):
+        out[i] = lst[i]
+    return out
+
+
+@njit(cache=True)
+def _floats(lst):
+    out = np.empty(len(lst), dtype=np.float64)
+    for i in range(len(lst)):
+        out[i] = lst[i]
+    return out
+
+
+@njit(cache=True)
+def search_homotopy(mask, offs, costs, let_idx, let_ptr, let_vals, h, start, start_letters,
+                    is_goal, tail_idx, tail_ptr, tail_vals, n_rays, k, prune, no_repeat,
+                    max_states, bound, eps, target_letters, has_target, excl_ptr, excl_vals):
+    """Run the search; returns arrays (costs, goals, word ids, path ptr, path vertices, stats,
+    trie parent, trie last letter)."""
+    N = mask.shape[0]
+    stride = 2 * n_rays + 1
+    parent = List.empty_list(types.int64)
+    parent.append(-1)
+    last = List.empty_list(types.int64)
+    last.append(0)
+    repeat = List.empty_list(types.boolean)
+    repeat.append(False)
+    children = Dict.empty(key_type=types.int64, value_type=types.int64)
+    target = np.int64(-1)
+    if has_target:
+        target = _intern(target_letters, 0, len(target_letters), parent, last, repeat, children, n_rays, stride)
+    excluded = Dict.empty(key_type=types.int64, value_type=types.boolean)
+    for e in range(len(excl_ptr) - 1):
+        excluded[_intern(excl_vals, excl_ptr[e], excl_ptr[e + 1], parent, last, repeat, children,
+                         n_rays, stride)] = True
+    out_cost = List.empty_list(types.float64)
+    out_goal = List.empty_list(types.int64)
+    out_word = List.empty_list(types.int64)
+    path_ptr = List.empty_list(types.int64)
+    path_ptr.append(0)
+    path_vals = List.empty_list(types.int64)
+    # stats: expanded, pushed, pruned, truncated, exhausted, max_cost_reached
+    stats = np.zeros(6, dtype=np.int64)
+    w0 = _intern(start_letters, 0, len(start_letters), parent, last, repeat, children, n_rays, stride)
+    if no_repeat and repeat[w0]:
+        stats[4] = 1
+        return (_floats(out_cost), _ints(out_goal), _ints(out_word), _ints(path_ptr), _ints(path_vals),
+                stats, _ints(parent), _ints(last))
+    g = Dict.empty(key_type=types.int64, value_type=types.float64)
+    par = Dict.empty(key_type=types.int64, value_type=types.int64)
+    key0 = w0 * N + start
+    g[key0] = 0.0
+    par[key0] = -1
+    heap = [(h[start], -0.0, key0)]
+    stack = [(0.0, 0.0, key0)]
+    stack.pop()
+    visits = np.zeros(N, dtype=np.int32)
+    seen = Dict.empty(key_type=types.int64, value_type=types.boolean)
+    expanded = 0
+    pushed = 1
+    pruned = 0
+    n_found = 0
+    while True:
+        if len(stack) > 0:
+            f, ng, key = stack.pop()
+        elif len(heap) > 0:
+            f, ng, key = heapq.heappop(heap)
+        else:
+            stats[4] = 1
+            break
+        gk = -ng
+        if gk > g[key]:
+            continue
+        v = key % N
+        if prune:
+            if visits[v] >= k:
+                pruned += 1
+                continue
+            visits[v] += 1
+        if f > bound:
+            stats[5] = 1
+            break
+        if expanded >= max_states:
+            stats[3] = 1
+            break
+        expanded += 1
+        w = key // N
+        if is_goal[v]:
+            wf = w
+            t = tail_idx[v]
+            if t >= 0:
+                for i in range(tail_ptr[t], tail_ptr[t + 1]):
+                    wf = _append(wf, tail_vals[i], parent, last, repeat, children, n_rays, stride)
+            if wf not in seen and not (no_repeat and repeat[wf]):
+                seen[wf] = True
+                if wf not in excluded and (not has_target or wf == target):
+                    n_found += 1
+                    out_cost.append(gk)
+                    out_goal.append(v)
+                    out_word.append(wf)
+                    kk = key
+                    start_at = len(path_vals)
+                    while kk != -1:
+                        path_vals.append(kk % N)
+                        kk = par[kk]
+                    # reverse this path in place
+                    i, j = start_at, len(path_vals) - 1
+                    while i < j:
+                        tmp = path_vals[i]
+                        path_vals[i] = path_vals[j]
+                        path_vals[j] = tmp
+                        i += 1
+                        j -= 1
+                    path_ptr.append(len(path_vals))
+                    if has_target or (k > 0 and n_found >= k):
+                        break
+        f_flat = f + eps
+        m = mask[v]
+        li = v * 8
+        for d in range(8):
+            if not (m >> d) & 1:
+                continue
+            u = v + offs[d]
+            w2 = w
+            e = let_idx[li + d]
+            if e >= 0:
+                for i in range(let_ptr[e], let_ptr[e + 1]):
+                    w2 = _append(w2, let_vals[i], parent, last, repeat, children, n_rays, stride)
+                if no_repeat and repeat[w2]:
+                    continue
+            g2 = gk + costs[d]
+            f2 = g2 + h[u]
+            if f2 > bound:
+                continue
+            k2 = w2 * N + u
+            old = g.get(k2, np.inf)
+            if g2 < old - eps:
+                g[k2] = g2
+                par[k2] = key
+                if f2 <= f_flat:
+                    stack.append((f2, -g2, k2))
+                else:
+                    heapq.heappush(heap, (f2, -g2, k2))
+                pushed += 1
+    stats[0] = expanded
+    stats[1] = pushed
+    stats[2] = pruned
+    # Plain arrays out: touching numba's typed containers from Python would compile more code.
+    return (_floats(out_cost), _ints(out_goal), _ints(out_word), _ints(path_ptr), _ints(path_vals),
+            stats, _ints(parent), _ints(last))
+
+
+def flat_letters(mapping: dict[int, tuple[int, ...]], size: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A dict key -> letters as (index per key or -1, ptr, values) arrays."""
+    idx = np.full(size, -1, dtype=np.int64)
+    ptr = [0]
+    vals: list[int] = []
+    for i, (key, word) in enumerate(mapping.items()):
+        idx[key] = i
+        vals.extend(word)
+        ptr.append(len(vals))
+    return idx, np.asarray(ptr, dtype=np.int64), np.asarray(vals, dtype=np.int64)
+
+
+def flat_words(words: list[tuple[int, ...]]) -> tuple[np.ndarray, np.ndarray]:
+    ptr = [0]
+    vals: list[int] = []
+    for w in words:
+        vals.extend(w)
+        ptr.append(len(vals))
+    return np.asarray(ptr, dtype=np.int64), np.asarray(vals, dtype=np.int64)
+
+
+def word_of(w: int, parent, last) -> tuple[int, ...]:
+    out = []
+    while w > 0:
+        out.append(int(last[w]))
+        w = int(parent[w])
+    return tuple(reversed(out))
+
+
+def warm_up() -> None:
+    """Compile (or load from the on-disk cache) the kernel with a search on a tiny grid."""
+    from topocli.search.astar import ClassSearch
+    from topocli.search.classes import build_graph
+    from topocli.world.model import World
+
+    world = World.model_validate({"workspace": {"xmin": 0, "ymin": 0, "xmax": 4, "ymax": 4},
+                                  "grid": {"resolution": 1.0},
+                                  "obstacles": [{"type": "disk", "center": [2.0, 2.0], "radius": 0.4}]})
+    graph = build_graph(world, None, None, 0.0)
+    list(ClassSearch(graph, graph.vertex_at((0.5, 0.5)), [graph.vertex_at((3.5, 3.5))], k=2,
+                     engine="compiled"))
+
+
+if __name__ == "__main__":
+    warm_up()
