@@ -19,6 +19,7 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+BEFORE_BUDGET = 3_000_000  # state budget of the unpruned, Euclidean-heuristic comparison run
 
 CASES = [
     # name, world file, K, start, goal
@@ -43,6 +44,9 @@ def one_case(world: str, k: int, start: str | None, goal: str | None, heuristic:
     g = tuple(map(float, goal.split(","))) if goal else tuple(w.robots[0].goal)
     sv, gv = endpoint_vertex(graph, w, s, "start"), endpoint_vertex(graph, w, g, "goal")
     search = ClassSearch(graph, sv, [gv], k=k, heuristic=heuristic, prune=prune, max_states=max_states)
+    from topocli.search import fast
+
+    fast.warm_up()  # load the compiled kernel before timing
     t0 = time.perf_counter()
     found = list(search)
     t_search = time.perf_counter() - t0
@@ -50,7 +54,15 @@ def one_case(world: str, k: int, start: str | None, goal: str | None, heuristic:
     return {"grid": f"{graph.nx}x{graph.ny}", "obstacles": graph.rays.n, "k": k, "found": len(found),
             "expanded": search.stats.expanded, "pushed": search.stats.pushed, "pruned": search.stats.pruned,
             "build_s": t_build, "search_s": t_search, "rate": search.stats.expanded / max(t_search, 1e-9),
-            "rss_mib": rss_mib, "costs": [round(f.cost, 3) for f in found[:3]]}
+         "rss_mib": rss_mib, "costs": [round(f.cost, 3) for f in found[:3]]}
+
+
+def _has_numba() -> bool:
+    try:
+        import numba  # noqa: F401
+        return True
+    except ImportError:
+        return False
 
 
 def child(args: list[str]) -> dict:
@@ -64,15 +76,20 @@ def child(args: list[str]) -> dict:
 def main() -> None:
     quick = "--quick" in sys.argv
     cases = CASES[:2] if quick else CASES
+    print(f"engine: {'compiled (numba)' if _has_numba() else 'python'}; search seconds include the exact-distance "
+          "heuristic (one scipy Dijkstra)\n")
     print("| case | grid | obstacles | K | expanded | search s | expansions/s | build s | peak RSS MiB "
           "| expanded without pruning, Euclidean h | its seconds |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")
     for name, world, k, s, g in cases:
         a = child([world, k, s, g, "exact", True])
-        b = child([world, k, s, g, "euclid", False])
-        assert a["costs"] == b["costs"], (a["costs"], b["costs"])
+        b = child([world, k, s, g, "euclid", False, BEFORE_BUDGET])
+        truncated = b["found"] < k
+        if not truncated:
+            assert a["costs"] == b["costs"], (a["costs"], b["costs"])
+        before = f"{'>= ' if truncated else ''}{b['expanded']:,}{' (budget hit)' if truncated else ''}"
         print(f"| {name} | {a['grid']} | {a['obstacles']} | {k} | {a['expanded']:,} | {a['search_s']:.2f} | "
-              f"{a['rate']:,.0f} | {a['build_s']:.2f} | {a['rss_mib']:.0f} | {b['expanded']:,} | {b['search_s']:.2f} |")
+              f"{a['rate']:,.0f} | {a['build_s']:.2f} | {a['rss_mib']:.0f} | {before} | {b['search_s']:.2f} |")
     # The whole command, start-up included.
     t0 = time.perf_counter()
     r = subprocess.run([sys.executable, "-m", "topocli", "classes", "maps/bench/random400_20.yaml", "-k", "20",

@@ -196,3 +196,10 @@ def test_reference_points_moved_off_vertices_are_reported():
     graph = build_graph(world, None, None, 0.0)
     xy = graph.coords(np.nonzero(graph.free)[0])
     assert not graph.rays.on_ray(xy).any()
+
+
+def test_geojson_and_yaml_versions_of_a_world_give_the_same_classes():
+    a = find_classes(load_world(ROOT / "maps" / "two_blocks.yaml"), ClassesRequest(k=4))
+    b = find_classes(load_world(ROOT / "maps" / "two_blocks.geojson"), ClassesRequest(k=4))
+    assert [c.cost for c in a.classes] == pytest.approx([c.cost for c in b.classes])
+    assert [c.h for c in a.classes] == [c.h for c in b.classes]

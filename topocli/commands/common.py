@@ -46,6 +46,45 @@ def parse_floats(text: str, option: str, count: int | None = None) -> tuple[floa
     return values
 
 
+class Progress:
+    """A one-line progress display on stderr, only when stderr is a terminal.
+
+    Shows the elapsed time (a thread redraws it, so it also moves while compiled code runs)
+    and, when ``update`` is called, a count of expanded states.
+    """
+
+    def __init__(self, label: str = "searching") -> None:
+        self.label = label
+        self.count: int | None = None
+        self.active = sys.stderr.isatty()
+        self._stop = None
+
+    def update(self, count: int) -> None:
+        self.count = count
+
+    def __enter__(self) -> "Progress":
+        if self.active:
+            import threading
+
+            self._stop = threading.Event()
+            t0 = time.perf_counter()
+
+            def draw() -> None:
+                while not self._stop.wait(0.25):
+                    states = f", {self.count:,} states expanded" if self.count is not None else ""
+                    sys.stderr.write(f"\r  {self.label}... {time.perf_counter() - t0:.1f} s{states}   ")
+                    sys.stderr.flush()
+
+            threading.Thread(target=draw, daemon=True).start()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if self._stop is not None:
+            self._stop.set()
+            sys.stderr.write("\r" + " " * 70 + "\r")
+            sys.stderr.flush()
+
+
 def execute(
     command: str,
     compute: Callable[[], tuple[BaseModel, dict[str, Callable[[Path], None]]]],

@@ -9,7 +9,7 @@ from typing import Optional
 
 import typer
 
-from topocli.commands.common import execute, fail, parse_point
+from topocli.commands.common import Progress, execute, fail, parse_point
 from topocli.errors import InputError
 
 WORLD_ARG = typer.Argument(..., help="World file: YAML, GeoJSON, ROS map_server YAML (+PGM) or MovingAI .map")
@@ -20,17 +20,6 @@ def load(world_file: Path, min_area: float | None = None):
     from topocli.world.load import load_world
 
     return load_world(world_file, min_obstacle_area=min_area)
-
-
-def _progress_printer():
-    if not sys.stderr.isatty():
-        return None
-
-    def show(expanded: int) -> None:
-        sys.stderr.write(f"\r  searching... {expanded:,} states expanded")
-        sys.stderr.flush()
-
-    return show
 
 
 def classes(
@@ -67,9 +56,8 @@ def classes(
                              invariant=invariant, max_cost=max_cost, no_repeat=no_repeat,
                              max_states=max_states, target=target, exclude=list(exclude),
                              resolution=resolution, connectivity=connectivity)
-        result = find_classes(world, req, progress=_progress_printer())
-        if sys.stderr.isatty():
-            sys.stderr.write("\n")
+        with Progress("searching") as bar:
+            result = find_classes(world, req, progress=bar.update if bar.active else None)
         return result, {"plot.png": lambda p: plot_classes(result, world, p)}
 
     execute("classes", compute, inputs=_inputs(world_file), out=out, json_out=json_out,

@@ -71,7 +71,7 @@ def _floats(lst):
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)  # nogil: the CLI's progress thread keeps drawing meanwhile
 def search_homotopy(mask, offs, costs, let_idx, let_ptr, let_vals, h, start, start_letters,
                     is_goal, tail_idx, tail_ptr, tail_vals, n_rays, k, prune, no_repeat,
                     max_states, bound, eps, target_letters, has_target, excl_ptr, excl_vals):
