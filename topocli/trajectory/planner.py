@@ -324,11 +324,28 @@ def _guided(ctx: Context, guide: np.ndarray, time_limit: float,
                                            iterations=iterations))
 
 
+def face_normals(ctx: Context) -> list[np.ndarray]:
+    """Per obstacle the outward normals of its faces (disks: the circumscribed octagon's)."""
+    from topocli.trajectory.cells import build_arrangement
+
+    arr = build_arrangement(ctx.obstacles, ctx.world.workspace, ctx.radius + ctx.pad)
+    return [arr.U[arr.owner == i] for i in range(arr.n_obstacles)]
+
+
 def _solve_class(ctx: Context, guide: np.ndarray, H: list[int], h: list[int] | None,
                  guide_time: float) -> ClassSolution | None:
     method = ctx.req.method
     if method == "guided":
-        sol = _guided(ctx, guide, ctx.req.time_limit)
+        # Two corridors: max-margin lines in any direction, and lines restricted to the obstacles'
+        # faces (the cells of eq. 3.1.1); they lead to different local optima: keep the cheaper.
+        sol = _guided(ctx, guide, 0.5 * ctx.req.time_limit)
+        try:
+            alt = _guided(ctx, guide, 0.5 * ctx.req.time_limit, face_normals(ctx))
+        except (_SegmentsError, ValueError):
+            alt = None
+        if alt is not None and (sol is None or alt.cost < sol.cost):
+            alt.solver.name += " (face-restricted corridor)"
+            sol = alt
     elif method == "homotopy":
         from topocli.trajectory.homotopy_words import solve_homotopy
 
