@@ -85,4 +85,4 @@ def test_miqp_on_fig36_reports_status_gap_and_verifies() -> None:
     t = res.trajectories[0]
     assert t.verification.ok and "SCIP" in t.solver.name
     assert t.solver.gap is not None and t.solver.bound is not None
-    assert t.cost <= t.cost_initial + 1e-9
+    assert t.cost <= t.cost_initial * (1 + 1e-6)

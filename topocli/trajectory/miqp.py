@@ -39,7 +39,7 @@ from topocli.trajectory.bernstein import basis, cost_matrix
 from topocli.trajectory.cells import Arrangement, build_arrangement
 from topocli.trajectory.check import sample
 from topocli.trajectory.model import SolverInfo
-from topocli.trajectory.qp import equality_system
+from topocli.trajectory.qp import equality_system, trajectory_cost
 
 if TYPE_CHECKING:
     from topocli.trajectory.planner import ClassSolution, Context
@@ -347,7 +347,8 @@ def solve_miqp(ctx: "Context", guide: np.ndarray,
         base.gap = float(info["gap"]) if np.isfinite(info["gap"]) else None
         base.bound = float(info["dual"])
         base.iterations = int(info.get("n_binaries", 0))
-        return ClassSolution(control=info["control"], durations=warm.durations, cost=float(info["primal"]),
+        cost = trajectory_cost(info["control"], warm.durations, req.order)  # not the epigraph variable
+        return ClassSolution(control=info["control"], durations=warm.durations, cost=cost,
                              cost_initial=warm.cost, status=status, solver=base, anytime=hist, regions=None)
     if info:
         base.gap = float(info["gap"]) if "gap" in info and np.isfinite(info["gap"]) else None
