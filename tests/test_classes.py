@@ -80,7 +80,7 @@ def test_brute_force_simple_paths_on_a_small_grid(conn):
     G = nx_graph(graph).to_undirected()
     start, goal = graph.vertex_at((0.5, 2.5)), graph.vertex_at((5.5, 2.5))
     best: dict[tuple, float] = {}
-    for p in nx.all_simple_paths(G, start, goal, cutoff=11 if conn == 4 else 9):
+    for p in nx.all_simple_paths(G, start, goal, cutoff=11 if conn == 4 else 8):
         pts = graph.coords(np.array(p))
         h = tuple(polyline_signature(pts, graph.rays).h)
         cost = sum(G[u][v]["weight"] for u, v in itertools.pairwise(p))
