@@ -5,7 +5,8 @@
     .venv/bin/python benchmarks/separate.py --make-maps    # rewrite maps/separate/*.yaml (seeded)
 
 Each row runs one planner on one world in a fresh process (so peak memory is that run's alone:
-``resource.getrusage`` max RSS of the child and of its worker processes) and prints states
+``resource.getrusage`` max RSS of the child, plus that of each search process for the decoupled
+planner: an upper bound, since forked processes share their parent's pages) and prints states
 expanded per search, the planner's seconds (grid and graph set-up included; tightening,
 verification excluded), the whole library call's seconds, and peak memory beside the thesis's
 figures.
@@ -101,7 +102,9 @@ self_kb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 kids_kb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
 print(json.dumps({{"status": r.status, "cost": r.cost, "seconds": dt, "search_seconds": r.stats.seconds,
                   "states": [s.expanded for s in r.stats.searches], "searches": len(r.stats.searches),
-                  "verified": r.verification.ok, "peak_mb": max(self_kb, kids_kb) / 1024}}))
+                  "verified": r.verification.ok,
+                  "peak_mb": self_kb / 1024 + sum(r.stats.worker_peak_mib) if r.stats.worker_peak_mib
+                  else max(self_kb, kids_kb) / 1024}}))
 """
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)
     if out.returncode != 0:

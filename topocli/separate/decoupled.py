@@ -47,6 +47,7 @@ class DecoupledOutcome:
     pairs_checked: int
     cell_counts: list[list[int] | None] = field(default_factory=lambda: [None, None])
     truncated: bool = False
+    worker_peak_mib: list[float] = field(default_factory=list)
 
 
 def _make_search(problem: Problem, robot: int, bound, max_states: int | None, count: bool) -> RobotSearch:
@@ -93,7 +94,7 @@ class _Matcher:
         return lim - self.problem.stub_cost[robot]
 
 
-def plan_decoupled(problem: Problem, order: CostOrder = "sum", max_states: int | None = 2_000_000,
+def plan_decoupled(problem: Problem, order: CostOrder = "sum", max_states: int | None = 1_000_000,
                    workers: Workers = "processes", count_cells: bool = True,
                    progress: Callable[[str], None] | None = None) -> DecoupledOutcome:
     """Run the decoupled planner.
@@ -187,7 +188,10 @@ def _worker(problem: Problem, k: int, shared, max_states, count_cells, out) -> N
             if b.cost > shared.value:
                 break
     finally:
-        out.put(("done", k, (search.stats, search.cell_counts)))
+        import resource
+
+        peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+        out.put(("done", k, (search.stats, search.cell_counts, peak)))
 
 
 def _processes(problem: Problem, matcher: _Matcher, max_states, count_cells) -> DecoupledOutcome:
@@ -205,13 +209,21 @@ def _processes(problem: Problem, matcher: _Matcher, max_states, count_cells) -> 
         p.start()
     stats: list = [None, None]
     counts: list = [None, None]
+    peaks: list = [0.0, 0.0]
     done = 0
     try:
         while done < 2:
-            kind, k, payload = q.get()
+            try:
+                kind, k, payload = q.get(timeout=1.0)
+            except _queue.Empty:
+                dead = [i for i, p in enumerate(procs) if not p.is_alive() and stats[i] is None]
+                if dead and q.empty():
+                    raise RuntimeError(f"the search process of robot {dead[0] + 1} died "
+                                       f"(exit code {procs[dead[0]].exitcode}); try --workers serial")
+                continue
             if kind == "done":
                 done += 1
-                stats[k], counts[k] = payload
+                stats[k], counts[k], peaks[k] = payload
                 continue
             cost, side, word, vertex, vertices, dk = payload
             if cost <= shared[k].value:
@@ -224,4 +236,6 @@ def _processes(problem: Problem, matcher: _Matcher, max_states, count_cells) -> 
             p.join(timeout=5)
             if p.is_alive():
                 p.terminate()
-    return _outcome(matcher, stats, counts)
+    result = _outcome(matcher, stats, counts)
+    result.worker_peak_mib = peaks
+    return result

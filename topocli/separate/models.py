@@ -68,6 +68,7 @@ class SeparateStats(BaseModel):
     pairs_checked: int = 0
     classes_found: list[int] = Field(default_factory=list)
     pairs_tried: list[PairTried] = Field(default_factory=list)
+    worker_peak_mib: list[float] = Field(default_factory=list, description="peak RSS of each search process")
 
 
 class SeparateVerification(BaseModel):

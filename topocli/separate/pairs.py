@@ -7,7 +7,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Literal
 
-from topocli.separate.conditions import separating_targets
 from topocli.separate.problem import Problem
 from topocli.topology.homotopy import hurewicz
 
@@ -41,7 +40,7 @@ class PairIndex:
     by_share: list[dict[tuple[int, tuple[int, ...]], list]] = field(init=False)
 
     def __post_init__(self) -> None:
-        self.targets = separating_targets(self.problem.kinds, self.problem.enclose)
+        self.targets = list(self.problem.targets)
         self.by_share = [{}, {}]
 
     def add(self, robot: int, side: int, share: tuple[int, ...], item) -> list:

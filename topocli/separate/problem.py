@@ -12,7 +12,7 @@ from topocli.errors import InputError
 from topocli.search.astar import plain_distances
 from topocli.search.classes import build_graph
 from topocli.search.graph import GridGraph
-from topocli.separate.conditions import Enclose
+from topocli.separate.conditions import Enclose, separating_targets
 from topocli.topology.homotopy import Word, hurewicz, reduce_word
 from topocli.topology.rays import RaySet
 from topocli.world.geometry import obstacle_shape
@@ -44,6 +44,8 @@ class Problem:
     bottom_H: dict[tuple[int, int], tuple[int, ...]]
     dist: tuple[dict[int, np.ndarray], dict[int, np.ndarray]]
     radius: float
+    targets: list[tuple[int, ...]] = field(default_factory=list)
+    joined: list[list[str]] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
 
     @property
@@ -211,6 +213,10 @@ def build_problem(world: World, enclose: Enclose = "either", resolution: float |
             xa = ws.xmin if a == LEFT else ws.xmax
             xb = ws.xmin if b == LEFT else ws.xmax
             bottom_H[(a, b)] = hurewicz(rays.segment_letters((xa, ws.ymin), (xb, ws.ymin)), rays.n)
+    joined = joined_objects(graph, world, cable)
+    index_of = {ob.id: i for i, ob in enumerate(world.obstacles)}
+    targets = [t for t in separating_targets(kinds, enclose)
+               if all(len({t[index_of[o]] for o in group}) == 1 for group in joined)]
     notes = list(world.notes)
     for m in graph.moves:
         notes.append(f"reference point of {m.obstacle} moved from ({m.old[0]:.6g}, {m.old[1]:.6g}) to "
@@ -221,4 +227,35 @@ def build_problem(world: World, enclose: Enclose = "either", resolution: float |
                    start_v=(v1, v2), stub_letters=(tuple(stubs[0]), tuple(stubs[1])),
                    stub_cost=(stub_cost[0], stub_cost[1]), cable=cable, cable_word=cable_word,
                    side_of=side_of, goals=goals, edge_x=edge_x, down_key=down_key,
-                   down_vectors=down_vectors, bottom_H=bottom_H, dist=dist, radius=radius, notes=notes)
+                   down_vectors=down_vectors, bottom_H=bottom_H, dist=dist, radius=radius, targets=targets,
+                   joined=joined, notes=notes)
+
+
+def joined_objects(graph: GridGraph, world: World, cable: list[tuple[float, float]]) -> list[list[str]]:
+    """Groups of objects that lie in one connected blob of blocked cells (8-connected, as
+    diagonal moves need both side cells free) which neither the initial cable nor the workspace
+    border touches. Every curve the robots can drag the cable into winds equally about the
+    objects of such a group (the final cable is homotopic to -tau1 . C . tau2, which lies in the
+    robots' free space), so no separating configuration splits a group."""
+    from scipy.ndimage import label
+
+    occ = graph.occupancy
+    labels, count = label(occ.blocked, structure=np.ones((3, 3), dtype=bool))
+    if count == 0:
+        return []
+    excluded = set(np.unique(np.concatenate([labels[0], labels[-1], labels[:, 0], labels[:, -1]])).tolist())
+    pts = np.asarray(cable, float)
+    step = occ.resolution / 4.0
+    for a, b in zip(pts[:-1], pts[1:]):
+        k = max(1, int(np.ceil(np.hypot(*(b - a)) / step)))
+        for t in np.linspace(0.0, 1.0, k + 1):
+            cell = occ.cell_of(tuple(a + t * (b - a)))
+            if cell is not None:
+                excluded.add(int(labels[cell]))
+    groups: dict[int, list[str]] = {}
+    for ob, p in zip(world.obstacles, graph.rays.points):
+        cell = occ.cell_of((float(p[0]), float(p[1])))
+        lab = int(labels[cell]) if cell is not None else 0
+        if lab and lab not in excluded:
+            groups.setdefault(lab, []).append(ob.id)  # type: ignore[arg-type]
+    return [g for g in groups.values() if len(g) > 1]

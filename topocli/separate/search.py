@@ -82,6 +82,10 @@ class RobotSearch:
     word_heuristic
         Optional ``(cell, word id) -> bound`` replacing ``heuristic`` where it is larger
         (admissible; improved states are re-opened, so it need not be consistent).
+    resumable
+        When the next state's f exceeds ``bound.value``, yield ``None`` (with ``frontier`` =
+        that f, a lower bound on every later bookmark's cost) instead of stopping; iterating
+        again resumes the search, typically after the caller raised the bound.
     """
 
     graph: GridGraph
@@ -97,6 +101,8 @@ class RobotSearch:
     target_side: int = 0
     count_cells: bool = False
     word_heuristic: Callable[[int, int], float] | None = None
+    resumable: bool = False
+    frontier: float = 0.0
     stats: RobotSearchStats = field(default_factory=RobotSearchStats)
     cell_counts: list[int] | None = None
     table: WordTrie = field(init=False)
@@ -104,10 +110,10 @@ class RobotSearch:
     def __post_init__(self) -> None:
         self.table = WordTrie(self.graph.rays.n)
 
-    def __iter__(self) -> Iterator[Bookmark]:
+    def __iter__(self) -> Iterator[Bookmark | None]:
         return self._run()
 
-    def _run(self) -> Iterator[Bookmark]:  # noqa: C901 - hot loop, flat on purpose
+    def _run(self) -> Iterator[Bookmark | None]:  # noqa: C901 - hot loop, flat on purpose
         graph = self.graph
         N = graph.n_cells
         table = self.table
@@ -139,6 +145,12 @@ class RobotSearch:
                 continue
             v = key % N
             if f > bound.value:
+                if self.resumable:  # pause: put the state back and let the caller raise the bound
+                    heappush(heap, (f, gk, key))
+                    self.frontier = f
+                    stats.expanded, stats.pushed = expanded, pushed
+                    yield None
+                    continue
                 stats.bounded = True
                 break
             if expanded >= max_states:

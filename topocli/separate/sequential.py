@@ -12,13 +12,16 @@ formed pair has exact costs and its key does not exceed that frontier bound, it 
 A real cost is the optimal path of the class, found by A* over (cell, word) whose heuristic is
 the homotopy-aware bound of the rest of the word, ``reduce(w^-1 target)``, from each cell
 (admissible; states are re-opened when improved, so optimality holds without consistency).
+These searches are resumable: a pair's inexact class is searched only until the pair stops
+being the cheapest, and the search's frontier (its smallest f) then replaces the class's
+bound, so a class that is expensive or unreachable is not searched to the end.
 """
 
 from __future__ import annotations
 
 import heapq
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 
 from topocli.errors import InputError
@@ -44,6 +47,12 @@ class ClassRecord:
     bookmark: Bookmark | None = None
     expanded: int = 0
     resolved: bool = False
+    lb: float = 0.0
+    search: RobotSearch | None = field(default=None, repr=False)
+    steps: Iterator | None = field(default=None, repr=False)
+
+    def __post_init__(self) -> None:
+        self.lb = max(self.lb, self.bound)
 
 
 @dataclass
@@ -80,12 +89,10 @@ def problem_geometry(problem: Problem) -> RayGeometry:
     return ray_geometry(problem.rays.points, shapes, problem.edge_x, ws.ymin, ws.ymax)
 
 
-def class_search(problem: Problem, geo: RayGeometry, robot: int, target: tuple[int, ...], side: int,
-                 max_states: int | None = None) -> tuple[Bookmark | None, int, bool]:
-    """Optimal path of ``robot`` to goal edge ``side`` whose word is ``target`` (grid cost only).
-
-    Returns ``(bookmark or None, states expanded, truncated)``.
-    """
+def class_searcher(problem: Problem, geo: RayGeometry, robot: int, target: tuple[int, ...], side: int,
+                   max_states: int | None = None, resumable: bool = False) -> RobotSearch:
+    """A* for the optimal path of ``robot`` to goal edge ``side`` whose word is ``target``, guided by
+    the homotopy-aware bound of the rest of the word from each cell (not started yet)."""
     g_ = problem.graph
     xy = g_.coords(list(range(g_.n_cells)))
     xs, ys = xy[:, 0].tolist(), xy[:, 1].tolist()
@@ -101,7 +108,7 @@ def class_search(problem: Problem, geo: RayGeometry, robot: int, target: tuple[i
     search = RobotSearch(graph=g_, robot=robot, start=problem.start_v[robot],
                          start_letters=problem.stub_letters[robot], side_of=problem.side_of,
                          down_key=problem.down_key, heuristic=problem.dist[robot][side].tolist(),
-                         max_states=max_states, target=target, target_side=side)
+                         max_states=max_states, target=target, target_side=side, resumable=resumable)
     table = search.table
 
     def hval(u: int, w: int) -> float:
@@ -114,6 +121,16 @@ def class_search(problem: Problem, geo: RayGeometry, robot: int, target: tuple[i
         return math.hypot(abs(xs[u] - fx) + ch, vertical_travel(cons, ys[u]))
 
     search.word_heuristic = hval
+    return search
+
+
+def class_search(problem: Problem, geo: RayGeometry, robot: int, target: tuple[int, ...], side: int,
+                 max_states: int | None = None) -> tuple[Bookmark | None, int, bool]:
+    """Optimal path of ``robot`` to goal edge ``side`` whose word is ``target`` (grid cost only).
+
+    Returns ``(bookmark or None, states expanded, truncated)``.
+    """
+    search = class_searcher(problem, geo, robot, target, side, max_states)
     found = next(iter(search), None)
     return found, search.stats.expanded, search.stats.truncated
 
@@ -164,7 +181,32 @@ def plan_sequential(problem: Problem, order: CostOrder = "sum", max_states: int 
         return (round(min(f1, f2), 9), -math.inf)
 
     def cost_of(r: ClassRecord) -> float:
-        return r.real if r.real is not None else r.bound
+        return r.real if r.real is not None else r.lb
+
+    step = 2.0 * problem.graph.occupancy.resolution
+
+    def advance(r: ClassRecord, limit: float) -> None:
+        """Run r's class search until it finds its path or its frontier passes ``limit`` (total cost)."""
+        stub = problem.stub_cost[r.robot]
+        if r.search is None:
+            r.search = class_searcher(problem, geo, r.robot, r.word, r.side, max_states, resumable=True)
+            r.steps = iter(r.search)
+        r.search.bound.value = max(limit, r.lb + step) - stub
+        item = next(r.steps, StopIteration)  # type: ignore[arg-type]
+        r.expanded = r.search.stats.expanded
+        if item is None:
+            r.lb = max(r.lb, r.search.frontier + stub)
+            return
+        r.resolved = True
+        if isinstance(item, Bookmark):
+            item.cost += stub
+            r.real, r.bookmark = item.cost, item
+        else:
+            r.real = math.inf
+            out.truncated |= r.search.stats.truncated
+        out.searches.append((r.robot, r.word, r.expanded, r.real))
+        if progress:
+            progress(f"robot {r.robot + 1} class {r.word}: {r.real} ({r.expanded} states)")
 
     def push(r1: ClassRecord, r2: ClassRecord) -> None:
         nonlocal counter
@@ -189,20 +231,12 @@ def plan_sequential(problem: Problem, order: CostOrder = "sum", max_states: int 
             if r1.resolved and r2.resolved:
                 out.best, out.key = (r1, r2), key
                 break
-            for r in (r1, r2):
+            # Advance the inexact classes only until this pair stops being the cheapest.
+            rival = min(pq[0][0] if pq else (math.inf, math.inf), frontier_key())
+            for r, other in ((r1, r2), (r2, r1)):
                 if not r.resolved:
-                    bm, exp, trunc = class_search(problem, geo, r.robot, r.word, r.side, max_states)
-                    r.resolved = True
-                    r.expanded = exp
-                    out.truncated |= trunc
-                    if bm is not None:
-                        bm.cost += problem.stub_cost[r.robot]
-                        r.real, r.bookmark = bm.cost, bm
-                    else:
-                        r.real = math.inf
-                    out.searches.append((r.robot, r.word, exp, r.real))
-                    if progress:
-                        progress(f"robot {r.robot + 1} class {r.word}: {r.real} ({exp} states)")
+                    limit = rival[0] - (cost_of(other) if order == "sum" else 0.0)
+                    advance(r, limit)
             push(r1, r2)
             continue
         # Enumerate the next word of the robot that limits the frontier.
@@ -227,4 +261,7 @@ def plan_sequential(problem: Problem, order: CostOrder = "sum", max_states: int 
             out.truncated = True
             break
     out.classes_enumerated = (n_enum[0], n_enum[1])
+    for r in records.values():  # class searches started but not finished
+        if r.search is not None and not r.resolved:
+            out.searches.append((r.robot, r.word, r.expanded, None))
     return out

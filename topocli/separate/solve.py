@@ -28,7 +28,9 @@ from topocli.topology.homotopy import format_word, hurewicz, reduce_word
 from topocli.world.geometry import obstacle_shape
 from topocli.world.model import World
 
-DEFAULT_MAX_STATES = {"joint": 3_000_000, "decoupled": 2_000_000, "sequential": 500_000}
+# Budgets that keep the peak memory under about 1.5 GiB (roughly 0.4 KiB per expanded state,
+# two searches at once for the decoupled planner).
+DEFAULT_MAX_STATES = {"joint": 3_000_000, "decoupled": 1_000_000, "sequential": 500_000}
 
 
 def simplify_collinear(points: np.ndarray) -> np.ndarray:
@@ -60,6 +62,17 @@ def _length(pts: np.ndarray) -> float:
     return float(np.sum(np.hypot(*np.diff(pts, axis=0).T))) if len(pts) > 1 else 0.0
 
 
+def _no_plan(world: World, req: SeparateRequest, problem: Problem, seconds: float, notes: list[str]) -> SeparateResult:
+    return SeparateResult(status="infeasible", world=world.name, planner=req.planner, cost_order=req.cost_order,
+                          enclose=req.enclose, ray_direction=world.ray_direction, initial_cable=problem.cable,
+                          reference_points=[ReferencePointInfo(object=ob.id, kind=ob.kind or "",
+                                                               point=(float(p[0]), float(p[1])))
+                                            for ob, p in zip(world.obstacles, problem.rays.points)],
+                          stats=SeparateStats(seconds=seconds, searches=[], states_expanded=0),
+                          verification=SeparateVerification(ok=False, problems=["no plan"]),
+                          notes=list(problem.notes) + notes)
+
+
 def separate(world: World, req: SeparateRequest) -> SeparateResult:
     """Plan two robot paths that carry the cable into a separating configuration.
 
@@ -78,10 +91,17 @@ def separate(world: World, req: SeparateRequest) -> SeparateResult:
     t0 = time.perf_counter()
     problem = build_problem(world, req.enclose, req.resolution)
     budget = req.max_states or DEFAULT_MAX_STATES[req.planner]
+    if not problem.targets:
+        return _no_plan(world, req, problem, time.perf_counter() - t0, [
+            "no separating configuration exists at this resolution: objects "
+            + "; ".join(", ".join(g) for g in problem.joined)
+            + " are joined by blocked cells, so the cable cannot be pulled between them"
+            + " (a finer --resolution or a smaller robot radius may open a gap)"])
     searches: list[SearchStat] = []
     pairs_checked = 0
     classes_found: list[int] = []
     tried: list[PairTried] = []
+    worker_peaks: list[float] = []
     cell_counts = None
     notes = list(problem.notes)
     truncated = False
@@ -113,6 +133,7 @@ def separate(world: World, req: SeparateRequest) -> SeparateResult:
         pairs_checked = out.pairs_checked
         classes_found = [len(b) for b in out.bookmarks]
         cell_counts = out.cell_counts
+        worker_peaks = out.worker_peak_mib
         if out.best is not None:
             cells = (out.best.b1.vertices, out.best.b2.vertices)
             words = (out.best.b1.word, out.best.b2.word)
@@ -137,7 +158,8 @@ def separate(world: World, req: SeparateRequest) -> SeparateResult:
         notes.append("sequential planner: robot words with no ray twice (section 6.4.3)")
     elapsed = time.perf_counter() - t0
     stats = SeparateStats(seconds=elapsed, searches=searches, states_expanded=sum(s.expanded for s in searches),
-                          pairs_checked=pairs_checked, classes_found=classes_found, pairs_tried=tried)
+                          pairs_checked=pairs_checked, classes_found=classes_found, pairs_tried=tried,
+                          worker_peak_mib=worker_peaks)
     rays = problem.rays
     refs = [ReferencePointInfo(object=ob.id, kind=ob.kind or "", point=(float(p[0]), float(p[1])))
             for ob, p in zip(world.obstacles, rays.points)]
