@@ -115,3 +115,16 @@ def test_geojson_world_with_cable_role(app, tmp_path: Path) -> None:
     ref = separate(w, SeparateRequest(workers="serial"))
     assert plan["verification"]["ok"] and abs(plan["cost"] - ref.cost) < 1e-5
     assert plan["cable"]["initial_h"] == ref.cable.initial_h
+
+
+def test_objects_joined_by_blocked_cells_are_infeasible_at_once(app, tmp_path: Path) -> None:
+    # B4 moved within 0.2 of R1: at resolution 1 their blocked cells touch, so no cable the
+    # robots drag can pass between them and the two colours cannot be separated.
+    text = SMALL.replace("center: [11.4, 4.6], radius: 1.3", "center: [7.1, 5.2], radius: 1.2")
+    res, out = _run(app, tmp_path, text, "--workers", "serial")
+    assert res.exit_code == 3, res.output
+    plan = json.loads((out / "plan.json").read_text())
+    assert plan["status"] == "infeasible" and any("joined" in n for n in plan["notes"])
+    # A finer grid opens the gap again.
+    res2, out2 = _run(app, tmp_path / "fine", text, "--workers", "serial", "--resolution", "0.1", "--cost-order", "max")
+    assert res2.exit_code == 0, res2.output
