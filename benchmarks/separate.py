@@ -41,6 +41,12 @@ ROWS = [
     ("grid400", "decoupled", "max", "490 s, 1,086,182 + 1,079,670 states"),
     ("objects11", "sequential", "max", "350 s (decoupled: out of memory)"),
     ("objects11", "decoupled", "max", "out of memory"),
+    # beyond the thesis's rows: the other cost order, and the sequential planner on the big grid
+    ("grid100", "decoupled", "sum", "-"),
+    ("grid400", "decoupled", "sum", "-"),
+    ("grid400", "sequential", "max", "-"),
+    ("objects11", "sequential", "sum", "-"),
+    ("objects11", "decoupled", "sum", "-"),
 ]
 
 
