@@ -53,6 +53,8 @@ class SearchStat(BaseModel):
 
 
 class PairTried(BaseModel):
+    """A class pair at the head of the sequential planner's queue, with its classes' costs then."""
+
     h1: str
     h2: str
     bound1: float

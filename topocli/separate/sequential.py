@@ -57,7 +57,8 @@ class ClassRecord:
 
 @dataclass
 class PairTrial:
-    """A pair popped at the head of the candidate queue (for the result and the plot)."""
+    """A pair popped at the head of the candidate queue (for the result and the plot); ``bounds``
+    are its classes' costs at that moment (lower bounds, or real costs where ``exact``)."""
 
     words: tuple[tuple[int, ...], tuple[int, ...]]
     bounds: tuple[float, float]
@@ -226,7 +227,7 @@ def plan_sequential(problem: Problem, order: CostOrder = "sum", max_states: int 
             if pair_key(c1, c2, order) != key:  # a class of it was resolved meanwhile
                 push(r1, r2)
                 continue
-            out.trials.append(PairTrial(words=(r1.word, r2.word), bounds=(r1.bound, r2.bound),
+            out.trials.append(PairTrial(words=(r1.word, r2.word), bounds=(c1, c2),
                                         exact=(r1.resolved, r2.resolved), key=key))
             if r1.resolved and r2.resolved:
                 out.best, out.key = (r1, r2), key
