@@ -178,6 +178,8 @@ def _any_vertex_on_ray(z: np.ndarray, d: tuple[float, float], xy: np.ndarray, or
     lo = np.searchsorted(lat_sorted, lat_z - slack, side="left")
     hi = np.searchsorted(lat_sorted, lat_z + slack, side="right")
     cand = order[lo:hi]
+    # Only vertices ahead of z along d can be on the ray (a vertex is never at z itself).
+    cand = cand[(xy[cand, 0] - z[0]) * d[0] + (xy[cand, 1] - z[1]) * d[1] >= 0]
     # The first chunk is a single vertex: on a lattice either the line misses every vertex or
     # hits a whole column of them, so one exact test usually settles it.
     bounds = [0, 1] + list(range(65, len(cand) + 64, 64))
@@ -185,9 +187,7 @@ def _any_vertex_on_ray(z: np.ndarray, d: tuple[float, float], xy: np.ndarray, or
         c = cand[a:b]
         if len(c) == 0:
             break
-        on_line = cross_sign(d[0], d[1], 0.0, 0.0, xy[c, 0], xy[c, 1], z[0], z[1]) == 0
-        ahead = (xy[c, 0] - z[0]) * d[0] + (xy[c, 1] - z[1]) * d[1] >= 0
-        if np.any(on_line & ahead):
+        if np.any(cross_sign(d[0], d[1], 0.0, 0.0, xy[c, 0], xy[c, 1], z[0], z[1]) == 0):
             return True
     return False
 

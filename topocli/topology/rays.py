@@ -82,9 +82,17 @@ class RaySet:
         lo, hi = np.minimum(lat_p, lat_q), np.maximum(lat_p, lat_q)
         slack = 1e-9 * (np.abs(P).max() + np.abs(Q).max() + np.abs(self.points).max() + 1e-300)
         zeta_lat = dx * self.points[:, 1] - dy * self.points[:, 0]
+        # Segments sorted by their lateral lower end: a ray's candidates are a slice of them,
+        # since no segment spans more than ``reach`` across.
+        by_lo = np.argsort(lo, kind="stable")
+        lo_sorted = lo[by_lo]
+        reach = float((hi - lo).max())
         for j in range(self.n):
             zx, zy = self.points[j]
-            near = np.nonzero((lo <= zeta_lat[j] + slack) & (hi >= zeta_lat[j] - slack))[0]
+            a = np.searchsorted(lo_sorted, zeta_lat[j] - reach - slack, side="left")
+            b = np.searchsorted(lo_sorted, zeta_lat[j] + slack, side="right")
+            near = by_lo[a:b]
+            near = np.sort(near[hi[near] >= zeta_lat[j] - slack])
             if len(near) == 0:
                 continue
             sp = cross_sign(dx, dy, 0.0, 0.0, P[near, 0], P[near, 1], zx, zy)
@@ -108,16 +116,12 @@ class RaySet:
         result: dict[int, tuple[int, ...]] = {}
         for i, hits in out.items():
             if len(hits) > 1:
-                # Parallel lines are met in the order of their lateral coordinate d x zeta,
-                # ascending when d x (q - p) > 0 along the segment, descending otherwise.
-                lateral_increasing = self._lateral_direction(P[i], Q[i]) > 0
-                hits.sort(reverse=not lateral_increasing)
+                # Parallel lines are met in the order of their lateral coordinate d x zeta. A
+                # left-to-right crossing (positive letter) moves that coordinate down, so the
+                # sign of any of the segment's letters gives the order.
+                hits.sort(reverse=hits[0][1] > 0)
             result[i] = tuple(letter for _, letter in hits)
         return result
-
-    def _lateral_direction(self, p: np.ndarray, q: np.ndarray) -> int:
-        dx, dy = self.direction
-        return int(cross_sign(dx, dy, 0.0, 0.0, q[0], q[1], p[0], p[1]))
 
     def polyline_letters(self, points: np.ndarray) -> list[int]:
         """Unreduced letters of a polyline, in order."""
