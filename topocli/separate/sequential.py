@@ -24,9 +24,9 @@ import math
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 
-from topocli.errors import InputError
 import numpy as np
 
+from topocli.errors import InputError
 from topocli.separate.heuristic import RayGeometry, enumerate_words, ray_geometry, vertical_travel, word_constraints
 from topocli.separate.pairs import CostOrder, PairIndex, pair_key, robot_vector
 from topocli.separate.problem import LEFT, RIGHT, Problem

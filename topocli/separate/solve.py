@@ -3,7 +3,6 @@ paths, pull the final cable tight, verify, and return a ``SeparateResult``."""
 
 from __future__ import annotations
 
-import math
 import time
 
 import numpy as np
@@ -211,7 +210,7 @@ def separate(world: World, req: SeparateRequest) -> SeparateResult:
                         initial_h=list(problem.cable_word), initial_H=list(problem.cable_H),
                         polyline=[(float(x), float(y)) for x, y in tight], length=_length(tight),
                         loose_length=_length(loose))
-    if not math.isclose(ver.ok and 1.0 or 0.0, 1.0):
+    if not ver.ok:
         notes.append("VERIFICATION FAILED: " + "; ".join(ver.problems))
     res = SeparateResult(status=status, cost=total, robots=robots, enclosed=enclosed, enclosed_colour=colour,
                          cable=cable, stats=stats, verification=ver, notes=notes, **base)

@@ -14,12 +14,12 @@ from collections.abc import Sequence
 import numpy as np
 
 from topocli.separate.conditions import Enclose, separates
+from topocli.separate.models import SeparateVerification
 from topocli.topology.homology import winding_numbers
 from topocli.topology.homotopy import hurewicz, reduce_word
 from topocli.topology.rays import RaySet
 from topocli.world.geometry import default_ref_point, obstacle_shape, path_clearance
 from topocli.world.model import World
-from topocli.separate.models import SeparateVerification
 
 
 def check_loop(world: World, rays: RaySet, cable: np.ndarray, path1: np.ndarray, path2: np.ndarray,
