@@ -108,3 +108,34 @@ def test_thesis_30x30_joint_and_decoupled_agree() -> None:
     assert joint.status == dec.status == "optimal"
     assert math.isclose(joint.cost, dec.cost, abs_tol=1e-6)
     assert joint.verification.ok and dec.verification.ok
+
+
+def _bench_module():
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "benchmarks" / "separate.py"
+    spec = importlib.util.spec_from_file_location("bench_separate", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)  # type: ignore[union-attr]
+    return mod
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [102, 104, 105, 106, 109, 112, 118, 120])
+def test_planners_agree_on_random_worlds(seed: int) -> None:
+    import yaml
+
+    from topocli.world.model import World
+
+    text = _bench_module().make_world(f"r{seed}", 16.0, 2, 2, seed, (0.06, 0.1), "random")
+    w = World.model_validate(yaml.safe_load(text))
+    d = separate(w, SeparateRequest(planner="decoupled", workers="serial"))
+    j = separate(w, SeparateRequest(planner="joint"))
+    s = separate(w, SeparateRequest(planner="sequential"))
+    assert d.verification.ok and j.verification.ok and s.verification.ok
+    assert math.isclose(d.cost, j.cost, abs_tol=1e-6)
+    assert s.cost >= d.cost - 1e-6  # the sequential candidates are a subset (no ray twice)
+    dm = separate(w, SeparateRequest(planner="decoupled", cost_order="max", workers="serial"))
+    sm = separate(w, SeparateRequest(planner="sequential", cost_order="max"))
+    assert sm.cost >= dm.cost - 1e-6 and dm.verification.ok and sm.verification.ok
