@@ -56,7 +56,7 @@ def plot_trajectories(world, result, path: Path, color_by: str = "class") -> Non
     if color_by == "speed" and lc_last is not None:
         fig.colorbar(lc_last, ax=ax, label="speed")
     elif result.trajectories:
-        ax.legend(fontsize=7, loc="upper left", framealpha=0.8)
+        ax.legend(fontsize=7, loc="best", framealpha=0.8)
     ax.set_title(f"{result.world}: {result.method}, {len(result.trajectories)} trajectory(ies), "
                  f"r={result.order}, t_f={result.tf:g}", fontsize=9)
     save(fig, path)
