@@ -86,3 +86,29 @@ def test_miqp_on_fig36_reports_status_gap_and_verifies() -> None:
     assert t.verification.ok and "SCIP" in t.solver.name
     assert t.solver.gap is not None and t.solver.bound is not None
     assert t.cost <= t.cost_initial * (1 + 1e-6)
+
+
+def test_flat_feedforward_on_a_circle() -> None:
+    from topocli.trajectory.flat import feedforward
+
+    R, w = 2.0, 0.5
+    t = np.linspace(0, 4, 9)
+    S = np.column_stack([t, R * np.cos(w * t), R * np.sin(w * t), -R * w * np.sin(w * t), R * w * np.cos(w * t),
+                         -R * w * w * np.cos(w * t), -R * w * w * np.sin(w * t)])
+    cols, rows = feedforward(S, "unicycle")
+    assert cols == ["t", "speed", "heading", "turn_rate"]
+    assert np.allclose([r[1] for r in rows], R * w) and np.allclose([r[3] for r in rows], w)
+    _, car = feedforward(S, "car", wheelbase=0.5)
+    assert np.allclose([r[3] for r in car], np.arctan(0.5 / R))
+    S[0, 3:5] = 0.0
+    assert feedforward(S, "unicycle")[1][0][2:] == [None, None]
+
+
+def test_proposition_321_count() -> None:
+    from topocli.trajectory.planner import proposition_321_segments
+
+    w = _world("fig3_6.yaml")
+    obs, _ = convex_obstacles(w)
+    straight = np.array([[1.0, 1.0], [9.0, 9.0]])
+    m, ns = proposition_321_segments(straight, obs, 2)
+    assert ns == 4 * (m - 1) + 1 and m >= 4
