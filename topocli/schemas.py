@@ -10,11 +10,11 @@ from pydantic import BaseModel
 
 def _models() -> dict[str, type[BaseModel]]:
     from topocli.search.classes import ClassesResult
-    from topocli.topology.signature import PathSignature
+    from topocli.topology.signature import SignatureReport
     from topocli.world.model import World
 
     models: dict[str, type[BaseModel]] = {"world": World, "classes-result": ClassesResult,
-                                          "signature": PathSignature}
+                                          "signature-result": SignatureReport}
     for name in ("trajectory", "explore", "tow", "separate"):
         try:
             module = importlib.import_module(f"topocli.commands.{name}")

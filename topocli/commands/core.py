@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
 from typing import Optional
@@ -102,11 +101,15 @@ def signature(
     except InputError as err:
         fail(err)
         return
-    data = {"schema": "topocli.signature/1", "world": world.name, **sig.model_dump(),
-            "reference_points": [[float(x), float(y)] for x, y in rays.points],
-            "ray_direction": list(world.ray_direction), "moved_reference_points": moved}
+    from topocli.topology.signature import SignatureReport
+
+    report = SignatureReport(**sig.model_dump(), world=world.name,
+                             reference_points=[(float(x), float(y)) for x, y in rays.points],
+                             ray_direction=world.ray_direction, moved_reference_points=moved)
     if json_out:
-        typer.echo(json.dumps(data, indent=1))
+        from topocli.runs import result_json
+
+        typer.echo(result_json(report), nl=False)
     else:
         typer.echo(f"H = {sig.H}")
         typer.echo(f"h = {sig.h_text}")

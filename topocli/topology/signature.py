@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
-from pydantic import BaseModel
+from pydantic import BaseModel, Field
 
 from topocli.topology.homotopy import canonical_cyclic, format_word, hurewicz, reduce_word
 from topocli.topology.rays import RaySet
@@ -35,3 +35,15 @@ def polyline_signature(points: np.ndarray, rays: RaySet) -> PathSignature:
     h = canonical_cyclic(letters) if closed else reduce_word(letters)
     return PathSignature(H=list(hurewicz(letters, rays.n)), h=list(h), h_text=format_word(h),
                          closed=closed, crossings=len(letters))
+
+
+class SignatureReport(PathSignature):
+    """What `topocli signature --json` prints (schema topocli.signature/1)."""
+
+    schema_: str = Field("topocli.signature/1", alias="schema")
+    world: str
+    reference_points: list[tuple[float, float]]
+    ray_direction: tuple[float, float]
+    moved_reference_points: list[str]
+
+    model_config = {"populate_by_name": True}
