@@ -64,3 +64,21 @@ def test_engines_agree_on_target_and_exclusion():
             res.append([(round(f.cost, 9), S.table.word(f.signature_id)) for f in S])
         assert res[0] == res[1]
     assert res[0][0][1] == words[2]
+
+
+def test_compiled_grid_distances_equal_scipy_dijkstra():
+    import numpy as np
+
+    from topocli.search import fast
+    from topocli.search.astar import plain_distances
+
+    for name in ("maps/real/movingai/den312d.map", "maps/corridor_disk_robot.yaml"):
+        w = load_world(ROOT / name)
+        graph = build_graph(w, None, None, 0.0)
+        src = [int(np.nonzero(graph.free)[0][7])]
+        a = plain_distances(graph, src)
+        b = fast.grid_distances(np.asarray(graph.mask, dtype=np.int64), np.asarray(graph.offsets(), dtype=np.int64),
+                                np.asarray(graph.step_costs()), np.asarray(src, dtype=np.int64))
+        assert np.isfinite(a).sum() > 100
+        assert np.array_equal(np.isfinite(a), np.isfinite(b))
+        assert np.allclose(a[np.isfinite(a)], b[np.isfinite(b)], rtol=1e-12, atol=1e-9)

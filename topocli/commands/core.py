@@ -50,6 +50,20 @@ def classes(
             raise InputError(f"connectivity {connectivity} is not 4 or 8", field="--connectivity")
         if resolution is not None and resolution <= 0:
             raise InputError("resolution must be positive", field="--resolution")
+        import threading
+
+        def preload() -> None:
+            # Heavy imports in a thread: they overlap the world's rasterization (numpy and
+            # shapely release the GIL) and the compiled search (which releases it too).
+            try:
+                import topocli.search.fast  # noqa: F401
+            except ImportError:
+                pass
+            from topocli.plots.common import preload as preload_matplotlib
+
+            preload_matplotlib()
+
+        threading.Thread(target=preload, daemon=True).start()
         world = load(world_file, min_area)
         req = ClassesRequest(start=parse_point(start, "--start"), goal=parse_point(goal, "--goal"), k=k,
                              invariant=invariant, max_cost=max_cost, no_repeat=no_repeat,

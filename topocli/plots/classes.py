@@ -28,4 +28,6 @@ def plot_classes(result: ClassesResult, world: World, path: Path) -> None:
     ax.plot(*result.goal, "r*", ms=10, label="goal")
     ax.set_title(f"{result.world}: {len(result.classes)} cheapest {result.invariant} classes")
     ax.legend(fontsize=6.5, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
-    save(fig, path)
+    width = fig.get_size_inches()[0]
+    fig.subplots_adjust(left=0.7 / width, right=1.0 - 4.2 / width, bottom=0.09, top=0.94)
+    save(fig, path, tight=False)

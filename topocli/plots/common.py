@@ -11,6 +11,14 @@ from topocli.world.model import DiskObstacle, World
 KIND_COLOURS = {"red": "#d62728", "blue": "#1f77b4"}
 
 
+def preload() -> None:
+    """Import matplotlib (with the Agg backend); run in a thread while compiled code runs."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot  # noqa: F401
+
+
 def new_figure(world: World, size: float = 7.0, legend_width: float = 0.0) -> tuple[Any, Any]:
     """A figure with equal axes over the workspace (Agg backend, no screen needed), with
     ``legend_width`` inches to its right for a legend."""
@@ -63,10 +71,12 @@ def draw_world(ax: Any, world: World, ref_points: np.ndarray | None = None,
             ax.annotate(f"r{j + 1}", p, textcoords="offset points", xytext=(3, -9), fontsize=7)
 
 
-def save(fig: Any, path) -> None:
-    """Save a figure at a fixed resolution and close it."""
+def save(fig: Any, path, tight: bool = True) -> None:
+    """Save a figure at a fixed resolution and close it (``tight=False``: the caller has laid it
+    out; saves one full draw)."""
     import matplotlib.pyplot as plt
 
-    fig.tight_layout()
+    if tight:
+        fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

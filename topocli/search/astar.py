@@ -92,6 +92,12 @@ class ClassSearch:
             for p in gx:
                 d = np.minimum(d, np.hypot(xy[:, 0] - p[0], xy[:, 1] - p[1]))
             return d
+        if self._use_compiled():
+            from topocli.search import fast
+
+            return fast.grid_distances(np.asarray(g.mask, dtype=np.int64), np.asarray(g.offsets(), dtype=np.int64),
+                                       np.asarray(g.step_costs(), dtype=np.float64),
+                                       np.asarray(self.goals, dtype=np.int64))
         return plain_distances(g, self.goals)
 
     def __iter__(self) -> Iterator[FoundClass]:

@@ -210,6 +210,33 @@ def search_homotopy(mask, offs, costs, let_idx, let_ptr, let_vals, h, start, sta
             stats, _ints(parent), _ints(last))
 
 
+@njit(cache=True, nogil=True)
+def grid_distances(mask, offs, costs, sources):
+    """Dijkstra on the plain grid graph from ``sources``: distance of every cell (inf if
+    unreachable). Same values as ``astar.plain_distances`` (scipy), without building a matrix."""
+    N = mask.shape[0]
+    dist = np.full(N, np.inf)
+    heap = [(0.0, np.int64(0))]
+    heap.pop()
+    for s in sources:
+        dist[s] = 0.0
+        heap.append((0.0, np.int64(s)))
+    heapq.heapify(heap)
+    while len(heap) > 0:
+        d, v = heapq.heappop(heap)
+        if d > dist[v]:
+            continue
+        m = mask[v]
+        for k in range(8):
+            if (m >> k) & 1:
+                u = v + offs[k]
+                nd = d + costs[k]
+                if nd < dist[u]:
+                    dist[u] = nd
+                    heapq.heappush(heap, (nd, u))
+    return dist
+
+
 def flat_letters(mapping: dict[int, tuple[int, ...]], size: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """A dict key -> letters as (index per key or -1, ptr, values) arrays."""
     idx = np.full(size, -1, dtype=np.int64)
