@@ -77,7 +77,7 @@ def main() -> None:
     quick = "--quick" in sys.argv
     cases = CASES[:2] if quick else CASES
     print(f"engine: {'compiled (numba)' if _has_numba() else 'python'}; search seconds include the exact-distance "
-          "heuristic (one scipy Dijkstra)\n")
+          "heuristic (one compiled Dijkstra over the plain grid)\n")
     print("| case | grid | obstacles | K | expanded | search s | expansions/s | build s | peak RSS MiB "
           "| expanded without pruning, Euclidean h | its seconds |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")
