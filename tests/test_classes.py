@@ -160,8 +160,11 @@ def test_target_class_and_exclusion():
 def test_no_repeat_and_max_states():
     world = load_world(ROOT / "maps" / "single_obstacle.yaml")
     nr = find_classes(world, ClassesRequest(k=10, no_repeat=True))
-    assert [c.h_text for c in nr.classes] == ["r1+", "e", "r1-"] or len(nr.classes) <= 3
-    assert all(len(set(map(abs, c.h))) == len(c.h) for c in nr.classes)
+    # Around one obstacle the non-looping classes are exactly: above it, below it, and once
+    # around the other way; every looping class is forbidden.
+    assert sorted(c.h_text for c in nr.classes) == ["e", "r1+", "r1-"]
+    assert [c.cost for c in nr.classes] == sorted(c.cost for c in nr.classes)
+    assert any("only 3 class(es)" in n for n in nr.notes)
     tr = find_classes(world, ClassesRequest(k=10, max_states=20))
     assert tr.stats.truncated and tr.stats.expanded == 20
 

@@ -218,13 +218,12 @@ def find_classes(world: World, req: ClassesRequest, progress=None) -> ClassesRes
     goal_letters = graph.rays.segment_letters(tuple(graph.coords(gv)), goal)
 
     invariant = req.invariant
-    target_id = None
+    target = parse_class_spec(req.target, n) if req.target is not None else None
     target_info = None
-    search = None
-    if req.target is not None:
-        kind, value = parse_class_spec(req.target, n)
+    if target is not None:
+        kind, value = target
         if kind == "H":
-            invariant = "homology"
+            invariant = "homology"  # an H vector names a homology class
         target_info = {"H": list(value)} if kind == "H" else {"h": list(value), "h_text": format_word(value)}
     search = ClassSearch(graph=graph, start=sv, goals=[gv], k=req.k, invariant=invariant,
                          max_cost=req.max_cost if req.max_cost is not None else math.inf,
@@ -233,11 +232,12 @@ def find_classes(world: World, req: ClassesRequest, progress=None) -> ClassesRes
                          goal_letters={gv: goal_letters} if goal_letters else {},
                          progress=progress)
     table = search.table
-    if req.target is not None:
-        kind, value = parse_class_spec(req.target, n)
-        target_id = table.intern_vector(value) if kind == "H" and invariant == "homology" else (
-            table.intern(value) if invariant == "homotopy" else table.intern_vector(hurewicz(value, n)))
-        search.target = target_id
+    if target is not None:
+        kind, value = target
+        if invariant == "homotopy":
+            search.target = table.intern(value)
+        else:
+            search.target = table.intern_vector(value if kind == "H" else hurewicz(value, n))
     excluded = set()
     for spec in req.exclude:
         kind, value = parse_class_spec(spec, n, field="--exclude")

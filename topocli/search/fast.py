@@ -56,19 +56,20 @@ def _intern(letters, lo, hi, parent, last, repeat, children, n, stride):
 
 
 @njit(cache=True)
-def _ints(lst):
-    out = np.empty(len(lst), dtype=np.int64)
+def _filled(lst, out):
+    """Copy a typed list into the array ``out`` (of the same length) and return it."""
     for i in range(len(lst)):
         out[i] = lst[i]
     return out
 
 
 @njit(cache=True)
-def _floats(lst):
-    out = np.empty(len(lst), dtype=np.float64)
-    for i in range(len(lst)):
-        out[i] = lst[i]
-    return out
+def _arrays(cost, goal, word, path_ptr, path_vals, stats, parent, last):
+    i64 = np.int64
+    return (_filled(cost, np.empty(len(cost))), _filled(goal, np.empty(len(goal), i64)),
+            _filled(word, np.empty(len(word), i64)), _filled(path_ptr, np.empty(len(path_ptr), i64)),
+            _filled(path_vals, np.empty(len(path_vals), i64)), stats,
+            _filled(parent, np.empty(len(parent), i64)), _filled(last, np.empty(len(last), i64)))
 
 
 @njit(cache=True, nogil=True)  # nogil: the CLI's progress thread keeps drawing meanwhile
@@ -104,8 +105,7 @@ def search_homotopy(mask, offs, costs, let_idx, let_ptr, let_vals, h, start, sta
     w0 = _intern(start_letters, 0, len(start_letters), parent, last, repeat, children, n_rays, stride)
     if no_repeat and repeat[w0]:
         stats[4] = 1
-        return (_floats(out_cost), _ints(out_goal), _ints(out_word), _ints(path_ptr), _ints(path_vals),
-                stats, _ints(parent), _ints(last))
+        return _arrays(out_cost, out_goal, out_word, path_ptr, path_vals, stats, parent, last)
     g = Dict.empty(key_type=types.int64, value_type=types.float64)
     par = Dict.empty(key_type=types.int64, value_type=types.int64)
     key0 = w0 * N + start
@@ -206,8 +206,7 @@ def search_homotopy(mask, offs, costs, let_idx, let_ptr, let_vals, h, start, sta
     stats[1] = pushed
     stats[2] = pruned
     # Plain arrays out: touching numba's typed containers from Python would compile more code.
-    return (_floats(out_cost), _ints(out_goal), _ints(out_word), _ints(path_ptr), _ints(path_vals),
-            stats, _ints(parent), _ints(last))
+    return _arrays(out_cost, out_goal, out_word, path_ptr, path_vals, stats, parent, last)
 
 
 @njit(cache=True, nogil=True)
