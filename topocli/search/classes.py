@@ -154,7 +154,8 @@ def build_graph(world: World, resolution: float | None, connectivity: int | None
     ws = world.workspace
     if max(ws.width, ws.height) / res > 5000:
         raise InputError(f"resolution {res:g} makes a grid of more than 5000 cells a side",
-                         field="grid.resolution", hint="choose a coarser resolution")
+                         field="--resolution" if resolution else "grid.resolution",
+                         hint="choose a coarser resolution")
     occ = occupancy_grid(world, res, robot_radius)
     try:
         return build_grid_graph(world, occ, conn)
