@@ -15,7 +15,8 @@ def both(graph, s, g, **kw):
     out = []
     for engine in ("python", "compiled"):
         S = ClassSearch(graph, s, [g], engine=engine, **kw)
-        found = [(round(f.cost, 9), S.table.word(f.signature_id), tuple(f.vertices)) for f in S]
+        name = S.table.word if kw.get("invariant", "homotopy") == "homotopy" else S.table.vector
+        found = [(round(f.cost, 9), name(f.signature_id), tuple(f.vertices)) for f in S]
         st = S.stats
         out.append((found, (st.expanded, st.pushed, st.pruned, st.truncated, st.exhausted)))
     return out
@@ -23,11 +24,15 @@ def both(graph, s, g, **kw):
 
 @pytest.mark.parametrize("world,k,opts", [
     ("maps/fig2_3.yaml", 9, {}),
+    ("maps/fig2_3.yaml", 9, {"invariant": "homology"}),
+    ("maps/single_obstacle.yaml", 5, {"invariant": "homology", "no_repeat": True}),
+    ("maps/two_blocks.yaml", 6, {"invariant": "homology"}),
     ("maps/single_obstacle.yaml", 7, {}),
     ("maps/corridor_disk_robot.yaml", 6, {"no_repeat": True}),
     ("maps/two_blocks.yaml", 5, {"max_states": 500}),
     ("maps/fig2_2.yaml", 4, {"max_cost": 12.5}),
     ("maps/real/movingai/random-32-32-20.map", 12, {}),
+    ("maps/real/movingai/random-32-32-20.map", 12, {"invariant": "homology"}),
 ])
 def test_engines_agree(world, k, opts):
     w = load_world(ROOT / world)

@@ -104,11 +104,10 @@ class ClassSearch:
         return self._run_compiled() if self._use_compiled() else self._run()
 
     def _use_compiled(self) -> bool:
-        applies = self.invariant == "homotopy" and self.k is not None and not self.per_goal
+        applies = self.k is not None and not self.per_goal
         if self.engine == "python" or not applies:
             if self.engine == "compiled" and not applies:
-                raise ValueError("the compiled engine does homotopy searches with a finite k, "
-                                 "one class per goal")
+                raise ValueError("the compiled engine does searches with a finite k, one class per goal")
             return False
         try:
             import numba  # noqa: F401
@@ -131,17 +130,19 @@ class ClassSearch:
         k = int(self.k)
         prune = bool(self.prune and not self.exclude and self.target is None and not self.no_repeat)
         table = self.table
-        target = np.asarray(table.word(self.target) if self.target is not None else (), dtype=np.int64)
-        excl_ptr, excl_vals = fast.flat_words([table.word(w) for w in sorted(self.exclude)])
+        homology = self.invariant == "homology"
+        letters_of = (lambda w: vector_letters(table.vector(w))) if homology else table.word
+        target = np.asarray(letters_of(self.target) if self.target is not None else (), dtype=np.int64)
+        excl_ptr, excl_vals = fast.flat_words([letters_of(w) for w in sorted(self.exclude)])
         h = np.asarray(self.heuristic_values(), dtype=np.float64)
-        cost, goal, word, path_ptr, path_vals, st, parent, last = fast.search_homotopy(
+        vecs, cost, goal, word, path_ptr, path_vals, st, parent, last = fast.search_classes(
             np.asarray(g_graph.mask, dtype=np.int64), np.asarray(g_graph.offsets(), dtype=np.int64),
             np.asarray(g_graph.step_costs(), dtype=np.float64), let_idx, let_ptr, let_vals, h,
             np.int64(self.start), np.asarray(self.start_letters, dtype=np.int64), is_goal, tail_idx,
             tail_ptr, tail_vals, np.int64(g_graph.rays.n), np.int64(k), prune, bool(self.no_repeat),
             np.int64(self.max_states if self.max_states is not None else np.iinfo(np.int64).max),
             float(self.max_cost), 1e-9 * g_graph.occupancy.resolution, target, self.target is not None,
-            excl_ptr, excl_vals)
+            excl_ptr, excl_vals, homology)
         stats = self.stats
         stats.expanded, stats.pushed, stats.pruned = int(st[0]), int(st[1]), int(st[2])
         stats.truncated, stats.exhausted, stats.max_cost_reached = bool(st[3]), bool(st[4]), bool(st[5])
@@ -149,7 +150,10 @@ class ClassSearch:
         ptr = np.asarray(path_ptr, dtype=np.int64)
         parent_a, last_a = np.asarray(parent), np.asarray(last)
         for i in range(len(cost)):
-            wid = table.intern(fast.word_of(int(word[i]), parent_a, last_a))
+            if homology:
+                wid = table.intern_vector(tuple(int(a) for a in vecs[i]))
+            else:
+                wid = table.intern(fast.word_of(int(word[i]), parent_a, last_a))
             yield FoundClass(cost=float(cost[i]), signature_id=wid, goal=int(goal[i]),
                              vertices=vals[ptr[i]:ptr[i + 1]].tolist())
 
@@ -275,6 +279,11 @@ class ClassSearch:
         if not (stats.truncated or stats.max_cost_reached):
             stats.exhausted = True
         stats.expanded, stats.pushed, stats.pruned = expanded, pushed, pruned
+
+
+def vector_letters(vector: Sequence[int]) -> tuple[int, ...]:
+    """Some word whose H-signature is ``vector`` (|H_j| copies of the letter of ray j)."""
+    return tuple(((j + 1) if a > 0 else -(j + 1)) for j, a in enumerate(vector) for _ in range(abs(int(a))))
 
 
 def plain_distances(graph: GridGraph, sources: Sequence[int]) -> np.ndarray:

@@ -18,18 +18,34 @@ from numba.typed import Dict, List
 
 
 _I64 = types.int64
-_APPEND_SIG = _I64(_I64, _I64, types.ListType(_I64), types.ListType(_I64), types.ListType(types.boolean),
-                   types.DictType(_I64, _I64), _I64, _I64)
 
 
-# An explicit signature: numba cannot infer the type of a loop-carried word id otherwise.
+@njit(cache=True)
+def _vector_hash(v):
+    """FNV-style hash of an H vector (collisions are resolved by probing)."""
+    hv = np.int64(-3750763034362895579)
+    for a in v:
+        hv = (hv ^ a) * np.int64(1099511628211)
+    return hv
+
+_VECS = types.ListType(types.int64[::1])
+_APPEND_SIG = _I64(types.boolean, _I64, _I64, types.ListType(_I64), types.ListType(_I64),
+                   types.ListType(types.boolean), types.DictType(_I64, _I64), _I64, _I64, _VECS,
+                   types.DictType(_I64, _I64))
+
+
+# An explicit signature: numba cannot infer the type of a loop-carried signature id otherwise.
 @njit(_APPEND_SIG, cache=True)
-def _append(w, x, parent, last, repeat, children, n, stride):
-    if last[w] == -x:
+def _append(homology, w, x, parent, last, repeat, children, n, stride, vecs, vindex):
+    """Id of signature ``w`` followed by letter ``x``: the reduced word (a trie: parent/last)
+    or, with ``homology``, the H vector (interned by a hash with linear probing)."""
+    if not homology and last[w] == -x:
         return parent[w]
     key = w * stride + x + n
     c = children.get(key, -1)
-    if c == -1:
+    if c != -1:
+        return c
+    if not homology:
         c = len(parent)
         rep = repeat[w]
         if not rep:
@@ -44,14 +60,41 @@ def _append(w, x, parent, last, repeat, children, n, stride):
         last.append(x)
         repeat.append(rep)
         children[key] = c
+        return c
+    v = vecs[w].copy()
+    v[abs(x) - 1] += 1 if x > 0 else -1
+    hv = _vector_hash(v)
+    while hv in vindex:
+        old = vindex[hv]
+        same = True
+        other = vecs[old]
+        for j in range(n):
+            if other[j] != v[j]:
+                same = False
+                break
+        if same:
+            children[key] = old
+            return old
+        hv += 1
+    c = len(vecs)
+    vecs.append(v)
+    vindex[hv] = c
+    rep = False
+    for a in v:
+        if abs(a) > 1:
+            rep = True
+    parent.append(-1)  # unused in homology mode; kept aligned with repeat
+    last.append(0)
+    repeat.append(rep)
+    children[key] = c
     return c
 
 
 @njit(cache=True)
-def _intern(letters, lo, hi, parent, last, repeat, children, n, stride):
+def _intern(letters, lo, hi, homology, parent, last, repeat, children, n, stride, vecs, vindex):
     w = np.int64(0)
     for i in range(lo, hi):
-        w = _append(w, letters[i], parent, last, repeat, children, n, stride)
+        w = _append(homology, w, letters[i], parent, last, repeat, children, n, stride, vecs, vindex)
     return w
 
 
@@ -64,20 +107,25 @@ def _filled(lst, out):
 
 
 @njit(cache=True)
-def _arrays(cost, goal, word, path_ptr, path_vals, stats, parent, last):
+def _arrays(cost, goal, word, path_ptr, path_vals, stats, parent, last, vecs, homology):
     i64 = np.int64
-    return (_filled(cost, np.empty(len(cost))), _filled(goal, np.empty(len(goal), i64)),
+    n = len(vecs[0])
+    found_vecs = np.zeros((len(word) if homology else 0, n), dtype=i64)
+    if homology:
+        for i in range(len(word)):
+            found_vecs[i] = vecs[word[i]]
+    return (found_vecs, _filled(cost, np.empty(len(cost))), _filled(goal, np.empty(len(goal), i64)),
             _filled(word, np.empty(len(word), i64)), _filled(path_ptr, np.empty(len(path_ptr), i64)),
             _filled(path_vals, np.empty(len(path_vals), i64)), stats,
             _filled(parent, np.empty(len(parent), i64)), _filled(last, np.empty(len(last), i64)))
 
 
 @njit(cache=True, nogil=True)  # nogil: the CLI's progress thread keeps drawing meanwhile
-def search_homotopy(mask, offs, costs, let_idx, let_ptr, let_vals, h, start, start_letters,
+def search_classes(mask, offs, costs, let_idx, let_ptr, let_vals, h, start, start_letters,
                     is_goal, tail_idx, tail_ptr, tail_vals, n_rays, k, prune, no_repeat,
-                    max_states, bound, eps, target_letters, has_target, excl_ptr, excl_vals):
-    """Run the search; returns arrays (costs, goals, word ids, path ptr, path vertices, stats,
-    trie parent, trie last letter)."""
+                    max_states, bound, eps, target_letters, has_target, excl_ptr, excl_vals, homology):
+    """Run the search; returns arrays (H vectors of the found classes in homology mode, costs,
+    goals, signature ids, path ptr, path vertices, stats, trie parent, trie last letter)."""
     N = mask.shape[0]
     stride = 2 * n_rays + 1
     parent = List.empty_list(types.int64)
@@ -87,13 +135,18 @@ def search_homotopy(mask, offs, costs, let_idx, let_ptr, let_vals, h, start, sta
     repeat = List.empty_list(types.boolean)
     repeat.append(False)
     children = Dict.empty(key_type=types.int64, value_type=types.int64)
+    vecs = List.empty_list(types.int64[::1])
+    vecs.append(np.zeros(n_rays, dtype=np.int64))
+    vindex = Dict.empty(key_type=types.int64, value_type=types.int64)
+    vindex[_vector_hash(vecs[0])] = 0
     target = np.int64(-1)
     if has_target:
-        target = _intern(target_letters, 0, len(target_letters), parent, last, repeat, children, n_rays, stride)
+        target = _intern(target_letters, 0, len(target_letters), homology, parent, last, repeat, children,
+                         n_rays, stride, vecs, vindex)
     excluded = Dict.empty(key_type=types.int64, value_type=types.boolean)
     for e in range(len(excl_ptr) - 1):
-        excluded[_intern(excl_vals, excl_ptr[e], excl_ptr[e + 1], parent, last, repeat, children,
-                         n_rays, stride)] = True
+        excluded[_intern(excl_vals, excl_ptr[e], excl_ptr[e + 1], homology, parent, last, repeat,
+                         children, n_rays, stride, vecs, vindex)] = True
     out_cost = List.empty_list(types.float64)
     out_goal = List.empty_list(types.int64)
     out_word = List.empty_list(types.int64)
@@ -102,10 +155,10 @@ def search_homotopy(mask, offs, costs, let_idx, let_ptr, let_vals, h, start, sta
     path_vals = List.empty_list(types.int64)
     # stats: expanded, pushed, pruned, truncated, exhausted, max_cost_reached
     stats = np.zeros(6, dtype=np.int64)
-    w0 = _intern(start_letters, 0, len(start_letters), parent, last, repeat, children, n_rays, stride)
+    w0 = _intern(start_letters, 0, len(start_letters), homology, parent, last, repeat, children, n_rays, stride, vecs, vindex)
     if no_repeat and repeat[w0]:
         stats[4] = 1
-        return _arrays(out_cost, out_goal, out_word, path_ptr, path_vals, stats, parent, last)
+        return _arrays(out_cost, out_goal, out_word, path_ptr, path_vals, stats, parent, last, vecs, homology)
     g = Dict.empty(key_type=types.int64, value_type=types.float64)
     par = Dict.empty(key_type=types.int64, value_type=types.int64)
     key0 = w0 * N + start
@@ -150,7 +203,7 @@ def search_homotopy(mask, offs, costs, let_idx, let_ptr, let_vals, h, start, sta
             t = tail_idx[v]
             if t >= 0:
                 for i in range(tail_ptr[t], tail_ptr[t + 1]):
-                    wf = _append(wf, tail_vals[i], parent, last, repeat, children, n_rays, stride)
+                    wf = _append(homology, wf, tail_vals[i], parent, last, repeat, children, n_rays, stride, vecs, vindex)
             if wf not in seen and not (no_repeat and repeat[wf]):
                 seen[wf] = True
                 if wf not in excluded and (not has_target or wf == target):
@@ -185,7 +238,7 @@ def search_homotopy(mask, offs, costs, let_idx, let_ptr, let_vals, h, start, sta
             e = let_idx[li + d]
             if e >= 0:
                 for i in range(let_ptr[e], let_ptr[e + 1]):
-                    w2 = _append(w2, let_vals[i], parent, last, repeat, children, n_rays, stride)
+                    w2 = _append(homology, w2, let_vals[i], parent, last, repeat, children, n_rays, stride, vecs, vindex)
                 if no_repeat and repeat[w2]:
                     continue
             g2 = gk + costs[d]
@@ -206,7 +259,7 @@ def search_homotopy(mask, offs, costs, let_idx, let_ptr, let_vals, h, start, sta
     stats[1] = pushed
     stats[2] = pruned
     # Plain arrays out: touching numba's typed containers from Python would compile more code.
-    return _arrays(out_cost, out_goal, out_word, path_ptr, path_vals, stats, parent, last)
+    return _arrays(out_cost, out_goal, out_word, path_ptr, path_vals, stats, parent, last, vecs, homology)
 
 
 @njit(cache=True, nogil=True)
