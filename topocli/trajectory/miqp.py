@@ -285,8 +285,6 @@ def _set_products_and_try(m, sol, data, bv, W, e, P) -> bool:  # noqa: ANN001 - 
                     m.setSolVal(sol, byname[name], float(vals[col]))
                     total += float(vals[col]) ** 2
     m.setSolVal(sol, byname["J"], total * (1 + 1e-9) + 1e-12)
-    if data.get("debug"):
-        print("checkSol", m.checkSol(sol, printreason=True, completely=True))
     return bool(m.addSol(sol, free=True))
 
 
