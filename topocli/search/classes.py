@@ -135,7 +135,8 @@ def parse_class_spec(text: str, n: int, field: str = "--class") -> tuple[str, tu
     return "h", word
 
 
-def _robot_endpoints(world: World, req: ClassesRequest) -> tuple[tuple[float, float], tuple[float, float], float]:
+def robot_endpoints(world: World, req: ClassesRequest) -> tuple[tuple[float, float], tuple[float, float], float]:
+    """Start, goal and radius: the request's start/goal, else the world's first robot's."""
     robot = world.robots[0] if world.robots else None
     start = req.start or (robot.start if robot else None)
     goal = req.goal or (robot.goal if robot else None)
@@ -175,7 +176,7 @@ def endpoint_vertex(graph: GridGraph, world: World, p: tuple[float, float], name
     return v
 
 
-def straight_runs_merged(graph: GridGraph, vertices: list[int]) -> list[int]:
+def straight_runs_merged(vertices: list[int]) -> list[int]:
     """Drop interior vertices where the path keeps its grid step (the same direction on both
     sides): the geometry, and so every signature, is unchanged. Exact, since steps are integers."""
     if len(vertices) < 3:
@@ -188,9 +189,14 @@ def straight_runs_merged(graph: GridGraph, vertices: list[int]) -> list[int]:
     return keep
 
 
-def _geometry(graph: GridGraph, found: FoundClass, start, goal) -> np.ndarray:
-    centres = graph.coords(np.asarray(straight_runs_merged(graph, found.vertices)))
-    pts = [np.asarray(start, float)] + list(centres) + [np.asarray(goal, float)]
+def path_geometry(graph: GridGraph, vertices: list[int], start: tuple[float, float],
+                  goal: tuple[float, float] | None = None) -> np.ndarray:
+    """The polyline of a grid path from the exact ``start`` (and to the exact ``goal``, if
+    given) through its cell centres, with straight runs merged and repeated points dropped."""
+    centres = graph.coords(np.asarray(straight_runs_merged(vertices)))
+    pts = [np.asarray(start, float)] + list(centres)
+    if goal is not None:
+        pts.append(np.asarray(goal, float))
     dedup = [pts[0]]
     for p in pts[1:]:
         if not np.array_equal(p, dedup[-1]):
@@ -210,7 +216,7 @@ def find_classes(world: World, req: ClassesRequest, progress=None) -> ClassesRes
     progress
         Optional callback receiving the count of expanded states now and then.
     """
-    start, goal, radius = _robot_endpoints(world, req)
+    start, goal, radius = robot_endpoints(world, req)
     graph = build_graph(world, req.resolution, req.connectivity, radius)
     n = graph.rays.n
     sv = endpoint_vertex(graph, world, start, "start")
@@ -255,7 +261,7 @@ def find_classes(world: World, req: ClassesRequest, progress=None) -> ClassesRes
     classes: list[PathClass] = []
     geoms: list[np.ndarray] = []
     for rank, fc in enumerate(found, start=1):
-        geom = _geometry(graph, fc, start, goal)
+        geom = path_geometry(graph, fc.vertices, start, goal)
         if invariant == "homotopy":
             word = table.word(fc.signature_id)
             H = list(hurewicz(word, n))

@@ -22,7 +22,7 @@ from topocli.separate.models import (
 from topocli.separate.problem import LEFT, SIDE_NAMES, Problem, build_problem
 from topocli.separate.tighten import tighten
 from topocli.separate.verify import check_loop
-from topocli.topology.exact import cross_sign
+from topocli.search.classes import path_geometry
 from topocli.topology.homotopy import format_word, hurewicz, reduce_word
 from topocli.world.geometry import obstacle_shape
 from topocli.world.model import World
@@ -32,29 +32,8 @@ from topocli.world.model import World
 DEFAULT_MAX_STATES = {"joint": 3_000_000, "decoupled": 1_000_000, "sequential": 500_000}
 
 
-def simplify_collinear(points: np.ndarray) -> np.ndarray:
-    """Drop interior vertices exactly on the straight line through their neighbours (same
-    direction): the geometry, and so every word, is unchanged."""
-    pts = np.asarray(points, dtype=float)
-    if len(pts) < 3:
-        return pts
-    keep = [0]
-    for i in range(1, len(pts) - 1):
-        a, b, c = pts[keep[-1]], pts[i], pts[i + 1]
-        straight = cross_sign(b[0], b[1], a[0], a[1], c[0], c[1], b[0], b[1]) == 0
-        if not (straight and np.dot(b - a, c - b) > 0):
-            keep.append(i)
-    keep.append(len(pts) - 1)
-    return pts[keep]
-
-
 def _polyline(problem: Problem, robot: int, vertices: list[int]) -> np.ndarray:
-    pts = [np.asarray(problem.starts[robot], float)] + list(problem.graph.coords(np.asarray(vertices)))
-    out = [pts[0]]
-    for p in pts[1:]:
-        if not np.array_equal(p, out[-1]):
-            out.append(p)
-    return simplify_collinear(np.asarray(out))
+    return path_geometry(problem.graph, vertices, problem.starts[robot])
 
 
 def _length(pts: np.ndarray) -> float:

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from topocli.errors import InputError
-from topocli.search.classes import ClassesRequest, _robot_endpoints, find_classes, parse_class_spec
+from topocli.search.classes import ClassesRequest, robot_endpoints, find_classes, parse_class_spec
 from topocli.topology.homotopy import format_word, has_repeat
 from topocli.topology.rays import RaySet
 from topocli.trajectory.bernstein import to_monomial
@@ -102,7 +102,7 @@ def proposition_321_segments(guide: np.ndarray, obstacles: list[ConvexObstacle],
 
 
 def _endpoints(world: World, req: TrajectoryRequest) -> tuple[tuple[float, float], tuple[float, float], float]:
-    start, goal, radius = _robot_endpoints(world, ClassesRequest(start=req.start, goal=req.goal))
+    start, goal, radius = robot_endpoints(world, ClassesRequest(start=req.start, goal=req.goal))
     for name, p in (("start", start), ("goal", goal)):
         if not world.workspace.contains(p):
             raise InputError(f"{name} {tuple(p)} is outside the workspace", field=f"--{name}")
