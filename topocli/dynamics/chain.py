@@ -26,7 +26,7 @@ no velocity terms).
 Why numba: one time step needs M, V, the drag matrix, the contacts and an LCP for a 42-DOF chain;
 at this size the per-call overhead of numpy dominates (several hundred microseconds a step),
 while the compiled loops take a few tens (the benchmark target is 20x real time at dt = 1 ms).
-Everything is O(n^2) by suffix sums, cached on disk (``cache=True``).
+M and the drag matrix are O(n^2), V is O(n) by prefix and suffix sums, cached on disk (``cache=True``).
 """
 
 from __future__ import annotations
@@ -60,7 +60,7 @@ def _tail(m: np.ndarray, m_right: float) -> np.ndarray:
     return T
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=True)
 def chain_mass(theta: np.ndarray, L: np.ndarray, m: np.ndarray, m_left: float, m_right: float,
                out: np.ndarray) -> None:
     """Fill ``out`` ((n+2) x (n+2)) with the chain's mass matrix M(q) (see the module docstring)."""
@@ -81,13 +81,15 @@ def chain_mass(theta: np.ndarray, L: np.ndarray, m: np.ndarray, m_left: float, m
         out[2 + k, 0] = out[0, 2 + k]
         out[2 + k, 1] = out[1, 2 + k]
         out[2 + k, 2 + k] = L[k] * L[k] * (T[k] + m[k] / 4.0 + m[k] / 12.0)
+        a = ck * cs[k]
+        b = ck * sn[k]
         for j in range(k):
-            g = L[j] * L[k] * (T[k] + 0.5 * m[k]) * (cs[j] * cs[k] + sn[j] * sn[k])
+            g = L[j] * (cs[j] * a + sn[j] * b)
             out[2 + j, 2 + k] = g
             out[2 + k, 2 + j] = g
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=True)
 def chain_velocity_terms(theta: np.ndarray, dtheta: np.ndarray, L: np.ndarray, m: np.ndarray,
                          m_right: float, out: np.ndarray) -> None:
     """Fill ``out`` (n+2) with V(q, q') = dK/dq - M'(q) q' of the chain (exact)."""
@@ -103,14 +105,23 @@ def chain_velocity_terms(theta: np.ndarray, dtheta: np.ndarray, L: np.ndarray, m
         vy += a * sn[k]
     out[0] = vx
     out[1] = vy
+    # V_theta_j = -L_j sum_{k != j} L_k g_{max(j,k)} sin(theta_j - theta_k) theta_k'^2 with
+    # g_k = T_k + m_k / 2: a prefix sum for k < j (g_j factors out) and a suffix sum for k > j.
+    pc = 0.0
+    ps = 0.0
     for j in range(n):
-        s = 0.0
-        for k in range(n):
-            if k == j:
-                continue
-            g = T[max(j, k)] + 0.5 * m[max(j, k)]
-            s += L[j] * L[k] * g * (sn[j] * cs[k] - cs[j] * sn[k]) * dtheta[k] * dtheta[k]
-        out[2 + j] = -s
+        g = T[j] + 0.5 * m[j]
+        out[2 + j] = -L[j] * g * (sn[j] * pc - cs[j] * ps)
+        d2 = dtheta[j] * dtheta[j]
+        pc += L[j] * cs[j] * d2
+        ps += L[j] * sn[j] * d2
+    sc = 0.0
+    ss = 0.0
+    for j in range(n - 1, -1, -1):
+        out[2 + j] -= L[j] * (sn[j] * sc - cs[j] * ss)
+        a = L[j] * (T[j] + 0.5 * m[j]) * dtheta[j] * dtheta[j]
+        sc += a * cs[j]
+        ss += a * sn[j]
 
 
 @njit(cache=True)

@@ -30,7 +30,7 @@ from numba import njit
 SEAWATER_MU = 1.07e-3
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=True)
 def chain_drag(theta: np.ndarray, L: np.ndarray, c_v: float, c_s: float, out: np.ndarray) -> None:
     """Fill ``out`` ((n+2) x (n+2)) with the drag matrix D(q) of the chain (see module docstring)."""
     n = L.shape[0]
@@ -45,6 +45,14 @@ def chain_drag(theta: np.ndarray, L: np.ndarray, c_v: float, c_s: float, out: np
         Sb[i] = Sb[i + 1] + L[i] * (c_v - c_s) * cs[i] * sn[i]
         Sc[i] = Sc[i + 1] + L[i] * (c_v * sn[i] * sn[i] + c_s * cs[i] * cs[i])
     # S_{k} in the docstring (segments after k) is index k + 1 here; S_{-1} is index 0.
+    # t_l = S_l u'_l + c_S L_l / 2 u'_l, so that D_kl = L_k L_l u'_k . t_l for k < l.
+    tx = np.empty(n)
+    ty = np.empty(n)
+    for l in range(n):
+        vx = -sn[l]
+        vy = cs[l]
+        tx[l] = Sa[l + 1] * vx + Sb[l + 1] * vy + 0.5 * c_s * L[l] * vx
+        ty[l] = Sb[l + 1] * vx + Sc[l + 1] * vy + 0.5 * c_s * L[l] * vy
     out[:, :] = 0.0
     out[0, 0] = Sa[0]
     out[0, 1] = Sb[0]
@@ -63,11 +71,7 @@ def chain_drag(theta: np.ndarray, L: np.ndarray, c_v: float, c_s: float, out: np
         out[2 + k, 1] = out[1, 2 + k]
         out[2 + k, 2 + k] = L[k] * L[k] * (ux * sx + uy * sy) + c_s * L[k] ** 3 / 3.0
         for l in range(k + 1, n):
-            vx = -sn[l]
-            vy = cs[l]
-            a, b, c = Sa[l + 1], Sb[l + 1], Sc[l + 1]
-            quad = ux * (a * vx + b * vy) + uy * (b * vx + c * vy)
-            v = L[k] * L[l] * quad + 0.5 * c_s * L[k] * L[l] * L[l] * (ux * vx + uy * vy)
+            v = L[k] * L[l] * (ux * tx[l] + uy * ty[l])
             out[2 + k, 2 + l] = v
             out[2 + l, 2 + k] = v
 

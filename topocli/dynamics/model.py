@@ -7,7 +7,7 @@ polyline into the chain's generalised coordinates.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -48,7 +48,7 @@ class Scene:
     c_v: float
     c_s: float
     mu: float = SEAWATER_MU
-    bounds: np.ndarray = np.array([-np.inf, -np.inf, np.inf, np.inf])
+    bounds: np.ndarray = field(default_factory=lambda: np.array([-1e12, -1e12, 1e12, 1e12]))
     delta: float = 0.05
 
     @property

@@ -23,24 +23,47 @@ from topocli.dynamics.drag import chain_drag
 from topocli.dynamics.lcp import lemke
 
 
-@njit(cache=True)
-def _cholesky_solve(C: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Solve ``C C^T X = B`` for a lower-triangular C and B of shape (k, r)."""
+@njit(cache=True, fastmath=True)
+def _cholesky(A: np.ndarray) -> np.ndarray:
+    """Lower-triangular C with ``C C^T = A`` (A symmetric positive definite; by hand, as LAPACK's
+    call overhead exceeds the work at this size)."""
+    k = A.shape[0]
+    C = np.zeros((k, k))
+    for j in range(k):
+        s = A[j, j]
+        for p in range(j):
+            s -= C[j, p] * C[j, p]
+        d = np.sqrt(s)
+        C[j, j] = d
+        for i in range(j + 1, k):
+            t = A[i, j]
+            for p in range(j):
+                t -= C[i, p] * C[j, p]
+            C[i, j] = t / d
+    return C
+
+
+@njit(cache=True, fastmath=True)
+def _forward(C: np.ndarray, B: np.ndarray) -> None:
+    """In place: every row b of B (shape (r, k)) becomes ``C^-1 b``, C lower-triangular."""
     k = C.shape[0]
-    x = b.copy()
-    r = x.shape[1]
-    for c in range(r):
+    for c in range(B.shape[0]):
         for i in range(k):
-            s = x[i, c]
+            s = B[c, i]
             for j in range(i):
-                s -= C[i, j] * x[j, c]
-            x[i, c] = s / C[i, i]
-        for i in range(k - 1, -1, -1):
-            s = x[i, c]
-            for j in range(i + 1, k):
-                s -= C[j, i] * x[j, c]
-            x[i, c] = s / C[i, i]
-    return x
+                s -= C[i, j] * B[c, j]
+            B[c, i] = s / C[i, i]
+
+
+@njit(cache=True, fastmath=True)
+def _backward(C: np.ndarray, x: np.ndarray) -> None:
+    """In place: ``x <- C^-T x`` for lower-triangular C."""
+    k = C.shape[0]
+    for i in range(k - 1, -1, -1):
+        s = x[i]
+        for j in range(i + 1, k):
+            s -= C[j, i] * x[j]
+        x[i] = s / C[i, i]
 
 
 @njit(cache=True)
@@ -117,15 +140,23 @@ def step_into(q, qd, dt, L, m, m_left, m_right, c_v, c_s, m_obj, c_obj, radii, r
     Q[0] += f_left[0]
     Q[1] += f_left[1]
     point_jacobian_row(theta, L, n, f_right[0], f_right[1], Q)
-    rhs = M @ qd[:nc] + dt * (V + Q)
-    Mt = M + dt * D
-    C = np.linalg.cholesky(Mt)
+    rhs = np.empty((1, nc))
+    Mt = np.empty((nc, nc))
+    for i in range(nc):
+        acc = 0.0
+        for j in range(nc):
+            acc += M[i, j] * qd[j]
+            Mt[i, j] = M[i, j] + dt * D[i, j]
+        rhs[0, i] = acc + dt * (V[i] + Q[i])
+    C = _cholesky(Mt)
+    _forward(C, rhs)
     qd_u = np.empty(N)
-    qd_u[:nc] = _cholesky_solve(C, rhs.reshape((nc, 1)))[:, 0]
+    x = rhs[0].copy()
+    _backward(C, x)
+    qd_u[:nc] = x
     mo = np.empty(2 * no)
-    mo[:no] = m_obj + dt * c_obj
-    mo[no:] = m_obj + dt * c_obj
     for j in range(2 * no):
+        mo[j] = m_obj[j % no] + dt * c_obj[j % no]
         qd_u[nc + j] = (m_obj[j % no] * qd[nc + j]) / mo[j]
     mc, dmin = contacts(q, L, radii, r_end, bounds, delta, f, G, kind)
     qd_new = qd_u
@@ -133,21 +164,49 @@ def step_into(q, qd, dt, L, m, m_left, m_right, c_v, c_s, m_obj, c_obj, radii, r
     status = 0
     residual = 0.0
     if mc > 0:
-        Gm = G[:mc].copy()
-        # Y = M~^-1 G^T (N x mc).
-        Y = np.empty((N, mc))
-        Y[:nc, :] = _cholesky_solve(C, np.ascontiguousarray(Gm[:, :nc].T))
-        for j in range(2 * no):
-            for p in range(mc):
-                Y[nc + j, p] = Gm[p, nc + j] / mo[j]
-        A = dt * (Gm @ Y)
-        # Symmetrise away rounding (A is symmetric PSD in exact arithmetic).
-        A = 0.5 * (A + A.T)
-        b = f[:mc] + dt * (Gm @ qd_u)
-        lam, pivots, status = lemke(A, b, 0, 1e-12)
-        wv = b + A @ lam
+        # Z = C^-1 G_chain^T, so that G M~^-1 G^T = Z^T Z + (object part, diagonal masses).
+        Z = np.empty((mc, nc))  # row p: C^-1 (grad f_p restricted to the chain)
         for p in range(mc):
-            residual = max(residual, -lam[p], -wv[p], abs(lam[p] * wv[p]))
-        qd_new = qd_u + Y @ lam
+            for i in range(nc):
+                Z[p, i] = G[p, i]
+        _forward(C, Z)
+        A = np.empty((mc, mc))
+        b = np.empty(mc)
+        for p in range(mc):
+            acc = 0.0
+            for i in range(N):
+                acc += G[p, i] * qd_u[i]
+            b[p] = f[p] + dt * acc
+            for r in range(p + 1):
+                acc = 0.0
+                for i in range(nc):
+                    acc += Z[p, i] * Z[r, i]
+                for j in range(2 * no):
+                    gp = G[p, nc + j]
+                    if gp != 0.0:
+                        acc += gp * G[r, nc + j] / mo[j]
+                A[p, r] = dt * acc
+                A[r, p] = dt * acc
+        lam, pivots, status = lemke(A, b, 0, 1e-12)
+        for p in range(mc):
+            acc = b[p]
+            for r in range(mc):
+                acc += A[p, r] * lam[r]
+            residual = max(residual, -lam[p], -acc, abs(lam[p] * acc))
+        # q'^{k+1} = q'_u + M~^-1 G^T lambda.
+        y = np.zeros(nc)
+        for p in range(mc):
+            if lam[p] != 0.0:
+                for i in range(nc):
+                    y[i] += Z[p, i] * lam[p]
+        _backward(C, y)
+        qd_new = qd_u.copy()
+        for i in range(nc):
+            qd_new[i] += y[i]
+        for j in range(2 * no):
+            acc = 0.0
+            for p in range(mc):
+                acc += G[p, nc + j] * lam[p]
+            qd_new[nc + j] += acc / mo[j]
     q_new = q + dt * qd_new
     return q_new, qd_new, mc, pivots, status, residual, dmin
