@@ -31,24 +31,28 @@ def test_lemke_equals_enumeration_and_qp_positive_definite(seed):
         assert pivots >= 1
 
 
-@pytest.mark.parametrize("seed", range(8))
+@pytest.mark.parametrize("seed", range(10))
 def test_lemke_on_semidefinite_matches_qp_in_w(seed):
     # Rank-deficient A (more contacts than freedoms, as in a wedged cable): solutions need not be
     # unique, but w = b + A z is, and so is the QP's optimal value.
     rng = np.random.default_rng(100 + seed)
     m = int(rng.integers(3, 9))
     A = _psd(rng, m, rank=max(1, m // 2))
-    b = A @ rng.uniform(0, 1, m) - rng.uniform(0, 0.5, m) * 0.0 + rng.normal(scale=0.1, size=m) * 0
-    b = b - rng.uniform(0, 1, m)  # some constraints violated
+    # b = w* - A z* with z*, w* >= 0 complementary: feasible by construction, z* not unique.
+    active = rng.random(m) < 0.5
+    zs = np.where(active, rng.uniform(0.1, 1, m), 0.0)
+    ws = np.where(active, 0.0, rng.uniform(0.1, 1, m))
+    b = ws - A @ zs
     z, _, status = lemke(A, b)
+    assert status == LEMKE_OK
+    assert lcp_residual(A, b, z) < 1e-8
     zq = lcp_qp(A, b)
-    if status == LEMKE_OK:
-        assert lcp_residual(A, b, z) < 1e-8
-        obj = lambda v: 0.5 * v @ A @ v + b @ v  # noqa: E731
-        assert obj(z) == pytest.approx(obj(zq), abs=1e-5)
-        assert np.allclose(b + A @ z, b + A @ zq, atol=1e-4)
-    else:  # infeasible: neither enumeration nor the QP finds a complementary point
-        assert lcp_enumerate(A, b) == []
+    obj = lambda v: 0.5 * v @ A @ v + b @ v  # noqa: E731
+    assert obj(z) == pytest.approx(obj(zq), abs=1e-5)
+    assert np.allclose(b + A @ z, ws, atol=1e-6)
+    assert np.allclose(b + A @ zq, ws, atol=1e-4)
+    sols = lcp_enumerate(A, b)
+    assert sols and all(np.allclose(b + A @ s, ws, atol=1e-6) for s in sols)
 
 
 def test_lemke_degenerate_and_duplicate_rows():

@@ -163,10 +163,13 @@ def lcp_enumerate(M: np.ndarray, q: np.ndarray, tol: float = 1e-9) -> list[np.nd
         S = [i for i in range(m) if mask >> i & 1]  # z_S basic, w_S = 0
         z = np.zeros(m)
         if S:
-            try:
-                z[S] = np.linalg.solve(M[np.ix_(S, S)], -q[S])
-            except np.linalg.LinAlgError:
+            # Least squares handles singular principal blocks (redundant contacts); a basis counts
+            # only when its system is consistent.
+            MS = M[np.ix_(S, S)]
+            zs = np.linalg.lstsq(MS, -q[S], rcond=1e-10)[0]
+            if not np.allclose(MS @ zs, -q[S], atol=tol * (1 + np.abs(q).max())):
                 continue
+            z[S] = zs
         w = q + M @ z
         if np.all(z >= -tol) and np.all(w >= -tol):
             out.append(np.maximum(z, 0.0))
