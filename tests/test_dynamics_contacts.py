@@ -101,9 +101,10 @@ def test_disk_pushed_by_taut_straight_segment_follows_impulse_balance(push):
         if hit is not None:
             vs.append((k - hit, qd[4], qd[1]))
     assert hit is not None
-    v1 = m_tot * (v0 + push / m_tot * hit * dt) / (m_tot + Md)
+    # Momentum after the impact step: m v0 plus the push's impulse over steps 0..hit.
+    v1 = (m_tot * v0 + push * (hit + 1) * dt) / (m_tot + Md)
     for j, vd, vc in vs[5:]:
         expect = v1 + push * j * dt / (m_tot + Md)
-        assert vd == pytest.approx(expect, rel=2e-3, abs=1e-4)
-        assert vc == pytest.approx(expect, rel=2e-3, abs=1e-4)  # the segment moves with it
+        assert vd == pytest.approx(expect, rel=1e-6, abs=1e-9)
+        assert vc == pytest.approx(expect, rel=1e-6, abs=1e-9)  # the segment moves with it
     assert abs(q[2]) < 1e-9 and abs(q[3] - 1.0) < 1e-9  # no rotation, no sideways motion

@@ -214,8 +214,9 @@ class Simulator:
                                          note="" if plan is None else plan.note))
 
     def run(self, t_max: float, arrive_tol: float = 0.5, speed_tol: float = 0.05,
-            wall_budget: float = np.inf) -> SimOutcome:
-        """Simulate until both robots have arrived and stopped, ``t_max`` or ``wall_budget``."""
+            wall_budget: float = np.inf, stop_on_arrival: bool = True) -> SimOutcome:
+        """Simulate until both robots have arrived and stopped (if ``stop_on_arrival``), ``t_max``
+        or ``wall_budget`` wall seconds."""
         sc = self.scene
         L, m = sc.L, sc.m
         radii = np.ascontiguousarray(sc.radii, dtype=float)
@@ -226,7 +227,7 @@ class Simulator:
         finished = False
         until_frame = self.frame_steps
         while self.t < t_max - 1e-12:
-            if self.arrived(arrive_tol, speed_tol):
+            if stop_on_arrival and self.arrived(arrive_tol, speed_tol):
                 finished = True
                 break
             if time.perf_counter() - wall0 > wall_budget:
