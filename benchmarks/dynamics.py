@@ -13,6 +13,7 @@ configuration compiles nothing (numba caches on disk); a warm-up run is excluded
 from __future__ import annotations
 
 import argparse
+import os
 import time
 
 import numpy as np
@@ -42,12 +43,12 @@ def run(n: int, n_obj: int, dt: float, seconds: float) -> dict:
     sc, q0, paths = scene(n, n_obj)
     g = Gains.critically_damped(10.0, 2.0, 60.0, 0.5, 1.0)
     sim = Simulator(sc, q0, np.zeros_like(q0), dt, paths, (g, g), (0.0, 1.0))
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     out = sim.run(seconds)
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     st = out.stats
     return {"n": n, "objects": n_obj, "dt": dt, "sim_s": out.time, "wall_s": wall, "steps_per_s": out.steps / wall,
-            "rtf": out.time / wall, "lcp_share": st["lcp_steps"] / max(out.steps, 1),
+            "rtf": out.time / wall, "cpu_s": cpu, "rtf_cpu": out.time / cpu, "lcp_share": st["lcp_steps"] / max(out.steps, 1),
             "mean_m": st["mean_contacts"], "max_m": st["max_contacts"], "mean_piv": st["mean_pivots"],
             "max_piv": st["max_pivots"], "residual": st["max_residual"], "min_dist": st["min_distance"],
             "fails": st["lemke_failures"], "word_changes": out.word_changes}
@@ -61,7 +62,7 @@ def main() -> None:
     run(10, 2, 1e-3, 0.2)  # warm-up (loads the compiled kernels)
     rows = [run(n, no, dt, args.seconds) for n, no, dt in ((20, 10, 1e-3), (40, 10, 1e-3), (40, 10, 5e-4), (80, 10, 1e-3))]
     cols = [("n", "{:d}"), ("objects", "{:d}"), ("dt", "{:g}"), ("sim_s", "{:.1f}"), ("wall_s", "{:.2f}"),
-            ("steps_per_s", "{:.0f}"), ("rtf", "{:.1f}"), ("lcp_share", "{:.2f}"), ("mean_m", "{:.1f}"),
+            ("steps_per_s", "{:.0f}"), ("rtf", "{:.1f}"), ("cpu_s", "{:.2f}"), ("rtf_cpu", "{:.1f}"), ("lcp_share", "{:.2f}"), ("mean_m", "{:.1f}"),
             ("max_m", "{:d}"), ("mean_piv", "{:.1f}"), ("max_piv", "{:d}"), ("residual", "{:.1e}"),
             ("min_dist", "{:.1e}"), ("fails", "{:d}"), ("word_changes", "{:d}")]
     head = [c for c, _ in cols]
@@ -76,7 +77,8 @@ def main() -> None:
         print("  ".join(h.rjust(w) for h, w in zip(head, widths)))
         for ln in lines:
             print("  ".join(v.rjust(w) for v, w in zip(ln, widths)))
-    print("columns: rtf = simulated / wall seconds; lcp_share = steps with an LCP; mean_m / max_m = LCP size;"
+    print(f"load average at the end: {' '.join(f'{x:.1f}' for x in os.getloadavg())} (2 cores; other jobs share them)")
+    print("columns: rtf = simulated / wall seconds; rtf_cpu = simulated / this process's CPU seconds; lcp_share = steps with an LCP; mean_m / max_m = LCP size;"
           " piv = Lemke pivots per LCP; residual = largest complementarity residual; min_dist = smallest distance"
           " function at any step start (negative: penetration)")
 

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from topocli.dynamics.chain import angular_momentum, chain_mass, chain_velocity_terms, kinetic_energy, linear_momentum
+from topocli.dynamics.chain_solve import factor, multiply, rod_blocks, solve
 from topocli.dynamics.drag import chain_drag, segment_drag_quadrature
 from topocli.dynamics.step import step
 
@@ -86,6 +87,31 @@ def test_drag_matrix_matches_quadrature_of_6_5_8(n):
     assert np.linalg.eigvalsh(D).min() > -1e-10
     Q = segment_drag_quadrature(q, qd, L, 0.3, 2.1, samples=2000)
     assert np.allclose(-D @ qd, Q, rtol=1e-4, atol=1e-6)
+
+
+@pytest.mark.parametrize("n", [1, 2, 6, 40])
+def test_linear_time_solve_equals_dense_solve(n):
+    q, qd, L, m = _random_chain(n)
+    th = q[2:].copy()
+    M = np.zeros((n + 2, n + 2))
+    D = np.zeros((n + 2, n + 2))
+    chain_mass(th, L, m, 1.1, 0.6, M)
+    chain_drag(th, L, 0.4, 3.0, D)
+    dt = 1e-2
+    W0, Wt = np.empty((n, 3, 3)), np.empty((n, 3, 3))
+    rod_blocks(th, L, m, 0.4, 3.0, 0.0, W0)
+    rod_blocks(th, L, m, 0.4, 3.0, dt, Wt)
+    out = np.empty(n + 2)
+    multiply(th, L, W0, 1.1, 0.6, qd, out)
+    assert np.allclose(out, M @ qd, rtol=1e-10, atol=1e-12)
+    multiply(th, L, Wt, 1.1, 0.6, qd, out)
+    assert np.allclose(out, (M + dt * D) @ qd, rtol=1e-10, atol=1e-12)
+    F = np.empty((n + 1, 6))
+    factor(th, L, Wt, 1.1, 0.6, F)
+    r = RNG.normal(size=n + 2)
+    x = np.empty(n + 2)
+    solve(F, r, x)
+    assert np.allclose(x, np.linalg.solve(M + dt * D, r), rtol=1e-8, atol=1e-10)
 
 
 def _free_chain(n=6, no=0):

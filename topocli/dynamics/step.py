@@ -5,8 +5,8 @@ implicit, see ``drag``); the distances below ``delta`` linearised (6.5.21) give 
 ``b + A lambda >= 0, lambda >= 0, lambda . (b + A lambda) = 0`` with
 ``A = dt G M~^-1 G^T`` and ``b = f + dt G q'_u`` (6.5.23-6.5.24), solved by Lemke's method;
 then ``q'^{k+1} = q'_u + M~^-1 G^T lambda`` (6.5.25) and ``q^{k+1} = q^k + dt q'^{k+1}``
-(6.5.26). ``M~ = M + dt D`` is block diagonal (chain block dense, disks diagonal), so one
-Cholesky factor of the (n+2)-square chain block serves every solve of the step.
+(6.5.26). ``M~ = M + dt D`` is block diagonal (chain block, disks diagonal); the chain block is
+never formed: ``chain_solve`` multiplies and solves with it in O(n) per right-hand side.
 
 The robots act as forces ``f_L`` on ``w_0`` and ``f_R`` on ``w_n`` (generalised forces
 ``J_{w_0}^T f_L + J_{w_n}^T f_R``, the exact form of 6.5.3-6.5.5).
@@ -17,53 +17,10 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from topocli.dynamics.chain import chain_mass, chain_velocity_terms, point_jacobian_row
+from topocli.dynamics.chain import chain_velocity_terms, point_jacobian_row
+from topocli.dynamics.chain_solve import factor, multiply, rod_blocks, solve
 from topocli.dynamics.contacts import contact_capacity, contacts
-from topocli.dynamics.drag import chain_drag
 from topocli.dynamics.lcp import lemke
-
-
-@njit(cache=True, fastmath=True)
-def _cholesky(A: np.ndarray) -> np.ndarray:
-    """Lower-triangular C with ``C C^T = A`` (A symmetric positive definite; by hand, as LAPACK's
-    call overhead exceeds the work at this size)."""
-    k = A.shape[0]
-    C = np.zeros((k, k))
-    for j in range(k):
-        s = A[j, j]
-        for p in range(j):
-            s -= C[j, p] * C[j, p]
-        d = np.sqrt(s)
-        C[j, j] = d
-        for i in range(j + 1, k):
-            t = A[i, j]
-            for p in range(j):
-                t -= C[i, p] * C[j, p]
-            C[i, j] = t / d
-    return C
-
-
-@njit(cache=True, fastmath=True)
-def _forward(C: np.ndarray, B: np.ndarray) -> None:
-    """In place: every row b of B (shape (r, k)) becomes ``C^-1 b``, C lower-triangular."""
-    k = C.shape[0]
-    for c in range(B.shape[0]):
-        for i in range(k):
-            s = B[c, i]
-            for j in range(i):
-                s -= C[i, j] * B[c, j]
-            B[c, i] = s / C[i, i]
-
-
-@njit(cache=True, fastmath=True)
-def _backward(C: np.ndarray, x: np.ndarray) -> None:
-    """In place: ``x <- C^-T x`` for lower-triangular C."""
-    k = C.shape[0]
-    for i in range(k - 1, -1, -1):
-        s = x[i]
-        for j in range(i + 1, k):
-            s -= C[j, i] * x[j]
-        x[i] = s / C[i, i]
 
 
 @njit(cache=True)
@@ -130,29 +87,23 @@ def step_into(q, qd, dt, L, m, m_left, m_right, c_v, c_s, m_obj, c_obj, radii, r
     N = nc + 2 * no
     theta = q[2:nc].copy()
     dtheta = qd[2:nc].copy()
-    M = np.empty((nc, nc))
-    D = np.empty((nc, nc))
     V = np.empty(nc)
-    chain_mass(theta, L, m, m_left, m_right, M)
-    chain_drag(theta, L, c_v, c_s, D)
     chain_velocity_terms(theta, dtheta, L, m, m_right, V)
-    Q = np.zeros(nc)
-    Q[0] += f_left[0]
-    Q[1] += f_left[1]
-    point_jacobian_row(theta, L, n, f_right[0], f_right[1], Q)
-    rhs = np.empty((1, nc))
-    Mt = np.empty((nc, nc))
-    for i in range(nc):
-        acc = 0.0
-        for j in range(nc):
-            acc += M[i, j] * qd[j]
-            Mt[i, j] = M[i, j] + dt * D[i, j]
-        rhs[0, i] = acc + dt * (V[i] + Q[i])
-    C = _cholesky(Mt)
-    _forward(C, rhs)
+    W0 = np.empty((n, 3, 3))
+    Wt = np.empty((n, 3, 3))
+    rod_blocks(theta, L, m, c_v, c_s, 0.0, W0)
+    rod_blocks(theta, L, m, c_v, c_s, dt, Wt)
+    F = np.empty((n + 1, 6))
+    factor(theta, L, Wt, m_left, m_right, F)
+    rhs = np.zeros(nc)
+    multiply(theta, L, W0, m_left, m_right, qd, rhs)  # M q'
+    rhs += dt * V
+    rhs[0] += dt * f_left[0]
+    rhs[1] += dt * f_left[1]
+    point_jacobian_row(theta, L, n, dt * f_right[0], dt * f_right[1], rhs)
     qd_u = np.empty(N)
-    x = rhs[0].copy()
-    _backward(C, x)
+    x = np.empty(nc)
+    solve(F, rhs, x)
     qd_u[:nc] = x
     mo = np.empty(2 * no)
     for j in range(2 * no):
@@ -164,12 +115,13 @@ def step_into(q, qd, dt, L, m, m_left, m_right, c_v, c_s, m_obj, c_obj, radii, r
     status = 0
     residual = 0.0
     if mc > 0:
-        # Z = C^-1 G_chain^T, so that G M~^-1 G^T = Z^T Z + (object part, diagonal masses).
-        Z = np.empty((mc, nc))  # row p: C^-1 (grad f_p restricted to the chain)
+        # Y row p = M~^-1 grad f_p (chain part by the O(n) solve, disks diagonal).
+        Y = np.empty((mc, N))
         for p in range(mc):
-            for i in range(nc):
-                Z[p, i] = G[p, i]
-        _forward(C, Z)
+            solve(F, G[p, :nc], x)
+            Y[p, :nc] = x
+            for j in range(2 * no):
+                Y[p, nc + j] = G[p, nc + j] / mo[j]
         A = np.empty((mc, mc))
         b = np.empty(mc)
         for p in range(mc):
@@ -179,12 +131,8 @@ def step_into(q, qd, dt, L, m, m_left, m_right, c_v, c_s, m_obj, c_obj, radii, r
             b[p] = f[p] + dt * acc
             for r in range(p + 1):
                 acc = 0.0
-                for i in range(nc):
-                    acc += Z[p, i] * Z[r, i]
-                for j in range(2 * no):
-                    gp = G[p, nc + j]
-                    if gp != 0.0:
-                        acc += gp * G[r, nc + j] / mo[j]
+                for i in range(N):
+                    acc += 0.5 * (G[p, i] * Y[r, i] + G[r, i] * Y[p, i])  # symmetric in exact arithmetic
                 A[p, r] = dt * acc
                 A[r, p] = dt * acc
         lam, pivots, status = lemke(A, b, 0, 1e-12)
@@ -193,20 +141,11 @@ def step_into(q, qd, dt, L, m, m_left, m_right, c_v, c_s, m_obj, c_obj, radii, r
             for r in range(mc):
                 acc += A[p, r] * lam[r]
             residual = max(residual, -lam[p], -acc, abs(lam[p] * acc))
-        # q'^{k+1} = q'_u + M~^-1 G^T lambda.
-        y = np.zeros(nc)
+        # q'^{k+1} = q'_u + M~^-1 G^T lambda (6.5.25).
+        qd_new = qd_u.copy()
         for p in range(mc):
             if lam[p] != 0.0:
-                for i in range(nc):
-                    y[i] += Z[p, i] * lam[p]
-        _backward(C, y)
-        qd_new = qd_u.copy()
-        for i in range(nc):
-            qd_new[i] += y[i]
-        for j in range(2 * no):
-            acc = 0.0
-            for p in range(mc):
-                acc += G[p, nc + j] * lam[p]
-            qd_new[nc + j] += acc / mo[j]
+                for i in range(N):
+                    qd_new[i] += Y[p, i] * lam[p]
     q_new = q + dt * qd_new
     return q_new, qd_new, mc, pivots, status, residual, dmin
