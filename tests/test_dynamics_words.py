@@ -7,6 +7,7 @@ import itertools
 import numpy as np
 
 from topocli.dynamics.control import Gains
+from topocli.dynamics.events import float_word
 from topocli.dynamics.model import Scene, chain_from_polyline, pack_state
 from topocli.dynamics.simulator import NewPlan, SimState, Simulator
 from topocli.dynamics.tracking import cable_word, order_across
@@ -113,3 +114,15 @@ def test_splits_are_all_factorisations():
         assert f + b == w
     assert len({f for f, _ in splits(w)}) == 4
     assert list(itertools.chain.from_iterable(splits(()))) == [(), ()]
+
+
+def test_compiled_float_word_equals_exact_word_on_random_polylines():
+    rng = np.random.default_rng(5)
+    for _ in range(200):
+        centres = rng.uniform(0, 10, (int(rng.integers(1, 7)), 2))
+        # Long segments cross several rays at once (in-segment order matters), short ones few.
+        pts = rng.uniform(-2, 12, (int(rng.integers(2, 12)), 2))
+        d = (0.0, 1.0) if rng.random() < 0.7 else tuple(np.array([0.6, 0.8]) * rng.choice([-1, 1]))
+        out = np.zeros(len(pts) * len(centres), dtype=np.int64)
+        k = float_word(pts, centres, d[0], d[1], out)
+        assert tuple(out[:k].tolist()) == cable_word(pts, centres, d)

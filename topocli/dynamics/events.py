@@ -1,9 +1,8 @@
 """Cheap per-step detectors for the events that matter to the homotopy tracking and re-planning.
 
-* ``crossing_key``: for every (segment, ray) pair, +1 / -1 when the segment crosses the ray
-  left-to-right / right-to-left, else 0 (floats, the half-open rule of ``topology.rays``). The
-  cable's reduced word is a function of this key and of the rays' lateral order, so the exact
-  word (``topocli.topology``) needs recomputing only when one of them changes.
+* ``float_word``: the cable's reduced word in floats (the same half-open rule and in-segment
+  order as ``topology.rays``), compared step to step: the exact word (``topocli.topology``) is
+  recomputed only when it (or the rays' order) changes, not every step.
 * ``lateral_order``: the rays' order across their direction (x order for upward rays).
 * ``path_blocked``: a disk centre within its radius of the rest of a planned path.
 """
@@ -15,33 +14,53 @@ from numba import njit
 
 
 @njit(cache=True)
-def crossing_key(w: np.ndarray, centres: np.ndarray, dx: float, dy: float, key: np.ndarray) -> None:
-    """Fill ``key`` (n_segments, N) int8 with the signed crossings of the polyline ``w``."""
+def float_word(w: np.ndarray, centres: np.ndarray, dx: float, dy: float, out: np.ndarray) -> int:
+    """Write the reduced word of the polyline ``w`` into ``out`` (capacity n_segments * N);
+    return its length. Letters ``+(j+1)`` / ``-(j+1)`` as in ``topology.rays``."""
     n = w.shape[0] - 1
     no = centres.shape[0]
+    lat = np.empty(no)
     for j in range(no):
-        zx = centres[j, 0]
-        zy = centres[j, 1]
-        for i in range(n):
-            ax = w[i, 0] - zx
-            ay = w[i, 1] - zy
-            bx = w[i + 1, 0] - zx
-            by = w[i + 1, 1] - zy
+        lat[j] = dx * centres[j, 1] - dy * centres[j, 0]
+    hits = np.empty(no, dtype=np.int64)
+    length = 0
+    for i in range(n):
+        k = 0
+        for j in range(no):
+            ax = w[i, 0] - centres[j, 0]
+            ay = w[i, 1] - centres[j, 1]
+            bx = w[i + 1, 0] - centres[j, 0]
+            by = w[i + 1, 1] - centres[j, 1]
             sa = dx * ay - dy * ax
             sb = dx * by - dy * bx
             la = sa >= 0.0
-            lb = sb >= 0.0
-            if la == lb:
-                key[i, j] = 0
+            if la == (sb >= 0.0):
                 continue
-            # Crossing point of the segment with the ray's line, along the ray from zeta.
             t = sa / (sa - sb)
-            px = ax + t * (bx - ax)
-            py = ay + t * (by - ay)
-            if px * dx + py * dy >= 0.0:
-                key[i, j] = 1 if la else -1
+            if (ax + t * (bx - ax)) * dx + (ay + t * (by - ay)) * dy >= 0.0:
+                hits[k] = (j + 1) if la else -(j + 1)
+                k += 1
+        # Several rays on one segment: met in descending lateral order when going left to
+        # right (positive letters), ascending otherwise (insertion sort; k is tiny).
+        for a in range(1, k):
+            h = hits[a]
+            b = a - 1
+            while b >= 0:
+                hb = hits[b]
+                h_first = lat[abs(hb) - 1] < lat[abs(h) - 1] if h > 0 else lat[abs(hb) - 1] > lat[abs(h) - 1]
+                if not h_first:
+                    break
+                hits[b + 1] = hb
+                b -= 1
+            hits[b + 1] = h
+        for a in range(k):
+            x = hits[a]
+            if length > 0 and out[length - 1] == -x:
+                length -= 1
             else:
-                key[i, j] = 0
+                out[length] = x
+                length += 1
+    return length
 
 
 @njit(cache=True)

@@ -8,7 +8,7 @@ from numba import njit
 
 from topocli.dynamics.contacts import contact_capacity
 from topocli.dynamics.control import pd_force
-from topocli.dynamics.events import crossing_key, lateral_order, path_blocked
+from topocli.dynamics.events import float_word, lateral_order, path_blocked
 from topocli.dynamics.step import step_into
 
 EV_BUDGET, EV_CROSSING, EV_ORDER, EV_PATH = 0, 1, 2, 3
@@ -41,12 +41,13 @@ def _right_end(q, qd, L):
 
 @njit(cache=True)
 def run_chunk(q, qd, dt, L, m, m_left, m_right, c_v, c_s, m_obj, c_obj, radii, r_end, bounds, delta,
-              path1, scum1, path2, scum2, s_ref, gains, ray_dx, ray_dy, key, order, check_paths,
+              path1, scum1, path2, scum2, s_ref, gains, ray_dx, ray_dy, word, word_len, order, check_paths,
               max_steps, stats, forces):
-    """Run up to ``max_steps`` steps; stop right after a step that changes the crossing key, the
-    rays' lateral order, or blocks a planned path.
+    """Run up to ``max_steps`` steps; stop right after a step that changes the cable's (float)
+    word, the rays' lateral order, or blocks a planned path.
 
-    ``s_ref`` (2,), ``key``, ``order`` and ``stats`` are updated in place; ``gains`` is (2, 5):
+    ``s_ref`` (2,), ``word`` (capacity n N) with its length ``word_len`` (1,), ``order`` and
+    ``stats`` are updated in place; ``gains`` is (2, 5):
     kp, kd, f_max, speed, max_lag per robot; ``forces`` (2, 2) receives the last robot forces.
 
     Returns
@@ -65,7 +66,7 @@ def run_chunk(q, qd, dt, L, m, m_left, m_right, c_v, c_s, m_obj, c_obj, radii, r
     fr = np.zeros(2)
     w = np.empty((n + 1, 2))
     centres = np.empty((no, 2))
-    newkey = np.empty_like(key)
+    newword = np.empty_like(word)
     steps = 0
     event = EV_BUDGET
     blocked = -1
@@ -99,18 +100,21 @@ def run_chunk(q, qd, dt, L, m, m_left, m_right, c_v, c_s, m_obj, c_obj, radii, r
         for j in range(no):
             centres[j, 0] = q[n + 2 + j]
             centres[j, 1] = q[n + 2 + no + j]
-        crossing_key(w, centres, ray_dx, ray_dy, newkey)
+        nw = float_word(w, centres, ray_dx, ray_dy, newword)
         neworder = lateral_order(centres, ray_dx, ray_dy)
         changed_order = False
         for j in range(no):
             if neworder[j] != order[j]:
                 changed_order = True
-        changed_key = False
-        for i in range(n):
-            for j in range(no):
-                if newkey[i, j] != key[i, j]:
+        changed_key = nw != word_len[0]
+        if not changed_key:
+            for i in range(nw):
+                if newword[i] != word[i]:
                     changed_key = True
-        key[:, :] = newkey
+                    break
+        if changed_key:
+            word[:nw] = newword[:nw]
+            word_len[0] = nw
         order[:] = neworder
         if changed_order:
             event = EV_ORDER

@@ -16,7 +16,7 @@ import numpy as np
 
 from topocli.dynamics.chain import joints
 from topocli.dynamics.control import Gains, arc_lengths
-from topocli.dynamics.events import crossing_key, lateral_order
+from topocli.dynamics.events import float_word, lateral_order
 from topocli.dynamics.model import Scene
 from topocli.dynamics.run import (
     EV_CROSSING,
@@ -159,8 +159,9 @@ class Simulator:
         self._set_paths(paths)
         w = self.joints()
         c = scene.objects(self.q)
-        self.key = np.zeros((scene.n, scene.n_obj), dtype=np.int8)
-        crossing_key(w, np.ascontiguousarray(c), self.direction[0], self.direction[1], self.key)
+        self.fword = np.zeros(max(1, scene.n * scene.n_obj), dtype=np.int64)
+        self.fword_len = np.array([float_word(w, np.ascontiguousarray(c), self.direction[0], self.direction[1],
+                                              self.fword)], dtype=np.int64)
         self.order = lateral_order(np.ascontiguousarray(c), self.direction[0], self.direction[1]).astype(np.int64)
         self.cable = cable_word(w, c, self.direction)
         self.target = tuple(target_word)
@@ -238,7 +239,7 @@ class Simulator:
             self.q, self.qd, steps, event, blocked = run_chunk(
                 self.q, self.qd, self.dt, L, m, sc.m_left, sc.m_right, sc.c_v, sc.c_s, sc.m_obj, c_obj, radii,
                 sc.r_end, bounds, sc.delta, self.paths[0], self.scum[0], self.paths[1], self.scum[1], self.s_ref,
-                self.gains, self.direction[0], self.direction[1], self.key, self.order,
+                self.gains, self.direction[0], self.direction[1], self.fword, self.fword_len, self.order,
                 check and self.replanner is not None, budget, self.stats, forces)
             self.t += steps * self.dt
             until_frame -= steps
