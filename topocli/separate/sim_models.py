@@ -79,4 +79,5 @@ class SimulationResult(BaseModel):
     max_penetration: float
     max_complementarity_residual: float
     lcp: LCPStats
+    notes: list[str] = Field(default_factory=list)
     verification: Verification
