@@ -68,3 +68,6 @@ def test_bad_simulation_input_is_refused():
         build_scene(world, problem, SimulateOptions(segments=3))
     with pytest.raises(InputError, match="contact threshold"):
         build_scene(world, problem, SimulateOptions(segments=40, delta=1.0))
+    paths = (np.array([[16.0, 6.0], [0.5, 6.0]]), np.array([[24.0, 6.0], [39.5, 6.0]]))
+    with pytest.raises(InputError, match="shorter than the planned final cable"):
+        simulate_plan(world, problem, paths, (), "either", None, SimulateOptions(), needed_length=80.0)

@@ -240,14 +240,22 @@ def goal_sides(problem: Problem, path1: np.ndarray, path2: np.ndarray) -> tuple[
 
 
 def simulate_plan(world: World, problem: Problem, paths: tuple[np.ndarray, np.ndarray], target: Word,
-                  enclose: str, resolution: float | None, opts: SimulateOptions
+                  enclose: str, resolution: float | None, opts: SimulateOptions, needed_length: float = 0.0
                   ) -> tuple[SimulationResult, dict[str, np.ndarray], SimOutcome, SceneSetup]:
     """Simulate the planned ``paths`` (robot 1, robot 2) whose final cable word is ``target``.
+
+    ``needed_length`` is the length of the planned final cable pulled tight: an inextensible
+    cable shorter than that cannot reach the plan (``InputError``).
 
     Returns the ``simulation`` block, the trajectory arrays (for trajectory.npz), the raw outcome
     and the scene (for the plots).
     """
     setup = build_scene(world, problem, opts)
+    have = float(setup.scene.L.sum())
+    if have < needed_length:
+        raise InputError(f"the cable ({have:.3g} m as {opts.segments} segments) is shorter than the planned final "
+                         f"cable pulled tight ({needed_length:.3g} m); an inextensible cable cannot get there",
+                         field="cable", hint="give a longer (slack) initial cable")
     sides = goal_sides(problem, *paths)
     res = problem.graph.occupancy.resolution
     replanner = Replanner(world=world, enclose=enclose, resolution=resolution, sides=sides,
