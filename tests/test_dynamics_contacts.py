@@ -25,7 +25,7 @@ def _contacts(q, L, radii, r_end, bounds, delta):
     n, no = len(L), len(radii)
     cap = contact_capacity(n, no)
     f, G, kind = np.empty(cap), np.empty((cap, n + 2 + 2 * no)), np.empty(cap, dtype=np.int64)
-    mc, dmin = contacts(q, L, radii, r_end, bounds, delta, f, G, kind)
+    mc, dmin = contacts(q, np.cos(q[2:2 + n]), np.sin(q[2:2 + n]), L, radii, r_end, bounds, delta, f, G, kind)
     return f[:mc].copy(), G[:mc].copy(), kind[:mc].copy(), dmin
 
 

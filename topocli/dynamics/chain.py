@@ -90,13 +90,12 @@ def chain_mass(theta: np.ndarray, L: np.ndarray, m: np.ndarray, m_left: float, m
 
 
 @njit(cache=True, fastmath=True)
-def chain_velocity_terms(theta: np.ndarray, dtheta: np.ndarray, L: np.ndarray, m: np.ndarray,
+def chain_velocity_terms(cs: np.ndarray, sn: np.ndarray, dtheta: np.ndarray, L: np.ndarray, m: np.ndarray,
                          m_right: float, out: np.ndarray) -> None:
-    """Fill ``out`` (n+2) with V(q, q') = dK/dq - M'(q) q' of the chain (exact)."""
+    """Fill ``out`` (n+2) with V(q, q') = dK/dq - M'(q) q' of the chain (exact); ``cs``, ``sn``
+    are the cosines and sines of the angles (computed once per step by the caller)."""
     n = L.shape[0]
     T = _tail(m, m_right)
-    cs = np.cos(theta)
-    sn = np.sin(theta)
     vx = 0.0
     vy = 0.0
     for k in range(n):
@@ -125,7 +124,8 @@ def chain_velocity_terms(theta: np.ndarray, dtheta: np.ndarray, L: np.ndarray, m
 
 
 @njit(cache=True)
-def point_jacobian_row(theta: np.ndarray, L: np.ndarray, i: int, nx: float, ny: float, out: np.ndarray) -> None:
+def point_jacobian_row(cs: np.ndarray, sn: np.ndarray, L: np.ndarray, i: int, nx: float, ny: float,
+                       out: np.ndarray) -> None:
     """Add ``n^T J_{w_i}`` (the normal ``(nx, ny)`` times the Jacobian of joint i) to ``out``.
 
     ``J_{w_i} = [I, L_1 u'_1, ..., L_i u'_i, 0, ...]``.
@@ -133,7 +133,7 @@ def point_jacobian_row(theta: np.ndarray, L: np.ndarray, i: int, nx: float, ny: 
     out[0] += nx
     out[1] += ny
     for k in range(i):
-        out[2 + k] += L[k] * (-nx * np.sin(theta[k]) + ny * np.cos(theta[k]))
+        out[2 + k] += L[k] * (-nx * sn[k] + ny * cs[k])
 
 
 def kinetic_energy(q: np.ndarray, qd: np.ndarray, L: np.ndarray, m: np.ndarray, m_left: float,

@@ -24,11 +24,12 @@ from numba import njit
 
 
 @njit(cache=True, fastmath=True)
-def rod_blocks(theta, L, m, c_v, c_s, dt, W):
-    """Fill ``W`` (n, 3, 3) with every rod's damped block ``W_i + dt W_D,i`` (see module doc)."""
+def rod_blocks(cs, sn, L, m, c_v, c_s, dt, W):
+    """Fill ``W`` (n, 3, 3) with every rod's damped block ``W_i + dt W_D,i`` (see module doc);
+    ``cs``, ``sn``: cosines and sines of the angles."""
     n = L.shape[0]
     for i in range(n):
-        c, s = np.cos(theta[i]), np.sin(theta[i])
+        c, s = cs[i], sn[i]
         ux, uy = -s, c  # u'
         Li = L[i]
         # Mass about the left end.
@@ -53,7 +54,7 @@ def rod_blocks(theta, L, m, c_v, c_s, dt, W):
 
 
 @njit(cache=True, fastmath=True)
-def factor(theta, L, W, m_left, m_right, F):
+def factor(cs, sn, L, W, m_left, m_right, F):
     """Backward sweep of the solve (independent of the right-hand side).
 
     Fills ``F`` (n + 1, 6): per rod i ``[H_wtheta (2), H_thetatheta, l (2), 0]`` and in row n
@@ -62,8 +63,8 @@ def factor(theta, L, W, m_left, m_right, F):
     n = L.shape[0]
     a00, a01, a11 = m_right, 0.0, m_right  # A_{i+1}, starting with the right robot
     for i in range(n - 1, -1, -1):
-        lx = -L[i] * np.sin(theta[i])
-        ly = L[i] * np.cos(theta[i])
+        lx = -L[i] * sn[i]
+        ly = L[i] * cs[i]
         Al_x = a00 * lx + a01 * ly
         Al_y = a01 * lx + a11 * ly
         hx = W[i, 0, 2] + Al_x
@@ -109,7 +110,7 @@ def solve(F, r, x):
 
 
 @njit(cache=True, fastmath=True)
-def multiply(theta, L, W, m_left, m_right, v, out):
+def multiply(cs, sn, L, W, m_left, m_right, v, out):
     """``out <- M v`` for the blocks ``W`` (built with dt = 0 this is the mass matrix), O(n)."""
     n = L.shape[0]
     wx, wy = v[0], v[1]
@@ -124,8 +125,8 @@ def multiply(theta, L, W, m_left, m_right, v, out):
         px[i] = W[i, 0, 0] * wx + W[i, 0, 1] * wy + W[i, 0, 2] * t
         py[i] = W[i, 1, 0] * wx + W[i, 1, 1] * wy + W[i, 1, 2] * t
         pt[i] = W[i, 2, 0] * wx + W[i, 2, 1] * wy + W[i, 2, 2] * t
-        lx[i] = -L[i] * np.sin(theta[i])
-        ly[i] = L[i] * np.cos(theta[i])
+        lx[i] = -L[i] * sn[i]
+        ly[i] = L[i] * cs[i]
         wx += lx[i] * t
         wy += ly[i] * t
     sx, sy = m_right * wx, m_right * wy  # momentum of everything beyond joint i+1

@@ -34,14 +34,16 @@ def contact_capacity(n: int, no: int) -> int:
 
 
 @njit(cache=True)
-def contacts(q: np.ndarray, L: np.ndarray, radii: np.ndarray, r_end: float, bounds: np.ndarray,
-             delta: float, f: np.ndarray, G: np.ndarray, kind: np.ndarray) -> tuple[int, float]:
+def contacts(q: np.ndarray, cs: np.ndarray, sn: np.ndarray, L: np.ndarray, radii: np.ndarray, r_end: float,
+             bounds: np.ndarray, delta: float, f: np.ndarray, G: np.ndarray, kind: np.ndarray) -> tuple[int, float]:
     """Stack every distance below ``delta`` into ``f``, ``G`` (rows over q) and ``kind``.
 
     Parameters
     ----------
     q
         Generalised coordinates.
+    cs, sn
+        Cosines and sines of the angles.
     L
         Segment lengths (n,).
     radii
@@ -66,9 +68,6 @@ def contacts(q: np.ndarray, L: np.ndarray, radii: np.ndarray, r_end: float, boun
     no = radii.shape[0]
     ox0 = n + 2
     oy0 = n + 2 + no
-    theta = q[2:2 + n].copy()
-    cs = np.cos(theta)
-    sn = np.sin(theta)
     w = np.empty((n + 1, 2))
     w[0, 0] = q[0]
     w[0, 1] = q[1]
@@ -94,7 +93,7 @@ def contacts(q: np.ndarray, L: np.ndarray, radii: np.ndarray, r_end: float, boun
                 sg = 1.0 if c >= 0.0 else -1.0
                 G[m, :] = 0.0
                 # d c / d w_i = -u'_i ; d c / d o = u'_i ; d c / d theta_i = -(u_i . (o - w_i)).
-                point_jacobian_row(theta, L, i, sg * sn[i], -sg * cs[i], G[m])
+                point_jacobian_row(cs, sn, L, i, sg * sn[i], -sg * cs[i], G[m])
                 G[m, ox0 + j] += -sg * sn[i]
                 G[m, oy0 + j] += sg * cs[i]
                 G[m, 2 + i] += -sg * a
@@ -118,7 +117,7 @@ def contacts(q: np.ndarray, L: np.ndarray, radii: np.ndarray, r_end: float, boun
                 nx = dx / dist
                 ny = dy / dist
                 G[m, :] = 0.0
-                point_jacobian_row(theta, L, i, nx, ny, G[m])
+                point_jacobian_row(cs, sn, L, i, nx, ny, G[m])
                 G[m, ox0 + j] -= nx
                 G[m, oy0 + j] -= ny
                 f[m] = D
@@ -162,7 +161,7 @@ def contacts(q: np.ndarray, L: np.ndarray, radii: np.ndarray, r_end: float, boun
             dmin = min(dmin, D)
             if D < delta:
                 G[m, :] = 0.0
-                point_jacobian_row(theta, L, i, sgn if axis == 0 else 0.0, sgn if axis == 1 else 0.0, G[m])
+                point_jacobian_row(cs, sn, L, i, sgn if axis == 0 else 0.0, sgn if axis == 1 else 0.0, G[m])
                 f[m] = D
                 kind[m] = KIND_WALL_JOINT
                 m += 1

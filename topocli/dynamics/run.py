@@ -27,16 +27,24 @@ def new_stats() -> np.ndarray:
 
 
 @njit(cache=True)
-def _right_end(q, qd, L):
+def _geometry(q, L, cs, sn, w):
+    """Angles' cosines and sines and the joints of q, in place."""
     n = L.shape[0]
-    x, y, vx, vy = q[0], q[1], qd[0], qd[1]
-    for k in range(n):
-        c, s = np.cos(q[2 + k]), np.sin(q[2 + k])
-        x += L[k] * c
-        y += L[k] * s
-        vx += -L[k] * s * qd[2 + k]
-        vy += L[k] * c * qd[2 + k]
-    return x, y, vx, vy
+    w[0, 0], w[0, 1] = q[0], q[1]
+    for i in range(n):
+        cs[i] = np.cos(q[2 + i])
+        sn[i] = np.sin(q[2 + i])
+        w[i + 1, 0] = w[i, 0] + L[i] * cs[i]
+        w[i + 1, 1] = w[i, 1] + L[i] * sn[i]
+
+
+@njit(cache=True)
+def _right_end_velocity(qd, L, cs, sn):
+    vx, vy = qd[0], qd[1]
+    for k in range(L.shape[0]):
+        vx -= L[k] * sn[k] * qd[2 + k]
+        vy += L[k] * cs[k] * qd[2 + k]
+    return vx, vy
 
 
 @njit(cache=True)
@@ -67,6 +75,9 @@ def run_chunk(q, qd, dt, L, m, m_left, m_right, c_v, c_s, m_obj, c_obj, radii, r
     w = np.empty((n + 1, 2))
     centres = np.empty((no, 2))
     newword = np.empty_like(word)
+    cs = np.empty(n)
+    sn = np.empty(n)
+    _geometry(q, L, cs, sn, w)
     steps = 0
     event = EV_BUDGET
     blocked = -1
@@ -74,11 +85,11 @@ def run_chunk(q, qd, dt, L, m, m_left, m_right, c_v, c_s, m_obj, c_obj, radii, r
         fx, fy, s0 = pd_force(path1, scum1, s_ref[0], q[0], q[1], qd[0], qd[1], gains[0, 0], gains[0, 1],
                               gains[0, 2], gains[0, 3], gains[0, 4], dt)
         fl[0], fl[1], s_ref[0] = fx, fy, s0
-        x2, y2, vx2, vy2 = _right_end(q, qd, L)
-        fx, fy, s1 = pd_force(path2, scum2, s_ref[1], x2, y2, vx2, vy2, gains[1, 0], gains[1, 1],
+        vx2, vy2 = _right_end_velocity(qd, L, cs, sn)
+        fx, fy, s1 = pd_force(path2, scum2, s_ref[1], w[n, 0], w[n, 1], vx2, vy2, gains[1, 0], gains[1, 1],
                               gains[1, 2], gains[1, 3], gains[1, 4], dt)
         fr[0], fr[1], s_ref[1] = fx, fy, s1
-        q, qd, mc, piv, status, res, dmin = step_into(q, qd, dt, L, m, m_left, m_right, c_v, c_s, m_obj, c_obj,
+        q, qd, mc, piv, status, res, dmin = step_into(q, qd, cs, sn, dt, L, m, m_left, m_right, c_v, c_s, m_obj, c_obj,
                                                       radii, r_end, bounds, delta, fl, fr, fbuf, G, kind)
         steps += 1
         stats[ST_STEPS] += 1
@@ -93,10 +104,7 @@ def run_chunk(q, qd, dt, L, m, m_left, m_right, c_v, c_s, m_obj, c_obj, radii, r
         if status != 0:
             stats[ST_LEMKE_FAIL] += 1
         # Events, on the new state.
-        w[0, 0], w[0, 1] = q[0], q[1]
-        for i in range(n):
-            w[i + 1, 0] = w[i, 0] + L[i] * np.cos(q[2 + i])
-            w[i + 1, 1] = w[i, 1] + L[i] * np.sin(q[2 + i])
+        _geometry(q, L, cs, sn, w)
         for j in range(no):
             centres[j, 0] = q[n + 2 + j]
             centres[j, 1] = q[n + 2 + no + j]

@@ -33,12 +33,14 @@ def step(q, qd, dt, L, m, m_left, m_right, c_v, c_s, m_obj, c_obj, radii, r_end,
     f = np.empty(cap)
     G = np.empty((cap, n + 2 + 2 * no))
     kind = np.empty(cap, dtype=np.int64)
-    return step_into(q, qd, dt, L, m, m_left, m_right, c_v, c_s, m_obj, c_obj, radii, r_end, bounds, delta,
-                     f_left, f_right, f, G, kind)
+    cs = np.cos(q[2:n + 2])
+    sn = np.sin(q[2:n + 2])
+    return step_into(q, qd, cs, sn, dt, L, m, m_left, m_right, c_v, c_s, m_obj, c_obj, radii, r_end, bounds,
+                     delta, f_left, f_right, f, G, kind)
 
 
 @njit(cache=True)
-def step_into(q, qd, dt, L, m, m_left, m_right, c_v, c_s, m_obj, c_obj, radii, r_end, bounds, delta,
+def step_into(q, qd, cs, sn, dt, L, m, m_left, m_right, c_v, c_s, m_obj, c_obj, radii, r_end, bounds, delta,
               f_left, f_right, f, G, kind):
     """Advance the state by one step.
 
@@ -46,6 +48,8 @@ def step_into(q, qd, dt, L, m, m_left, m_right, c_v, c_s, m_obj, c_obj, radii, r
     ----------
     q, qd
         Generalised coordinates and velocities (thesis order, see ``chain``).
+    cs, sn
+        Cosines and sines of the angles ``q[2:n+2]`` (the caller has them from its event checks).
     dt
         Time step.
     L, m
@@ -85,22 +89,21 @@ def step_into(q, qd, dt, L, m, m_left, m_right, c_v, c_s, m_obj, c_obj, radii, r
     no = m_obj.shape[0]
     nc = n + 2
     N = nc + 2 * no
-    theta = q[2:nc].copy()
     dtheta = qd[2:nc].copy()
     V = np.empty(nc)
-    chain_velocity_terms(theta, dtheta, L, m, m_right, V)
+    chain_velocity_terms(cs, sn, dtheta, L, m, m_right, V)
     W0 = np.empty((n, 3, 3))
     Wt = np.empty((n, 3, 3))
-    rod_blocks(theta, L, m, c_v, c_s, 0.0, W0)
-    rod_blocks(theta, L, m, c_v, c_s, dt, Wt)
+    rod_blocks(cs, sn, L, m, c_v, c_s, 0.0, W0)
+    rod_blocks(cs, sn, L, m, c_v, c_s, dt, Wt)
     F = np.empty((n + 1, 6))
-    factor(theta, L, Wt, m_left, m_right, F)
+    factor(cs, sn, L, Wt, m_left, m_right, F)
     rhs = np.zeros(nc)
-    multiply(theta, L, W0, m_left, m_right, qd, rhs)  # M q'
+    multiply(cs, sn, L, W0, m_left, m_right, qd, rhs)  # M q'
     rhs += dt * V
     rhs[0] += dt * f_left[0]
     rhs[1] += dt * f_left[1]
-    point_jacobian_row(theta, L, n, dt * f_right[0], dt * f_right[1], rhs)
+    point_jacobian_row(cs, sn, L, n, dt * f_right[0], dt * f_right[1], rhs)
     qd_u = np.empty(N)
     x = np.empty(nc)
     solve(F, rhs, x)
@@ -109,7 +112,7 @@ def step_into(q, qd, dt, L, m, m_left, m_right, c_v, c_s, m_obj, c_obj, radii, r
     for j in range(2 * no):
         mo[j] = m_obj[j % no] + dt * c_obj[j % no]
         qd_u[nc + j] = (m_obj[j % no] * qd[nc + j]) / mo[j]
-    mc, dmin = contacts(q, L, radii, r_end, bounds, delta, f, G, kind)
+    mc, dmin = contacts(q, cs, sn, L, radii, r_end, bounds, delta, f, G, kind)
     qd_new = qd_u
     pivots = 0
     status = 0
