@@ -10,9 +10,9 @@ obstacles:
   - {id: R1, kind: red, type: disk, center: [9.0, 13.0], radius: 1.5}
   - {id: B1, kind: blue, type: disk, center: [15.5, 17.5], radius: 1.5}
   - {id: R2, kind: red, type: disk, center: [20.5, 12.0], radius: 1.5}
-  - {id: B2, kind: blue, type: disk, center: [25.0, 18.5], radius: 1.5}
+  - {id: B2, kind: blue, type: disk, center: [22.5, 18.5], radius: 1.5}
   - {id: R3, kind: red, type: disk, center: [30.5, 13.5], radius: 1.5}
-  - {id: B3, kind: blue, type: disk, center: [10.5, 20.5], radius: 1.5}
+  - {id: B3, kind: blue, type: disk, center: [7.5, 20.5], radius: 1.5}
 robots:
   - {id: boat1, start: [16.0, 6.0], radius: 0.4}
   - {id: boat2, start: [24.0, 6.0], radius: 0.4}
