@@ -94,6 +94,27 @@ def test_simulator_tracks_order_swap_and_calls_the_replanner():
     assert sc.objects(out.q)[1, 0] < 4.0
 
 
+def test_object_drifting_onto_a_path_triggers_a_replan_once_per_cooldown():
+    sc, q0, qd0 = _two_disk_scene(0.0)
+    qd0[sc.n + 2 + 2] = 1.0  # disk 1 (x = 4) drifts up across robot 1's path along y = 6.5 at t ~ 3
+    g = Gains.critically_damped(5.0, 2.0, 20.0, 0.1, 1.0)
+    paths = (np.array([[0.5, 8.0], [0.5, 6.5], [9.0, 6.5]]), np.array([[9.5, 8.0], [9.5, 7.0]]))
+    calls: list[SimState] = []
+
+    def replanner(state: SimState) -> NewPlan | None:
+        calls.append(state)
+        return None
+
+    sim = Simulator(sc, q0, qd0, 1e-3, paths, (g, g), (0.0, 1.0), replanner=replanner, cooldown=10.0)
+    out = sim.run(6.0, stop_on_arrival=False)
+    path_calls = [c for c in calls if c.trigger == "path"]
+    assert len(path_calls) == 1  # the cooldown holds back the repeats while the disk sits on it
+    assert path_calls[0].blocked_robot == 0
+    c = path_calls[0].centres[0]
+    assert abs(c[1] - 6.5) < 0.5 + 1e-6 and 2.0 < path_calls[0].time < 3.5
+    assert out.replans[0].trigger == "path"
+
+
 def test_tracked_word_equals_recomputed_word_every_frame():
     sc, q0, qd0 = _two_disk_scene(-1.0)
     g = Gains.critically_damped(5.0, 2.0, 20.0, 0.5, 1.0)

@@ -5,6 +5,7 @@ from __future__ import annotations
 from pydantic import BaseModel, ConfigDict, Field
 
 from topocli.result import Verification
+from topocli.separate.models import SeparateResult
 
 
 class SimulateOptions(BaseModel):
@@ -81,3 +82,11 @@ class SimulationResult(BaseModel):
     lcp: LCPStats
     notes: list[str] = Field(default_factory=list)
     verification: Verification
+
+
+class SimulatedSeparateResult(SeparateResult):
+    """`separate --simulate`: the static result unchanged (same schema, same fields) plus the
+    ``simulation`` block. The run's verification gains a ``simulation`` check (the block's own
+    verification passed), so a simulation that fails makes the result ``unverified``."""
+
+    simulation: SimulationResult | None = None

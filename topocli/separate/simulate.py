@@ -34,10 +34,12 @@ from topocli.separate.conditions import separates
 from topocli.separate.heuristic import word_bound
 from topocli.separate.problem import LEFT, RIGHT, Problem, build_problem
 from topocli.separate.sequential import class_search, problem_geometry
+from topocli.separate.models import SeparateRequest, SeparateResult
 from topocli.separate.sim_models import (
     FinalState,
     LCPStats,
     ReplanInfo,
+    SimulatedSeparateResult,
     SimulateOptions,
     SimulationResult,
 )
@@ -298,3 +300,32 @@ def simulate_plan(world: World, problem: Problem, paths: tuple[np.ndarray, np.nd
     tr["path_points"] = np.vstack([p for _, p in out.paths])
     tr["path_offsets"] = np.concatenate([[0], np.cumsum([len(p) for _, p in out.paths])])
     return result, tr, out, setup
+
+
+def attach_simulation(world: World, req: SeparateRequest, static: SeparateResult, opts: SimulateOptions
+                      ) -> tuple[SimulatedSeparateResult, dict[str, np.ndarray] | None]:
+    """The static result with its plan simulated (``simulation``) and the trajectory arrays.
+
+    Without a plan there is nothing to simulate: the result carries a note and no block. A
+    simulation whose verification fails adds a failed ``simulation`` check, so ``finalize``
+    makes the result ``unverified`` (never a success).
+    """
+    data = {k: getattr(static, k) for k in type(static).model_fields}
+    if static.cable is None or len(static.robots) < 2:
+        res = SimulatedSeparateResult(**data)
+        res.notes = list(res.notes) + ["--simulate: no plan to simulate"]
+        return res, None
+    problem = build_problem(world, req.enclose, req.resolution)
+    paths = (np.asarray(static.robots[0].path, float), np.asarray(static.robots[1].path, float))
+    sim, tr, _, _ = simulate_plan(world, problem, paths, tuple(static.cable.h), req.enclose, req.resolution,
+                                  opts, needed_length=static.cable.length)
+    res = SimulatedSeparateResult(**data, simulation=sim)
+    res._cell_counts, res._grid_shape = static._cell_counts, static._grid_shape
+    ver = res.verification.model_copy(deep=True)
+    failed = [c.name for c in sim.verification.checks if not c.passed]
+    ver.checks = list(ver.checks) + [Check(name="simulation", passed=sim.verification.passed,
+                                           detail="simulation checks all passed" if not failed
+                                           else "failed: " + ", ".join(failed))]
+    ver.passed = ver.passed and sim.verification.passed
+    res.verification = ver
+    return res.finalize(), tr  # type: ignore[return-value]
