@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import os
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -54,6 +55,34 @@ def run(n: int, n_obj: int, dt: float, seconds: float) -> dict:
             "fails": st["lemke_failures"], "word_changes": out.word_changes}
 
 
+def replan_row(world_path: Path, planner: str) -> dict:
+    """Seconds of one 6.5.27 re-plan from the world's initial state (cable word and target word of
+    the static plan), as the simulator's trigger would call it."""
+    from topocli.dynamics.model import resample_polyline
+    from topocli.dynamics.simulator import SimState
+    from topocli.separate.models import SeparateRequest
+    from topocli.separate.problem import build_problem
+    from topocli.separate.simulate import Replanner, goal_sides
+    from topocli.separate.solve import solve
+    from topocli.world.load import load_world
+
+    world = load_world(world_path)
+    static = solve(world, SeparateRequest(planner=planner))
+    problem = build_problem(world, "either", None)
+    paths = [np.asarray(r.path) for r in static.robots]
+    rep = Replanner(world=world, enclose="either", resolution=None, sides=goal_sides(problem, *paths),
+                    max_states=200_000, shrink=0.25 * problem.graph.occupancy.resolution)
+    centres = np.array([ob.center for ob in world.obstacles], dtype=float)
+    state = SimState(time=0.0, joints=resample_polyline(np.asarray(world.cable), 40), centres=centres,
+                     cable_word=problem.cable_word, target_word=tuple(static.cable.h), trigger="benchmark")
+    t0 = time.perf_counter()
+    plan = rep(state)
+    sec = time.perf_counter() - t0
+    return {"world": world.name, "grid": f"{problem.graph.nx}x{problem.graph.ny}", "target": static.cable.h_text,
+            "candidates": plan.candidates if plan else 0, "cost": plan.cost if plan else float("nan"),
+            "static_cost": static.cost, "seconds": sec}
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seconds", type=float, default=20.0, help="simulated seconds per row")
@@ -78,6 +107,14 @@ def main() -> None:
         for ln in lines:
             print("  ".join(v.rjust(w) for v, w in zip(ln, widths)))
     print(f"load average at the end: {' '.join(f'{x:.1f}' for x in os.getloadavg())} (2 cores; other jobs share them)")
+    maps = Path(__file__).resolve().parents[1] / "maps" / "separate"
+    print()
+    print("re-plan (eq. 6.5.27 + sequential class searches) from the initial state:")
+    print(f"{'world':>10} {'grid':>8} {'target word':>22} {'pairs':>6} {'cost':>9} {'static':>9} {'seconds':>8}")
+    for name, planner in (("fig6_17.yaml", "sequential"), ("grid100.yaml", "decoupled")):
+        r = replan_row(maps / name, planner)
+        print(f"{r['world']:>10} {r['grid']:>8} {r['target']:>22} {r['candidates']:>6} {r['cost']:>9.3f} "
+              f"{r['static_cost']:>9.3f} {r['seconds']:>8.2f}")
     print("columns: rtf = simulated / wall seconds; rtf_cpu = simulated / this process's CPU seconds; lcp_share = steps with an LCP; mean_m / max_m = LCP size;"
           " piv = Lemke pivots per LCP; residual = largest complementarity residual; min_dist = smallest distance"
           " function at any step start (negative: penetration)")

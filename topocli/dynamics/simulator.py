@@ -195,7 +195,10 @@ class Simulator:
         ends = [p[-1] for p in self.paths]
         at_end = all(self.s_ref[k] >= self.scum[k][-1] - 1e-12 for k in range(2))
         close = np.hypot(*(w[0] - ends[0])) <= tol and np.hypot(*(w[-1] - ends[1])) <= tol
-        v = np.abs(self.qd[:2]).max()
+        n = self.scene.n
+        th, dth = self.q[2:n + 2], self.qd[2:n + 2]
+        v_right = self.qd[:2] + np.array([-(self.scene.L * np.sin(th)) @ dth, (self.scene.L * np.cos(th)) @ dth])
+        v = max(np.hypot(*self.qd[:2]), np.hypot(*v_right))
         return bool(at_end and close and v <= speed_tol)
 
     def _replan(self, trigger: str, blocked: int = -1) -> None:
