@@ -68,6 +68,14 @@ class SceneSetup:
     gains: tuple[Gains, Gains]
 
 
+def require_disks(world: World) -> None:
+    """Refuse objects the simulation cannot model (``InputError``): it floats disks only."""
+    for i, ob in enumerate(world.obstacles):
+        if not isinstance(ob, DiskObstacle):
+            raise InputError("--simulate models the objects as floating disks", field=f"obstacles.{i}",
+                             hint="give every object as a disk (type: disk) or drop --simulate")
+
+
 def build_scene(world: World, problem: Problem, opts: SimulateOptions) -> SceneSetup:
     """Scene, initial state and gains from a world already checked by ``build_problem``.
 
@@ -77,10 +85,7 @@ def build_scene(world: World, problem: Problem, opts: SimulateOptions) -> SceneS
         Objects that are not disks, or a cable the segments cannot follow (too few segments for
         its bends, or segments shorter than the contact threshold).
     """
-    for i, ob in enumerate(world.obstacles):
-        if not isinstance(ob, DiskObstacle):
-            raise InputError("--simulate models the objects as floating disks", field=f"obstacles.{i}",
-                             hint="give every object as a disk (type: disk) or drop --simulate")
+    require_disks(world)
     cable = np.asarray(problem.cable, dtype=float)
     chain_q, L = chain_from_polyline(cable, opts.segments)
     length = float(np.sum(np.hypot(*np.diff(cable, axis=0).T)))
