@@ -25,10 +25,30 @@ def separate(
     resolution: Optional[float] = typer.Option(None, "--resolution", help="grid cell size (default: the world's)"),
     max_states: Optional[int] = typer.Option(None, "--max-states", help="expansion budget per search"),
     workers: str = typer.Option("processes", "--workers", help="decoupled: processes | threads | serial"),
+    simulate: bool = typer.Option(False, "--simulate", help="simulate the plan: cable dynamics, floating disks, "
+                                  "contacts, re-planning as the objects move (thesis 6.5.2)"),
+    animate: bool = typer.Option(False, "--animate", help="with --simulate: also write animation.gif"),
+    segments: int = typer.Option(40, "--segments", help="--simulate: rigid segments of the cable"),
+    dt: float = typer.Option(1e-3, "--dt", help="--simulate: time step, s"),
+    t_max: Optional[float] = typer.Option(None, "--t-max", help="--simulate: simulated seconds "
+                                          "(default: 3 x the planned time + 30)"),
+    speed: float = typer.Option(1.0, "--speed", help="--simulate: the robots' speed along their paths, m/s"),
+    f_max: float = typer.Option(150.0, "--f-max", help="--simulate: the robots' force limit, N"),
+    robot_mass: float = typer.Option(50.0, "--robot-mass", help="--simulate: mass of each robot, kg"),
+    cable_density: float = typer.Option(0.3, "--cable-density", help="--simulate: cable mass per length, kg/m"),
+    object_density: float = typer.Option(5.0, "--object-density", help="--simulate: object mass per disk area, "
+                                         "kg/m^2"),
+    c_v: float = typer.Option(0.5, "--c-v", help="--simulate: cable drag along a segment, N s/m^2"),
+    c_s: float = typer.Option(5.0, "--c-s", help="--simulate: cable drag across a segment, N s/m^2"),
+    mu: float = typer.Option(1.07e-3, "--mu", help="--simulate: fluid viscosity for the objects' Stokes drag, "
+                             "kg/(m s)"),
     out: Optional[Path] = typer.Option(None, "--out", help="write the run folder here (must be new)"),
     json_out: bool = typer.Option(False, "--json", help="also print the result on stdout"),
 ) -> None:
     """Optimal robot paths that carry the cable into a separating configuration."""
+    sim_values = {"segments": segments, "dt": dt, "t_max": t_max, "speed": speed, "f_max": f_max,
+                  "robot_mass": robot_mass, "cable_density": cable_density, "object_density": object_density,
+                  "c_v": c_v, "c_s": c_s, "mu": mu}
 
     def compute():
         from topocli.separate.models import SeparateRequest
@@ -44,7 +64,17 @@ def separate(
             raise InputError("resolution must be positive", field="--resolution")
         if max_states is not None and max_states < 1:
             raise InputError("max-states must be at least 1", field="--max-states")
+        sim_opts = _simulate_options(sim_values) if simulate else None
+        if animate and not simulate:
+            raise InputError("--animate animates a simulation", field="--animate", hint="add --simulate")
         world = load_world(world_file)
+        if simulate:
+            from topocli.separate.simulate import require_disks
+
+            try:
+                require_disks(world)
+            except InputError as err:
+                raise err.with_file(str(world_file)) from None
         req = SeparateRequest(planner=planner, cost_order=cost_order, enclose=enclose, resolution=resolution,
                               max_states=max_states, workers=workers)
         try:
@@ -57,11 +87,69 @@ def separate(
 
             plot_separate(result, world, path)
 
-        return result, {"plot.png": render}
+        if sim_opts is None:
+            return result, {"plot.png": render}
+        from topocli.separate.simulate import attach_simulation
+
+        try:
+            result, traj = attach_simulation(world, req, result, sim_opts)
+        except InputError as err:
+            raise err.with_file(str(world_file)) from None
+        if traj is None:
+            return result, {"plot.png": render}
+        return result, {"plan.png": render, **_simulation_outputs(result, world, traj, animate)}
 
     execute("separate", compute, inputs=[world_file] if world_file.is_file() else [], out=out, json_out=json_out,
             options={"planner": planner, "cost_order": cost_order, "enclose": enclose, "resolution": resolution,
-                     "max_states": max_states, "workers": workers})
+                     "max_states": max_states, "workers": workers,
+                     **({"simulate": True, "animate": animate, **sim_values} if simulate else {})})
+
+
+def _simulate_options(values: dict):
+    """``SimulateOptions`` from the CLI values; a non-positive or out-of-range value is an
+    ``InputError`` naming its flag."""
+    from pydantic import ValidationError
+
+    from topocli.separate.sim_models import SimulateOptions
+
+    for key, value in values.items():
+        if value is not None and not value > 0:
+            flag = "--" + key.replace("_", "-")
+            raise InputError(f"{key.replace('_', ' ')} must be positive (got {value:g})", field=flag,
+                             hint="give a positive value")
+    try:
+        return SimulateOptions(**values)
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        flag = "--" + str(err["loc"][0]).replace("_", "-")
+        raise InputError(err["msg"], field=flag) from None
+
+
+def _simulation_outputs(result, world, traj: dict, animate: bool) -> dict:
+    """Renderers of the simulation's files: snapshots, trajectory, optional GIF."""
+    import numpy as np
+
+    def snapshots(path: Path) -> None:
+        from topocli.plots.dynamics import plot_simulation
+
+        sim = result.simulation
+        title = (f"{result.world}: simulated {sim.simulated_seconds:.1f} s, {len(sim.replans)} re-plan(s), "
+                 f"{'separated: ' + sim.enclosed_colour + ' enclosed' if sim.separated else 'NOT separated'}")
+        plot_simulation(world, traj, [r.time for r in sim.replans], title, path)
+
+    def trajectory(path: Path) -> None:
+        with open(path, "wb") as fh:
+            np.savez_compressed(fh, **traj)
+
+    files = {"plot.png": snapshots, "trajectory.npz": trajectory}
+    if animate:
+        def gif(path: Path) -> None:
+            from topocli.plots.dynamics import animate_simulation
+
+            animate_simulation(world, traj, path)
+
+        files["animation.gif"] = gif
+    return files
 
 
 def register(app: typer.Typer) -> None:
@@ -70,7 +158,8 @@ def register(app: typer.Typer) -> None:
 
 
 def schemas() -> dict[str, type[BaseModel]]:
-    """The result model of `separate`, for `topocli schema`."""
+    """The result models of `separate` (and of `separate --simulate`), for `topocli schema`."""
     from topocli.separate.models import SeparateResult
+    from topocli.separate.sim_models import SimulatedSeparateResult
 
-    return {"separate-result": SeparateResult}
+    return {"separate-result": SeparateResult, "separate-simulate-result": SimulatedSeparateResult}
