@@ -173,7 +173,7 @@ class Simulator:
         self.paths = [np.ascontiguousarray(np.asarray(p, dtype=float).reshape(-1, 2)) for p in paths]
         self.scum = [arc_lengths(p) for p in self.paths]
         self.s_ref = np.zeros(2)
-        for k, p in enumerate(self.paths):
+        for p in self.paths:
             self.path_log.append((self.t, p))
 
     def joints(self) -> np.ndarray:
