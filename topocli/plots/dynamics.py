@@ -68,7 +68,8 @@ def plot_simulation(world: World, tr: dict[str, np.ndarray], replan_times: list[
     rows = (len(frames) + cols - 1) // cols
     ws = world.workspace
     w = 4.2
-    fig, axes = plt.subplots(rows, cols, figsize=(cols * w, rows * w * ws.height / ws.width + 0.6), squeeze=False)
+    fig, axes = plt.subplots(rows, cols, figsize=(cols * w, rows * (w * ws.height / ws.width + 0.35) + 0.5),
+                             squeeze=False)
     for ax in axes.ravel()[len(frames):]:
         ax.axis("off")
     marks = set(int(np.searchsorted(tr["t"], rt)) for rt in replan_times)
