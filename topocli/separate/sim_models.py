@@ -29,6 +29,8 @@ class SimulateOptions(BaseModel):
     frame_every: float = Field(0.1, gt=0, description="seconds between recorded frames")
     cooldown: float = Field(1.0, ge=0, description="minimum seconds between two path-blocked re-plans")
     replan_states: int = Field(200_000, ge=1, description="expansion budget of each re-plan class search")
+    replan_searches: int = Field(40, ge=1, description="class searches after which a re-plan takes the best pair "
+                                 "found so far")
 
 
 class ReplanInfo(BaseModel):

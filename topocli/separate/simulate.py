@@ -137,6 +137,7 @@ class Replanner:
     sides: tuple[int, int]
     max_states: int
     shrink: float
+    max_searches: int = 40
     log: list[str] = field(default_factory=list)
 
     def __call__(self, state: SimState) -> NewPlan | None:
@@ -174,6 +175,11 @@ class Replanner:
         heapq.heapify(heap)
         best: tuple[float, Word, Word] | None = None
         while heap and (best is None or heap[0][0] < best[0] - 1e-9):
+            if best is not None and len(cache) >= self.max_searches:
+                # A deterministic budget (not wall time), so that a run is reproducible.
+                self.log.append(f"t={state.time:.2f}s: re-plan stopped after {len(cache)} class searches with "
+                                f"{len(heap)} pairs untried; the best pair so far is used (not proven cheapest)")
+                break
             _, _, h1, h2 = heapq.heappop(heap)
             c1, _ = exact(0, h1)
             if not math.isfinite(c1):
@@ -266,7 +272,7 @@ def simulate_plan(world: World, problem: Problem, paths: tuple[np.ndarray, np.nd
     sides = goal_sides(problem, *paths)
     res = problem.graph.occupancy.resolution
     replanner = Replanner(world=world, enclose=enclose, resolution=resolution, sides=sides,
-                          max_states=opts.replan_states, shrink=0.25 * res)
+                          max_states=opts.replan_states, shrink=0.25 * res, max_searches=opts.replan_searches)
     planned = sum(float(np.sum(np.hypot(*np.diff(p, axis=0).T))) for p in paths) / 2.0 / opts.speed
     t_max = opts.t_max or (3.0 * planned + 30.0)
     sim = Simulator(setup.scene, setup.q0, np.zeros_like(setup.q0), opts.dt, paths, setup.gains,
