@@ -1,8 +1,16 @@
-"""Shapely geometry of a World's obstacles, their reference points, and geometric checks."""
+"""Shapely geometry of a World's obstacles, their reference points, and geometric checks.
+
+``check_polygon`` and ``check_point`` are the one geometry validator for every input
+format (worlds and scenes): whatever reads coordinates from a user's file passes them
+through these, so NaN, Inf, degenerate and self-intersecting shapes are refused the same
+way everywhere (``InputError``, exit 2, naming the file and the field).
+"""
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+import math
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -13,30 +21,138 @@ if TYPE_CHECKING:
     import shapely
 
 
+def _is_number(v: Any) -> bool:
+    return isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, (bool, np.bool_))
+
+
+def check_point(xy: Any, *, file: str | None, field: str) -> tuple[float, float]:
+    """A position ``[x, y]`` with finite coordinates, as a tuple of floats.
+
+    Parameters
+    ----------
+    xy
+        The value read from the file (a list or tuple of two numbers).
+    file, field
+        Where it came from, for the error message.
+
+    Returns
+    -------
+    (float, float)
+
+    Raises
+    ------
+    InputError
+        When ``xy`` is not two numbers or a coordinate is NaN or infinite.
+    """
+    if not (isinstance(xy, (list, tuple, np.ndarray)) and len(xy) == 2 and all(_is_number(c) for c in xy)):
+        shown = repr(xy)
+        raise InputError(f"expected a position [x, y], got {shown[:60]}", file=file, field=field,
+                         hint="positions are [x, y] in metres")
+    x, y = float(xy[0]), float(xy[1])
+    if not (math.isfinite(x) and math.isfinite(y)):
+        raise InputError(f"coordinates must be finite numbers, got [{x}, {y}]", file=file, field=field,
+                         hint="replace NaN/Inf by a coordinate in metres")
+    return (x, y)
+
+
+def _ring_points(points: Any, *, file: str | None, field: str) -> list[tuple[float, float]]:
+    """Finite vertices of a ring, the closing vertex (if repeated) dropped."""
+    if not isinstance(points, (list, tuple, np.ndarray)):
+        raise InputError("expected a list of positions [[x, y], ...]", file=file, field=field,
+                         hint="give the polygon's vertices in order")
+    pts = [check_point(p, file=file, field=f"{field}.{i}") for i, p in enumerate(points)]
+    if len(pts) > 1 and pts[0] == pts[-1]:
+        pts = pts[:-1]
+    if len(set(pts)) < 3:
+        raise InputError(f"a polygon needs at least three distinct points, got {len(set(pts))}", file=file,
+                         field=field, hint="give at least three non-collinear vertices")
+    return pts
+
+
+def check_polygon(points: Sequence[Any], *, file: str | None, field: str,
+                  holes: Sequence[Sequence[Any]] = ()) -> "shapely.Polygon":
+    """A simple polygon of positive area, as a shapely Polygon (the validator of every input).
+
+    Parameters
+    ----------
+    points
+        Its exterior ring: positions ``[x, y]`` in order, either orientation, open or closed.
+    file, field
+        Where it came from, for the error message (``field`` names the exterior ring; the
+        interior rings are ``{field}.holes.{k}``).
+    holes
+        Interior rings, each like ``points``; each must lie inside the exterior ring.
+
+    Returns
+    -------
+    shapely.Polygon
+
+    Raises
+    ------
+    InputError
+        On a NaN or infinite coordinate, fewer than three distinct points, zero area, or a
+        ring that crosses itself or another ring (a bow-tie); the message names the vertex
+        or the reason shapely gives.
+    """
+    import shapely
+
+    shell = _ring_points(points, file=file, field=field)
+    rings = [_ring_points(h, file=file, field=f"{field}.holes.{k}") for k, h in enumerate(holes)]
+    for ring, where in [(shell, field)] + [(h, f"{field}.holes.{k}") for k, h in enumerate(rings)]:
+        arr = np.asarray(ring) - np.asarray(ring[0])
+        if np.linalg.matrix_rank(arr) < 2:
+            raise InputError("the polygon has zero area (its vertices are collinear)", file=file, field=where,
+                             hint="give at least three non-collinear vertices")
+        lr = shapely.LinearRing(ring)
+        if not lr.is_simple:
+            raise InputError("the polygon crosses itself (a bow-tie)", file=file, field=where,
+                             hint="list the vertices in order along the boundary, so that no edges cross")
+    poly = shapely.Polygon(shell, rings)
+    if poly.area <= 0:
+        raise InputError("the polygon has zero area", file=file, field=field,
+                         hint="give at least three non-collinear vertices")
+    if not poly.is_valid:
+        reason = shapely.is_valid_reason(poly)
+        raise InputError(f"not a simple polygon ({reason})", file=file, field=field,
+                         hint="list the vertices in order along the boundary, so that no edges cross")
+    return poly
+
+
 def obstacle_shape(ob: PolygonObstacle | DiskObstacle) -> "shapely.Geometry":
     """The obstacle as a shapely geometry (a disk as a fine 256-gon, for drawing and areas)."""
     import shapely
 
     if isinstance(ob, DiskObstacle):
         return shapely.Point(ob.center).buffer(ob.radius, quad_segs=64)
-    return shapely.Polygon(ob.points)
+    return shapely.Polygon(ob.points, ob.holes)
 
 
-def check_obstacles(world: World) -> None:
-    """Refuse degenerate geometry: self-intersecting or zero-area polygons, bad ref points."""
-    import shapely
+def check_obstacles(world: World, *, file: str | None = None,
+                    fields: Sequence[str] | None = None) -> None:
+    """Refuse degenerate geometry: NaN/Inf, self-intersecting or zero-area polygons, bad ref points.
 
+    Parameters
+    ----------
+    world
+        The world to check.
+    file
+        The file it was read from, for the messages.
+    fields
+        The field of each obstacle's points (default ``obstacles.{i}.points``).
+    """
     for i, ob in enumerate(world.obstacles):
         field = f"obstacles.{i}"
         if isinstance(ob, PolygonObstacle):
-            poly = shapely.Polygon(ob.points)
-            if not poly.is_valid or poly.area <= 0:
-                reason = shapely.is_valid_reason(poly)
-                raise InputError(f"polygon {ob.id!r} is not simple ({reason})", field=f"{field}.points",
-                                 hint="list the vertices of a simple polygon in order")
+            check_polygon(ob.points, file=file, field=fields[i] if fields else f"{field}.points",
+                          holes=ob.holes)
+        else:
+            check_point(ob.center, file=file, field=f"{field}.center")
+            if not (math.isfinite(ob.radius) and ob.radius > 0):
+                raise InputError(f"radius must be a finite number > 0, got {ob.radius}", file=file,
+                                 field=f"{field}.radius")
         if ob.ref_point is not None and not point_inside(ob, ob.ref_point):
             raise InputError(f"ref_point {tuple(ob.ref_point)} of {ob.id!r} is not inside it",
-                             field=f"{field}.ref_point", hint="give a point strictly inside the obstacle")
+                             file=file, field=f"{field}.ref_point", hint="give a point strictly inside the obstacle")
 
 
 def point_inside(ob: PolygonObstacle | DiskObstacle, p: tuple[float, float]) -> bool:
@@ -45,7 +161,7 @@ def point_inside(ob: PolygonObstacle | DiskObstacle, p: tuple[float, float]) -> 
 
     if isinstance(ob, DiskObstacle):
         return (p[0] - ob.center[0]) ** 2 + (p[1] - ob.center[1]) ** 2 < ob.radius ** 2
-    return bool(shapely.Polygon(ob.points).contains(shapely.Point(p)))
+    return bool(obstacle_shape(ob).contains(shapely.Point(p)))
 
 
 def default_ref_point(ob: PolygonObstacle | DiskObstacle) -> tuple[float, float]:
@@ -56,7 +172,7 @@ def default_ref_point(ob: PolygonObstacle | DiskObstacle) -> tuple[float, float]
         return (float(ob.ref_point[0]), float(ob.ref_point[1]))
     if isinstance(ob, DiskObstacle):
         return (float(ob.center[0]), float(ob.center[1]))
-    p = shapely.Polygon(ob.points).representative_point()
+    p = obstacle_shape(ob).representative_point()
     return (p.x, p.y)
 
 
@@ -99,9 +215,10 @@ def path_clearance(world: World, path: np.ndarray) -> float:
         if isinstance(ob, DiskObstacle):
             d = line.distance(shapely.Point(ob.center)) - ob.radius
         else:
-            d = line.distance(shapely.Polygon(ob.points))
-            if d == 0 and line.intersects(shapely.Polygon(ob.points)):
-                d = -line.intersection(shapely.Polygon(ob.points)).length
+            poly = obstacle_shape(ob)
+            d = line.distance(poly)
+            if d == 0 and line.intersects(poly):
+                d = -line.intersection(poly).length
         best = min(best, d)
     if world.raster is not None:
         walls = _raster_union(world)

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from topocli.world.geometry import obstacle_shape
 from topocli.world.model import DiskObstacle, PolygonObstacle, Raster, World
 
 
@@ -147,7 +148,7 @@ def _vector_blocked(world: World, origin: tuple[float, float], res: float, shape
             hit = d2 <= reach2 if radius > 0 else d2 < reach2
         else:
             boxes = shapely.box(x_lo.ravel(), y_lo.ravel(), x_lo.ravel() + res, y_lo.ravel() + res)
-            poly = shapely.Polygon(ob.points)
+            poly = obstacle_shape(ob)
             if radius > 0:
                 hit = shapely.dwithin(boxes, poly, radius)
             else:

@@ -25,6 +25,7 @@ import yaml
 from pydantic import BaseModel, ValidationError
 
 from topocli.errors import InputError
+from topocli.world.geometry import check_obstacles
 from topocli.world.model import (
     DiskObstacle,
     Grid,
@@ -48,7 +49,8 @@ _MOVINGAI_BLOCKED = frozenset("@OTW")
 # --------------------------------------------------------------------------- dispatch
 
 
-def load_world(path: Path, *, min_obstacle_area: float | None = None) -> World:
+def load_world(path: Path, *, min_obstacle_area: float | None = None,
+               start: tuple[float, float] | None = None) -> World:
     """Read a world file of any supported format.
 
     Parameters
@@ -61,6 +63,9 @@ def load_world(path: Path, *, min_obstacle_area: float | None = None) -> World:
         Grid maps only: obstacle components whose area (cells times resolution squared) is
         below this are ignored for topology (they stay blocked in the raster). Default:
         the area of 4 cells.
+    start
+        Grid maps only: the start whose free component defines the holes (default: the
+        world's first robot's start, else the largest free component).
 
     Returns
     -------
@@ -237,24 +242,6 @@ def _validation_error(exc: ValidationError, path: Path, prefix: str = "",
     return InputError(msg, file=str(path), field=field, hint=hint)
 
 
-def _check_polygons(world: World, path: Path, fields: list[str] | None = None) -> None:
-    """Refuse self-intersecting or zero-area polygon obstacles."""
-    import shapely
-
-    for i, ob in enumerate(world.obstacles):
-        if not isinstance(ob, PolygonObstacle):
-            continue
-        poly = shapely.Polygon(ob.points)
-        field = fields[i] if fields else f"obstacles.{i}.points"
-        if not poly.is_valid:
-            reason = shapely.is_valid_reason(poly)
-            raise InputError(f"obstacle {ob.id!r} is not a simple polygon ({reason})", file=str(path),
-                             field=field, hint="list the vertices in order along the boundary")
-        if poly.area <= 0:
-            raise InputError(f"obstacle {ob.id!r} has zero area", file=str(path), field=field,
-                             hint="give at least three non-collinear vertices")
-
-
 def _world_from_mapping(path: Path, data: Any) -> World:
     if data is None:
         raise InputError("the file is empty", file=str(path), hint="a world needs at least a workspace")
@@ -265,7 +252,7 @@ def _world_from_mapping(path: Path, data: Any) -> World:
         world = World.model_validate(data)
     except ValidationError as exc:
         raise _validation_error(exc, path) from None
-    _check_polygons(world, path)
+    check_obstacles(world, file=str(path))
     return world
 
 
@@ -442,7 +429,7 @@ def _load_geojson(path: Path, data: Any) -> World:
             parent = where[key].rpartition(".")[0]
             raise _validation_error(exc, path, prefix=parent) from None
         raise _validation_error(exc, path) from None
-    _check_polygons(world, path, ob_fields)
+    check_obstacles(world, file=str(path), fields=ob_fields)
     return world
 
 

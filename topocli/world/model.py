@@ -16,7 +16,9 @@ from typing import Annotated, Literal, Union
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, field_validator, model_validator
 
-Point = tuple[float, float]
+#: A float that refuses NaN and +-Inf (every coordinate, bound and radius of a world).
+Finite = Annotated[float, Field(allow_inf_nan=False)]
+Point = tuple[Finite, Finite]
 
 
 class _Strict(BaseModel):
@@ -26,15 +28,17 @@ class _Strict(BaseModel):
 class Workspace(_Strict):
     """Axis-aligned workspace rectangle."""
 
-    xmin: float
-    ymin: float
-    xmax: float
-    ymax: float
+    xmin: Finite
+    ymin: Finite
+    xmax: Finite
+    ymax: Finite
 
     @model_validator(mode="after")
     def _positive_area(self) -> "Workspace":
         if not (self.xmax > self.xmin and self.ymax > self.ymin):
             raise ValueError("workspace needs xmax > xmin and ymax > ymin")
+        if not (math.isfinite(self.xmax - self.xmin) and math.isfinite(self.ymax - self.ymin)):
+            raise ValueError("workspace is too large: its width or height overflows")
         return self
 
     @property
@@ -56,6 +60,8 @@ class PolygonObstacle(_Strict):
     id: str | None = None
     kind: str | None = Field(None, description="free label, e.g. red or blue for `separate`")
     points: list[Point] = Field(..., min_length=3)
+    holes: list[list[Point]] = Field(default_factory=list,
+                                     description="interior rings: free space enclosed by the obstacle")
     ref_point: Point | None = Field(None, description="representative point inside the obstacle")
 
     @field_validator("points")
@@ -75,7 +81,7 @@ class DiskObstacle(_Strict):
     id: str | None = None
     kind: str | None = Field(None, description="free label, e.g. red or blue for `separate`")
     center: Point
-    radius: float = Field(..., gt=0)
+    radius: Finite = Field(..., gt=0)
     ref_point: Point | None = None
 
 
@@ -88,13 +94,13 @@ class Robot(_Strict):
     id: str = "robot"
     start: Point | None = None
     goal: Point | None = None
-    radius: float = Field(0.0, ge=0)
+    radius: Finite = Field(0.0, ge=0)
 
 
 class Grid(_Strict):
     """Grid graph settings: cell size (metres) and 4- or 8-connectivity."""
 
-    resolution: float | None = Field(None, gt=0, description="cell size; default: longer side / 100")
+    resolution: Finite | None = Field(None, gt=0, description="cell size; default: longer side / 100")
     connectivity: Literal[4, 8] = 8
 
 
