@@ -1,0 +1,118 @@
+"""What every world reader shares: reading and parsing the file, and turning pydantic's
+errors and malformed positions into one ``InputError`` naming the file and the field."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import yaml
+from pydantic import BaseModel, ValidationError
+
+from topocli.errors import InputError
+from topocli.world.geometry import check_point
+
+Point = tuple[float, float]
+
+
+def read_text(path: Path) -> str:
+    if not path.exists():
+        raise InputError("file not found", file=str(path), hint="check the path")
+    if path.is_dir():
+        raise InputError("is a directory, not a file", file=str(path), hint="give a world file")
+    try:
+        return path.read_text(encoding="utf-8")
+    except UnicodeDecodeError:
+        raise InputError("not a text file", file=str(path),
+                         hint="give a YAML, GeoJSON, map_server YAML or MovingAI .map file") from None
+    except OSError as exc:
+        raise InputError(f"cannot read: {exc.strerror}", file=str(path)) from None
+
+
+def parse_json(path: Path, text: str) -> Any:
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise InputError(f"JSON syntax error at line {exc.lineno}, column {exc.colno}: {exc.msg}",
+                         file=str(path), hint="fix the JSON syntax") from None
+
+
+def parse_yaml(path: Path, text: str) -> Any:
+    try:
+        return yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
+        problem = getattr(exc, "problem", None) or str(exc)
+        raise InputError(f"YAML syntax error{where}: {problem}", file=str(path),
+                         hint="fix the YAML syntax: indentation, colons, quotes") from None
+
+
+def _loc_to_field(loc: tuple[Any, ...], prefix: str = "") -> str:
+    """Dotted field path of a pydantic error location, without discriminator tags."""
+    parts: list[str] = []
+    for i, p in enumerate(loc):
+        # A discriminated union adds its tag ('polygon', 'disk') after the list index.
+        if i > 0 and isinstance(loc[i - 1], int) and p in ("polygon", "disk") and i + 1 < len(loc):
+            continue
+        parts.append(str(p))
+    dotted = ".".join(parts)
+    if prefix:
+        return f"{prefix}.{dotted}" if dotted else prefix
+    return dotted
+
+
+def validation_error(exc: ValidationError, path: Path, prefix: str = "",
+                      model: type[BaseModel] | None = None) -> InputError:
+    """Turn a pydantic ValidationError into one InputError (the first problem, and a count)."""
+    errs = exc.errors(include_url=False)
+    err = errs[0]
+    field = _loc_to_field(tuple(err["loc"]), prefix) or None
+    kind = err["type"]
+    msg = err["msg"]
+    if msg.startswith("Value error, "):
+        msg = msg[len("Value error, "):]
+    hint: str | None
+    if kind == "extra_forbidden":
+        name = str(err["loc"][-1]) if err["loc"] else "?"
+        msg = f"unknown field {name!r}"
+        hint = "remove it or fix its spelling; `topocli schema` lists the allowed fields"
+    elif kind == "missing":
+        hint = "add this field"
+    elif kind == "union_tag_not_found":
+        msg = "obstacle has no 'type'"
+        hint = "add `type: polygon` with points, or `type: disk` with center and radius"
+    elif kind == "union_tag_invalid":
+        hint = "type must be polygon or disk"
+    elif kind in ("greater_than", "greater_than_equal", "less_than", "less_than_equal"):
+        hint = f"got {err.get('input')!r}"
+    else:
+        hint = "see `topocli schema` for the world format"
+    if len(errs) > 1:
+        msg += f" (and {len(errs) - 1} more problem{'s' if len(errs) > 2 else ''})"
+    return InputError(msg, file=str(path), field=field, hint=hint)
+
+
+def is_number(v: Any) -> bool:
+    """A finite int or float (not a bool)."""
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def position(v: Any, path: Path, field: str | None) -> Point:
+    """A GeoJSON-style position ``[x, y]`` or ``[x, y, z]`` (z dropped), finite."""
+    if isinstance(v, (list, tuple)) and len(v) == 3 and is_number(v[2]) and math.isfinite(v[2]):
+        v = v[:2]
+    return check_point(v, file=str(path), field=field or "position")
+
+
+def positions(v: Any, path: Path, field: str | None, min_count: int) -> list[Point]:
+    if not isinstance(v, list):
+        raise InputError("expected a list of positions [[x, y], ...]", file=str(path), field=field)
+    if len(v) < min_count:
+        raise InputError(f"expected at least {min_count} positions, got {len(v)}", file=str(path),
+                         field=field)
+    return [position(p, path, f"{field}.{i}" if field else str(i)) for i, p in enumerate(v)]
+
+
