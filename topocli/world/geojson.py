@@ -49,7 +49,7 @@ def load_geojson(path: Path, data: Any) -> World:
 
     workspace: Workspace | None = None
     obstacles: list[PolygonObstacle | DiskObstacle] = []
-    ob_fields: list[str] = []
+    ob_fields: list[list[str]] = []
     robots: dict[str, dict[str, Any]] = {}
     robot_fields: dict[str, str] = {}
     cable: list[Point] | None = None
@@ -80,6 +80,10 @@ def load_geojson(path: Path, data: Any) -> World:
                 raise InputError("a second workspace", file=file, field=fp,
                                  hint="give exactly one feature with role workspace")
             ring = _ring(coords, path, cfield)
+            if len(coords) > 1:
+                raise InputError("the workspace has interior rings", file=file, field=f"{cfield}.1",
+                                 hint="give the workspace as a plain rectangle; put enclosed areas in "
+                                      "obstacles")
             workspace = _rectangle(ring, path, cfield)
             for key in _GEOJSON_WORLD_KEYS:
                 if key in props and key not in settings:
@@ -91,7 +95,9 @@ def load_geojson(path: Path, data: Any) -> World:
             try:
                 if gtype == "Polygon":
                     ring = _ring(coords, path, cfield)
-                    ob: PolygonObstacle | DiskObstacle = PolygonObstacle(points=ring[:-1], **common)
+                    inner = [_ring(coords, path, cfield, k)[:-1] for k in range(1, len(coords))]
+                    ob: PolygonObstacle | DiskObstacle = PolygonObstacle(points=ring[:-1], holes=inner,
+                                                                         **common)
                 elif gtype == "Point":
                     if "radius" not in props:
                         raise InputError("a Point obstacle needs a radius", file=file,
@@ -106,7 +112,7 @@ def load_geojson(path: Path, data: Any) -> World:
             except ValidationError as exc:
                 raise validation_error(exc, path, prefix=f"{fp}.properties") from None
             obstacles.append(ob)
-            ob_fields.append(cfield)
+            ob_fields.append([f"{cfield}.{k}" for k in range(len(coords))] if gtype == "Polygon" else [cfield])
         elif role in ("start", "goal"):
             if gtype != "Point":
                 raise InputError(f"a {role} must be a Point, got {gtype}", file=file,
@@ -172,14 +178,14 @@ def load_geojson(path: Path, data: Any) -> World:
     return world
 
 
-def _ring(coords: Any, path: Path, field: str) -> list[Point]:
-    """The exterior ring of a GeoJSON Polygon's coordinates, closed, as given."""
+def _ring(coords: Any, path: Path, field: str, k: int = 0) -> list[Point]:
+    """Ring ``k`` (0: the exterior) of a GeoJSON Polygon's coordinates, closed, as given."""
     if not isinstance(coords, list) or not coords:
         raise InputError("a Polygon needs a list of rings", file=str(path), field=field,
                          hint="coordinates: [[[x, y], ...]] with the first ring the exterior")
-    ring = positions(coords[0], path, f"{field}.0", min_count=4)
+    ring = positions(coords[k], path, f"{field}.{k}", min_count=4)
     if ring[0] != ring[-1]:
-        raise InputError("the ring is not closed", file=str(path), field=f"{field}.0",
+        raise InputError("the ring is not closed", file=str(path), field=f"{field}.{k}",
                          hint="repeat the first position at the end, as RFC 7946 section 3.1.6 requires")
     return ring
 

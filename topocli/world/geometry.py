@@ -70,7 +70,8 @@ def _ring_points(points: Any, *, file: str | None, field: str) -> list[tuple[flo
 
 
 def check_polygon(points: Sequence[Any], *, file: str | None, field: str,
-                  holes: Sequence[Sequence[Any]] = ()) -> "shapely.Polygon":
+                  holes: Sequence[Sequence[Any]] = (),
+                  hole_fields: Sequence[str] | None = None) -> "shapely.Polygon":
     """A simple polygon of positive area, as a shapely Polygon (the validator of every input).
 
     Parameters
@@ -82,6 +83,8 @@ def check_polygon(points: Sequence[Any], *, file: str | None, field: str,
         interior rings are ``{field}.holes.{k}``).
     holes
         Interior rings, each like ``points``; each must lie inside the exterior ring.
+    hole_fields
+        The field of each interior ring (default ``{field}.holes.{k}``).
 
     Returns
     -------
@@ -97,8 +100,9 @@ def check_polygon(points: Sequence[Any], *, file: str | None, field: str,
     import shapely
 
     shell = _ring_points(points, file=file, field=field)
-    rings = [_ring_points(h, file=file, field=f"{field}.holes.{k}") for k, h in enumerate(holes)]
-    for ring, where in [(shell, field)] + [(h, f"{field}.holes.{k}") for k, h in enumerate(rings)]:
+    names = list(hole_fields) if hole_fields is not None else [f"{field}.holes.{k}" for k in range(len(holes))]
+    rings = [_ring_points(h, file=file, field=names[k]) for k, h in enumerate(holes)]
+    for ring, where in [(shell, field)] + list(zip(rings, names)):
         arr = np.asarray(ring) - np.asarray(ring[0])
         if np.linalg.matrix_rank(arr) < 2:
             raise InputError("the polygon has zero area (its vertices are collinear)", file=file, field=where,
@@ -128,8 +132,10 @@ def obstacle_shape(ob: PolygonObstacle | DiskObstacle) -> "shapely.Geometry":
 
 
 def check_obstacles(world: World, *, file: str | None = None,
-                    fields: Sequence[str] | None = None) -> None:
-    """Refuse degenerate geometry: NaN/Inf, self-intersecting or zero-area polygons, bad ref points.
+                    fields: Sequence[Sequence[str]] | None = None) -> None:
+    """Refuse degenerate geometry: NaN/Inf, self-intersecting or zero-area polygons, bad ref
+    points, and obstacles entirely outside the workspace (most likely a coordinate mistake;
+    such an obstacle would only add a useless component to every H vector).
 
     Parameters
     ----------
@@ -138,18 +144,28 @@ def check_obstacles(world: World, *, file: str | None = None,
     file
         The file it was read from, for the messages.
     fields
-        The field of each obstacle's points (default ``obstacles.{i}.points``).
+        Per obstacle, the field of each of its rings, exterior first (default
+        ``obstacles.{i}.points``, ``obstacles.{i}.holes.{k}``).
     """
+    import shapely
+
+    box = shapely.box(world.workspace.xmin, world.workspace.ymin, world.workspace.xmax, world.workspace.ymax)
     for i, ob in enumerate(world.obstacles):
         field = f"obstacles.{i}"
         if isinstance(ob, PolygonObstacle):
-            check_polygon(ob.points, file=file, field=fields[i] if fields else f"{field}.points",
-                          holes=ob.holes)
+            names = fields[i] if fields else [f"{field}.points"]
+            check_polygon(ob.points, file=file, field=names[0], holes=ob.holes,
+                          hole_fields=names[1:] if fields else None)
         else:
             check_point(ob.center, file=file, field=f"{field}.center")
             if not (math.isfinite(ob.radius) and ob.radius > 0):
                 raise InputError(f"radius must be a finite number > 0, got {ob.radius}", file=file,
                                  field=f"{field}.radius")
+        if obstacle_shape(ob).intersection(box).area <= 0:
+            raise InputError(f"obstacle {ob.id!r} lies entirely outside the workspace", file=file,
+                             field=(fields[i][0] if fields else
+                                    f"{field}.points" if isinstance(ob, PolygonObstacle) else f"{field}.center"),
+                             hint="move it inside the workspace (check the units) or remove it")
         if ob.ref_point is not None and not point_inside(ob, ob.ref_point):
             raise InputError(f"ref_point {tuple(ob.ref_point)} of {ob.id!r} is not inside it",
                              file=file, field=f"{field}.ref_point", hint="give a point strictly inside the obstacle")

@@ -54,4 +54,5 @@ def grid_world(name: str, blocked: np.ndarray, origin: Point, res: float,
         + (f" ({holes[0].id}..{holes[-1].id})" if holes else ""),
         f"ignored: {found.n_small} components below {min_area:g} m^2 (they stay blocked)",
     ]
-    return world.with_raster(Raster(occupied=blocked, origin=(x0, y0), resolution=res), notes)
+    return world.with_raster(Raster(occupied=blocked, origin=(x0, y0), resolution=res,
+                                    reachable=found.reachable), notes)

@@ -49,12 +49,15 @@ class Holes:
         free cell at all).
     note
         One sentence for the world's notes saying which free component defined the holes.
+    reachable
+        The cells of that free component (``reachable[row, col]``), all False when none.
     """
 
     holes: list[PolygonObstacle]
     n_small: int
     component: str
     note: str
+    reachable: np.ndarray
 
 
 def _free_component(free_labels: np.ndarray, n_free: int, origin: Point, res: float,
@@ -110,10 +113,10 @@ def grid_holes(blocked: np.ndarray, origin: Point, res: float, min_area: float,
     h, w = blocked.shape
     free_labels, n_free = ndimage.label(~blocked, structure=_CROSS)
     f_label, how, note = _free_component(free_labels, n_free, origin, res, start)
-    outside = free_labels != f_label if f_label else np.ones_like(blocked)
-    comp, n = ndimage.label(outside, structure=_SQUARE)
+    reachable = free_labels == f_label if f_label else np.zeros_like(blocked)
+    comp, n = ndimage.label(~reachable, structure=_SQUARE)
     if n == 0:
-        return Holes([], 0, how, note)
+        return Holes([], 0, how, note, reachable)
     border = np.zeros(n + 1, dtype=bool)
     for edge in (comp[0], comp[-1], comp[:, 0], comp[:, -1]):
         border[edge] = True
@@ -123,7 +126,7 @@ def grid_holes(blocked: np.ndarray, origin: Point, res: float, min_area: float,
     big = bounded & (n_blocked >= min_area / (res * res) - 1e-9) & (n_blocked > 0)
     n_small = int(np.count_nonzero(bounded & ~big))
     if not big.any():
-        return Holes([], n_small, how, note)
+        return Holes([], n_small, how, note, reachable)
 
     # The largest 4-connected piece of each hole (by blocked cells; the first on ties).
     keep = big[comp]
@@ -158,7 +161,7 @@ def grid_holes(blocked: np.ndarray, origin: Point, res: float, min_area: float,
         # Built without re-validation: every value here is a finite float made above.
         holes.append(PolygonObstacle.model_construct(id=f"H{k + 1}", points=pts, holes=[], kind=None,
                                                      ref_point=(x0 + rx * res, y0 + ry * res)))
-    return Holes(holes, n_small, how, note)
+    return Holes(holes, n_small, how, note, reachable)
 
 
 def _ref_points(comp: np.ndarray, blocked: np.ndarray, inside: np.ndarray,

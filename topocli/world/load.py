@@ -20,6 +20,10 @@ from topocli.world.yaml_world import world_from_mapping
 
 Point = tuple[float, float]
 
+#: Keys that only a map_server YAML has: a mapping with one of them and no workspace is read
+#: as map_server, so that a missing ``image`` is reported as such.
+_MAP_SERVER_ONLY = frozenset({"origin", "negate", "occupied_thresh", "free_thresh", "mode"})
+
 
 def load_world(path: Path, *, min_obstacle_area: float | None = None,
                start: tuple[float, float] | None = None) -> World:
@@ -36,8 +40,8 @@ def load_world(path: Path, *, min_obstacle_area: float | None = None,
         below this are ignored for topology (they stay blocked in the raster). Default:
         the area of 4 cells.
     start
-        Grid maps only: the start whose free component defines the holes (default: the
-        world's first robot's start, else the largest free component).
+        Grid maps only: a point of the free component that the holes are taken around
+        (grid maps carry no robots; default: the largest free component; a note says which).
 
     Returns
     -------
@@ -67,7 +71,7 @@ def load_world(path: Path, *, min_obstacle_area: float | None = None,
             return load_geojson(path, data)
         return world_from_mapping(path, data)
     data = parse_yaml(path, text)
-    if isinstance(data, dict) and "image" in data:
+    if isinstance(data, dict) and ("image" in data or ("workspace" not in data and _MAP_SERVER_ONLY & set(data))):
         return load_map_server(path, data, min_obstacle_area, start)
     if isinstance(data, dict) and data.get("type") == "FeatureCollection":
         return load_geojson(path, data)

@@ -3,6 +3,7 @@ thresholded as ROS 1 map_server does (unknown counts as blocked)."""
 
 from __future__ import annotations
 
+import math
 import re
 from pathlib import Path
 from typing import Any
@@ -104,6 +105,9 @@ def load_map_server(path: Path, data: dict[str, Any], min_obstacle_area: float |
     file = str(path)
     # map_server itself ignores other keys, and real map files carry some: so do we, and say so.
     unknown = sorted(str(k) for k in data if k not in _MAP_SERVER_KEYS)
+    if "image" not in data:
+        raise InputError("missing 'image'", file=file, field="image",
+                         hint="name the map's PGM/PNG image, e.g. `image: map.pgm`")
     image = data["image"]
     if not isinstance(image, str) or not image:
         raise InputError("expected an image file name", file=file, field="image")
@@ -129,8 +133,12 @@ def load_map_server(path: Path, data: dict[str, Any], min_obstacle_area: float |
         raise InputError(f"unknown mode {mode!r}", file=file, field="mode",
                          hint="mode is trinary, scale or raw")
 
-    img_path = Path(image) if Path(image).is_absolute() else path.parent / image
-    if not img_path.is_file():
+    try:
+        img_path = Path(image) if Path(image).is_absolute() else path.parent / image
+        found = img_path.is_file()
+    except (OSError, ValueError) as exc:  # a NUL byte or an over-long name
+        raise InputError(f"bad image file name ({exc})", file=file, field="image") from None
+    if not found:
         raise InputError(f"image {image!r} not found next to the YAML", file=file, field="image",
                          hint=f"expected it at {img_path}")
     value, maxval = read_pgm(img_path)
@@ -145,11 +153,14 @@ def load_map_server(path: Path, data: dict[str, Any], min_obstacle_area: float |
         free = p < free_t
     blocked = ~free[::-1]  # image row 0 is the top; raster row 0 is the bottom
     h, w = blocked.shape
+    x0, y0 = float(origin[0]), float(origin[1])
+    if not all(math.isfinite(v) and v > lo for v, lo in ((x0 + w * res, x0), (y0 + h * res, y0))):
+        raise InputError(f"resolution {res:g} with origin ({x0:g}, {y0:g}) gives a map extent that is not "
+                         "a finite positive size", file=file, field="resolution", hint="metres per pixel, e.g. 0.05")
     name = path.stem
     desc = (f"map_server {path.name}: {w}x{h} cells at {res:g} m, origin ({origin[0]:g}, {origin[1]:g}), "
             f"mode {mode}; unknown counts as blocked")
-    world = grid_world(name, blocked, (float(origin[0]), float(origin[1])), res, min_obstacle_area, desc,
-                       start)
+    world = grid_world(name, blocked, (x0, y0), res, min_obstacle_area, desc, start)
     if unknown:
         world.notes.append(f"unused map_server fields: {', '.join(unknown)}")
     return world

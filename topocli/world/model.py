@@ -114,6 +114,8 @@ class Raster:
     occupied: np.ndarray
     origin: Point
     resolution: float
+    #: The free cells the holes were taken around (the start's free component), if known.
+    reachable: np.ndarray | None = None
 
     @property
     def shape(self) -> tuple[int, int]:
