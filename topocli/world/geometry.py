@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from topocli.errors import InputError
-from topocli.world.model import DiskObstacle, PolygonObstacle, World
+from topocli.world.model import DiskObstacle, PolygonObstacle, World, Workspace
 
 if TYPE_CHECKING:
     import shapely
@@ -161,7 +161,7 @@ def check_obstacles(world: World, *, file: str | None = None,
             if not (math.isfinite(ob.radius) and ob.radius > 0):
                 raise InputError(f"radius must be a finite number > 0, got {ob.radius}", file=file,
                                  field=f"{field}.radius")
-        if obstacle_shape(ob).intersection(box).area <= 0:
+        if _outside(ob, box, world.workspace):
             raise InputError(f"obstacle {ob.id!r} lies entirely outside the workspace", file=file,
                              field=(fields[i][0] if fields else
                                     f"{field}.points" if isinstance(ob, PolygonObstacle) else f"{field}.center"),
@@ -169,6 +169,15 @@ def check_obstacles(world: World, *, file: str | None = None,
         if ob.ref_point is not None and not point_inside(ob, ob.ref_point):
             raise InputError(f"ref_point {tuple(ob.ref_point)} of {ob.id!r} is not inside it",
                              file=file, field=f"{field}.ref_point", hint="give a point strictly inside the obstacle")
+
+
+def _outside(ob: PolygonObstacle | DiskObstacle, box: "shapely.Polygon", ws: "Workspace") -> bool:
+    """Whether the obstacle has no interior point in the workspace (exact for disks)."""
+    if isinstance(ob, DiskObstacle):
+        dx = max(ws.xmin - ob.center[0], 0.0, ob.center[0] - ws.xmax)
+        dy = max(ws.ymin - ob.center[1], 0.0, ob.center[1] - ws.ymax)
+        return math.hypot(dx, dy) >= ob.radius
+    return obstacle_shape(ob).intersection(box).area <= 0
 
 
 def point_inside(ob: PolygonObstacle | DiskObstacle, p: tuple[float, float]) -> bool:
