@@ -60,7 +60,14 @@ def _ring_points(points: Any, *, file: str | None, field: str) -> list[tuple[flo
     if not isinstance(points, (list, tuple, np.ndarray)):
         raise InputError("expected a list of positions [[x, y], ...]", file=file, field=field,
                          hint="give the polygon's vertices in order")
-    pts = [check_point(p, file=file, field=f"{field}.{i}") for i, p in enumerate(points)]
+    try:
+        arr = np.asarray(points, dtype=None)
+    except ValueError:  # ragged
+        arr = np.zeros(0)
+    if arr.dtype.kind == "f" and arr.ndim == 2 and arr.shape[1] == 2 and np.isfinite(arr).all():
+        pts = list(map(tuple, arr.tolist()))  # the fast path: finite floats already
+    else:
+        pts = [check_point(p, file=file, field=f"{field}.{i}") for i, p in enumerate(points)]
     if len(pts) > 1 and pts[0] == pts[-1]:
         pts = pts[:-1]
     if len(set(pts)) < 3:
@@ -102,6 +109,10 @@ def check_polygon(points: Sequence[Any], *, file: str | None, field: str,
     shell = _ring_points(points, file=file, field=field)
     names = list(hole_fields) if hole_fields is not None else [f"{field}.holes.{k}" for k in range(len(holes))]
     rings = [_ring_points(h, file=file, field=names[k]) for k, h in enumerate(holes)]
+    poly = shapely.Polygon(np.asarray(shell, dtype=float), [np.asarray(r, dtype=float) for r in rings])
+    if poly.is_valid and poly.area > 0:
+        return poly
+    # Invalid: find the first ring at fault and say what is wrong with it.
     for ring, where in [(shell, field)] + list(zip(rings, names)):
         arr = np.asarray(ring) - np.asarray(ring[0])
         if np.linalg.matrix_rank(arr) < 2:
@@ -111,7 +122,6 @@ def check_polygon(points: Sequence[Any], *, file: str | None, field: str,
         if not lr.is_simple:
             raise InputError("the polygon crosses itself (a bow-tie)", file=file, field=where,
                              hint="list the vertices in order along the boundary, so that no edges cross")
-    poly = shapely.Polygon(shell, rings)
     if poly.area <= 0:
         raise InputError("the polygon has zero area", file=file, field=field,
                          hint="give at least three non-collinear vertices")
@@ -128,7 +138,8 @@ def obstacle_shape(ob: PolygonObstacle | DiskObstacle) -> "shapely.Geometry":
 
     if isinstance(ob, DiskObstacle):
         return shapely.Point(ob.center).buffer(ob.radius, quad_segs=64)
-    return shapely.Polygon(ob.points, ob.holes)
+    # From arrays: shapely converts a list of tuples point by point in Python.
+    return shapely.Polygon(np.asarray(ob.points, dtype=float), [np.asarray(h, dtype=float) for h in ob.holes])
 
 
 def check_obstacles(world: World, *, file: str | None = None,
@@ -152,32 +163,39 @@ def check_obstacles(world: World, *, file: str | None = None,
     box = shapely.box(world.workspace.xmin, world.workspace.ymin, world.workspace.xmax, world.workspace.ymax)
     for i, ob in enumerate(world.obstacles):
         field = f"obstacles.{i}"
+        poly = None
         if isinstance(ob, PolygonObstacle):
             names = fields[i] if fields else [f"{field}.points"]
-            check_polygon(ob.points, file=file, field=names[0], holes=ob.holes,
-                          hole_fields=names[1:] if fields else None)
+            poly = check_polygon(ob.points, file=file, field=names[0], holes=ob.holes,
+                                 hole_fields=names[1:] if fields else None)
         else:
             check_point(ob.center, file=file, field=f"{field}.center")
             if not (math.isfinite(ob.radius) and ob.radius > 0):
                 raise InputError(f"radius must be a finite number > 0, got {ob.radius}", file=file,
                                  field=f"{field}.radius")
-        if _outside(ob, box, world.workspace):
+        if _outside(ob, poly, box, world.workspace):
             raise InputError(f"obstacle {ob.id!r} lies entirely outside the workspace", file=file,
                              field=(fields[i][0] if fields else
                                     f"{field}.points" if isinstance(ob, PolygonObstacle) else f"{field}.center"),
                              hint="move it inside the workspace (check the units) or remove it")
-        if ob.ref_point is not None and not point_inside(ob, ob.ref_point):
+        if ob.ref_point is not None and not (point_inside(ob, ob.ref_point) if poly is None
+                                             else poly.contains(shapely.Point(ob.ref_point))):
             raise InputError(f"ref_point {tuple(ob.ref_point)} of {ob.id!r} is not inside it",
                              file=file, field=f"{field}.ref_point", hint="give a point strictly inside the obstacle")
 
 
-def _outside(ob: PolygonObstacle | DiskObstacle, box: "shapely.Polygon", ws: "Workspace") -> bool:
-    """Whether the obstacle has no interior point in the workspace (exact for disks)."""
+def _outside(ob: PolygonObstacle | DiskObstacle, shape: "shapely.Polygon | None", box: "shapely.Polygon",
+             ws: "Workspace") -> bool:
+    """Whether the obstacle (``shape``, for a polygon) has no interior point in the workspace
+    (exact for disks)."""
     if isinstance(ob, DiskObstacle):
         dx = max(ws.xmin - ob.center[0], 0.0, ob.center[0] - ws.xmax)
         dy = max(ws.ymin - ob.center[1], 0.0, ob.center[1] - ws.ymax)
         return math.hypot(dx, dy) >= ob.radius
-    return obstacle_shape(ob).intersection(box).area <= 0
+    x0, y0, x1, y1 = shape.bounds
+    if ws.xmin <= x0 and x1 <= ws.xmax and ws.ymin <= y0 and y1 <= ws.ymax:
+        return False  # within the workspace's box: the common case, without an intersection
+    return shape.intersection(box).area <= 0
 
 
 def point_inside(ob: PolygonObstacle | DiskObstacle, p: tuple[float, float]) -> bool:
