@@ -32,6 +32,9 @@ def test_load_path_formats(tmp_path: Path) -> None:
     ([[0, 0]], "at least 2"),
     ([[0, 0], [1, "a"]], "position"),
     ([[0, 0], [1]], "position"),
+    ([[0, 0], [1, 1, 5]], "third coordinate"),
+    ([[0, 0], [float("nan"), 1]], "finite"),
+    ({"type": "LineString", "coordinates": [[0, 0], [1, float("inf")]]}, "finite"),
     (3, "not a path"),
 ])
 def test_load_path_errors(tmp_path: Path, data, match: str) -> None:

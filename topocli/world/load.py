@@ -133,7 +133,11 @@ def load_path(path: Path) -> list[Point]:
     else:
         raise InputError("not a path", file=str(path),
                          hint="give a list of [x, y] pairs or a GeoJSON LineString")
-    pts = positions(coords, path, field, min_count=2)
-    return pts
+    if isinstance(coords, list):
+        for i, v in enumerate(coords):
+            if isinstance(v, list) and len(v) == 3:
+                raise InputError("a position has a third coordinate; paths are planar", file=str(path),
+                                 field=f"{field}.{i}" if field else str(i), hint="give [x, y] pairs")
+    return positions(coords, path, field, min_count=2)
 
 
