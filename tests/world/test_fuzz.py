@@ -19,6 +19,8 @@ from hypothesis import strategies as st
 from world_files import MAPS
 
 from topocli.errors import InputError
+from topocli.world.endpoints import check_start_goal
+from topocli.world.grid import occupancy_grid
 from topocli.world.load import load_world
 from topocli.world.model import PolygonObstacle, World
 
@@ -104,6 +106,13 @@ def _check(path: Path, **kwargs: Any) -> None:
             assert shapely.Polygon(ob.points, ob.holes).is_valid
         else:
             assert math.isfinite(ob.radius) and ob.radius > 0
+    # What the planners do next must not crash either: the endpoint check and a raster.
+    try:
+        check_start_goal(w, start=kwargs.get("start"))
+    except InputError:
+        pass
+    occ = occupancy_grid(w, w.default_resolution() if w.raster is not None else max(ws.width, ws.height) / 50)
+    assert occ.blocked.shape[0] >= 1
 
 
 def _yaml_case(data: st.DataObject) -> None:
