@@ -1,8 +1,7 @@
 """World load time (``load_world``) on three bundled maps: prints a table.
 
 Each map is loaded once to warm caches and imports, then ``REPEAT`` times; the table gives
-the median wall time of ``load_world`` and of its hole extraction alone (grid maps), and
-how many holes were found. Run: ``python benchmarks/load.py`` (``make bench`` runs it).
+the median wall and CPU time of ``load_world`` and how many holes were found. Run: ``python benchmarks/load.py`` (``make bench`` runs it).
 """
 
 from __future__ import annotations
@@ -21,24 +20,26 @@ MAPS = ["maps/bench/random400_20.map", "maps/bench/random400_20.yaml", "maps/rea
 REPEAT = 5
 
 
-def _median_time(fn) -> float:
+def _median_times(fn) -> tuple[float, float]:
+    """Median wall and CPU seconds of ``fn()`` (CPU time is steadier on a loaded machine)."""
     fn()
-    times = []
+    wall, cpu = [], []
     for _ in range(REPEAT):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
+        wall.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
+    return statistics.median(wall), statistics.median(cpu)
 
 
 def main() -> None:
-    print(f"{'map':40s} {'load_world (ms)':>16s} {'holes':>6s} {'size':>10s}")
+    print(f"{'map':34s} {'wall ms':>9s} {'cpu ms':>9s} {'holes':>6s} {'size':>9s}")
     for name in MAPS:
         path = ROOT / name
-        t = _median_time(lambda: load_world(path))
+        wall, cpu = _median_times(lambda: load_world(path))
         w = load_world(path)
         size = f"{w.raster.shape[1]}x{w.raster.shape[0]}" if w.raster is not None else "vector"
-        print(f"{name:40s} {t * 1e3:16.1f} {len(w.obstacles):6d} {size:>10s}")
+        print(f"{name:34s} {wall * 1e3:9.1f} {cpu * 1e3:9.1f} {len(w.obstacles):6d} {size:>9s}")
 
 
 if __name__ == "__main__":

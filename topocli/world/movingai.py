@@ -12,6 +12,11 @@ from topocli.world.model import World
 
 _MOVINGAI_FREE = frozenset(".GS")
 _MOVINGAI_BLOCKED = frozenset("@OTW")
+# Byte -> is it free / blocked: one table lookup per cell.
+_FREE_LUT = np.zeros(256, dtype=bool)
+_FREE_LUT[[ord(c) for c in _MOVINGAI_FREE]] = True
+_BLOCKED_LUT = np.zeros(256, dtype=bool)
+_BLOCKED_LUT[[ord(c) for c in _MOVINGAI_BLOCKED]] = True
 
 
 def load_movingai(path: Path, text: str, min_obstacle_area: float | None,
@@ -58,9 +63,9 @@ def load_movingai(path: Path, text: str, min_obstacle_area: float | None,
         if len(row) != width:
             raise InputError(f"row {r} has {len(row)} cells, expected {width}", file=file,
                              field=f"map.row {r}")
-    chars = np.frombuffer("".join(rows).encode("latin-1", "replace"), dtype="S1").reshape(height, width)
-    blocked_img = np.isin(chars, [c.encode() for c in _MOVINGAI_BLOCKED])
-    free_img = np.isin(chars, [c.encode() for c in _MOVINGAI_FREE])
+    codes = np.frombuffer("".join(rows).encode("latin-1", "replace"), dtype=np.uint8).reshape(height, width)
+    blocked_img = _BLOCKED_LUT[codes]
+    free_img = _FREE_LUT[codes]
     bad = ~(blocked_img | free_img)
     if bad.any():
         r, c = map(int, np.argwhere(bad)[0])
