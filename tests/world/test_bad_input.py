@@ -177,12 +177,17 @@ def test_check_start_goal(tmp_path: Path) -> None:
     bare = load_world(write(tmp_path, "b.yaml", WORKSPACE))
     with pytest.raises(InputError, match="no start"):
         check_start_goal(bare)
+    assert check_start_goal(bare, optional=True) == (None, None)
+    covered = load_world(write(tmp_path, "c.yaml", WORKSPACE + "obstacles:\n  - {type: polygon, points: "
+                               "[[-1, -1], [11, -1], [11, 11], [-1, 11]]}\n"))
+    with pytest.raises(InputError, match="no free space"):
+        check_start_goal(covered, optional=True)
 
 
 def test_check_start_goal_on_grid_maps(tmp_path: Path) -> None:
     full = load_world(write(tmp_path, "full.map", "type octile\nheight 2\nwidth 3\nmap\n@@@\n@@@\n"))
     with pytest.raises(InputError, match="no free cell"):
-        check_start_goal(full, (0.5, 0.5), (1.5, 1.5))
+        check_start_goal(full, optional=True)
     ring = MAPS / "building_ring.map"
     w = load_world(ring, start=(6.5, 15.5))
     check_start_goal(w, (6.5, 15.5), (33.5, 15.5))

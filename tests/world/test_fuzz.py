@@ -108,7 +108,7 @@ def _check(path: Path, **kwargs: Any) -> None:
             assert math.isfinite(ob.radius) and ob.radius > 0
     # What the planners do next must not crash either: the endpoint check and a raster.
     try:
-        check_start_goal(w, start=kwargs.get("start"))
+        check_start_goal(w, start=kwargs.get("start"), optional=True)
     except InputError:
         pass
     occ = occupancy_grid(w, w.default_resolution() if w.raster is not None else max(ws.width, ws.height) / 50)

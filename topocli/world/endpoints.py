@@ -16,7 +16,8 @@ Point = tuple[float, float]
 
 def check_start_goal(world: World, start: object | None = None, goal: object | None = None, *,
                      radius: float | None = None, file: str | None = None,
-                     fields: tuple[str, str] = ("--start", "--goal")) -> tuple[Point, Point]:
+                     fields: tuple[str, str] = ("--start", "--goal"),
+                     optional: bool = False) -> tuple[Point | None, Point | None]:
     """The start and goal to plan between, or one clear ``InputError``.
 
     Parameters
@@ -31,11 +32,15 @@ def check_start_goal(world: World, start: object | None = None, goal: object | N
         The world file, named in errors about the world's own robots.
     fields
         The option names of ``start`` and ``goal``, for the messages.
+    optional
+        When True (``validate`` on a world without robots), a point that is neither given
+        nor in the world is skipped (returned as None) instead of refused; the free-space
+        check still runs.
 
     Returns
     -------
     (start, goal)
-        As tuples of floats.
+        As tuples of floats (None for a skipped optional point).
 
     Raises
     ------
@@ -47,18 +52,22 @@ def check_start_goal(world: World, start: object | None = None, goal: object | N
     """
     robot = world.robots[0] if world.robots else None
     r = float(robot.radius if robot and radius is None else radius or 0.0)
-    out = []
+    _check_free_space(world, file)
+    out: list[Point | None] = []
     for name, value, option, default in (("start", start, fields[0], robot.start if robot else None),
                                          ("goal", goal, fields[1], robot.goal if robot else None)):
         field, where = (option, None) if value is not None else ("robots.0." + name, file)
         value = value if value is not None else default
+        if value is None and optional:
+            out.append(None)
+            continue
         if value is None:
             raise InputError(f"no {name}", field=option,
                              hint=f"give {option} X,Y or a {name} for the world's first robot")
         p = check_point(tuple(value) if isinstance(value, list) else value, file=where, field=field)
         _check_free(world, p, r, name, where, field)
         out.append(p)
-    if world.raster is not None and world.raster.reachable is not None:
+    if world.raster is not None and world.raster.reachable is not None and out[0] is not None:
         cell = _cell(world.raster, out[0])
         if not world.raster.reachable[cell]:
             raise InputError("the map's holes were computed around another free component than the start's",
@@ -99,15 +108,29 @@ def _check_free(world: World, p: Point, radius: float, name: str, file: str | No
             raise InputError(f"{name} {p} is {what} obstacle {ob.id!r}", file=file, field=field,
                              hint=f"move the {name} into free space")
     raster = world.raster
-    if raster is None:
-        return
-    if not (~raster.occupied).any():
-        raise InputError("the map has no free cell", file=file, field=field,
-                         hint="check the map's thresholds (free_thresh, negate, mode)")
-    if _near_blocked(raster, p, radius):
+    if raster is not None and _near_blocked(raster, p, radius):
         what = "in a blocked cell" if radius == 0 else f"within the robot's radius {radius:g} of a blocked cell"
         raise InputError(f"{name} {p} is {what} of the map", file=file, field=field,
                          hint=f"move the {name} into free space")
+
+
+def _check_free_space(world: World, file: str | None) -> None:
+    """Refuse a world with no free space at all: a map with no free cell, or obstacles that
+    cover the whole workspace."""
+    import shapely
+
+    if world.raster is not None:
+        if not (~world.raster.occupied).any():
+            raise InputError("the map has no free cell", file=file, field="image/map",
+                             hint="check the map (and a map_server's free_thresh, negate, mode)")
+        return
+    if not world.obstacles:
+        return
+    ws = world.workspace
+    box = shapely.box(ws.xmin, ws.ymin, ws.xmax, ws.ymax)
+    if shapely.union_all([obstacle_shape(ob) for ob in world.obstacles]).covers(box):
+        raise InputError("the obstacles cover the whole workspace: there is no free space", file=file,
+                         field="obstacles", hint="shrink or remove obstacles, or enlarge the workspace")
 
 
 def _near_blocked(raster: Raster, p: Point, radius: float) -> bool:
