@@ -1,7 +1,9 @@
-"""World load time (``load_world``) on three bundled maps: prints a table.
+"""World load time (``load_world``) on four bundled maps: prints a table.
 
-Each map is loaded once to warm caches and imports, then ``REPEAT`` times; the table gives
-the median wall and CPU time of ``load_world`` and how many holes were found. Run: ``python benchmarks/load.py`` (``make bench`` runs it).
+Each map is loaded once to warm caches and imports, then ``REPEAT`` times; the table gives the
+median wall and CPU time of ``load_world`` and how many holes were found.
+``maps/bench/random400_20.map`` is ``random400_20.yaml`` rasterized at 1 m (the 400x400 grid
+map with 20 obstacles of issue 10). Run: ``python benchmarks/load.py`` (``make bench`` runs it).
 """
 
 from __future__ import annotations

@@ -10,7 +10,7 @@ from world_files import feat, geojson
 
 from topocli.errors import InputError
 from topocli.world.load import load_world
-from topocli.world.model import DiskObstacle, PolygonObstacle
+from topocli.world.model import DiskObstacle
 
 
 WS = feat("Polygon", [[[0, 0], [10, 0], [10, 8], [0, 8], [0, 0]]], role="workspace", resolution=0.5)

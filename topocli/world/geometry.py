@@ -185,7 +185,7 @@ def check_obstacles(world: World, *, file: str | None = None,
 
 
 def _outside(ob: PolygonObstacle | DiskObstacle, shape: "shapely.Polygon | None", box: "shapely.Polygon",
-             ws: "Workspace") -> bool:
+             ws: Workspace) -> bool:
     """Whether the obstacle (``shape``, for a polygon) has no interior point in the workspace
     (exact for disks)."""
     if isinstance(ob, DiskObstacle):

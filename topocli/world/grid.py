@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from topocli.world.geometry import obstacle_shape
-from topocli.world.model import DiskObstacle, PolygonObstacle, Raster, World
+from topocli.world.model import DiskObstacle, Raster, World
 
 
 @dataclass(frozen=True)
