@@ -47,7 +47,7 @@ def test_check_polygon_interior_rings() -> None:
 
 def test_check_point() -> None:
     assert check_point([1, 2], file=None, field="x") == (1.0, 2.0)
-    for bad in ([1], [1, 2, 3], [float("nan"), 0], [0, float("-inf")], "12", None, [True, 1]):
+    for bad in ([1], [1, 2, 3], [float("nan"), 0], [0, float("-inf")], "12", None, [True, 1], [1e10, 0]):
         with pytest.raises(InputError):
             check_point(bad, file=None, field="x")
 
@@ -64,6 +64,10 @@ def test_check_point() -> None:
     ("ray_direction: [.nan, 1]\n", "ray_direction.0"),
     ("cable: [[0, 0], [.inf, 1]]\n", "cable.1.0"),
     ("grid: {resolution: .nan}\n", "grid.resolution"),
+    # Huge: beyond 1e9 m areas, squared distances and grid indices could overflow.
+    ("obstacles:\n  - {type: disk, center: [1, 1], radius: 1e300}\n", "obstacles.0.radius"),
+    ("obstacles:\n  - {type: polygon, points: [[1, 1], [3, 1e12], [3, 3]]}\n", "obstacles.0.points.1.1"),
+    ("robots:\n  - {start: [1, 1], goal: [2, 2], radius: 1e10}\n", "robots.0.radius"),
 ])
 def test_yaml_nan_and_inf_name_the_field(tmp_path: Path, body: str, field: str) -> None:
     with pytest.raises(InputError) as ei:
@@ -74,7 +78,7 @@ def test_yaml_nan_and_inf_name_the_field(tmp_path: Path, body: str, field: str) 
 @pytest.mark.parametrize("ws, field", [
     ("{xmin: .nan, ymin: 0, xmax: 10, ymax: 10}", "workspace.xmin"),
     ("{xmin: 0, ymin: 0, xmax: .inf, ymax: 10}", "workspace.xmax"),
-    ("{xmin: -1e308, ymin: 0, xmax: 1e308, ymax: 10}", "workspace"),
+    ("{xmin: -1e308, ymin: 0, xmax: 1e308, ymax: 10}", "workspace.xmin"),
 ])
 def test_yaml_workspace_bounds(tmp_path: Path, ws: str, field: str) -> None:
     with pytest.raises(InputError) as ei:

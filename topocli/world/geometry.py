@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from topocli.errors import InputError
-from topocli.world.model import DiskObstacle, PolygonObstacle, World, Workspace
+from topocli.world.model import MAX_COORD, DiskObstacle, PolygonObstacle, World, Workspace
 
 if TYPE_CHECKING:
     import shapely
@@ -52,6 +52,9 @@ def check_point(xy: Any, *, file: str | None, field: str) -> tuple[float, float]
     if not (math.isfinite(x) and math.isfinite(y)):
         raise InputError(f"coordinates must be finite numbers, got [{x}, {y}]", file=file, field=field,
                          hint="replace NaN/Inf by a coordinate in metres")
+    if max(abs(x), abs(y)) > MAX_COORD:
+        raise InputError(f"coordinates must be at most {MAX_COORD:g} m in magnitude, got [{x:g}, {y:g}]",
+                         file=file, field=field, hint="check the units")
     return (x, y)
 
 
@@ -64,7 +67,8 @@ def _ring_points(points: Any, *, file: str | None, field: str) -> list[tuple[flo
         arr = np.asarray(points, dtype=None)
     except ValueError:  # ragged
         arr = np.zeros(0)
-    if arr.dtype.kind == "f" and arr.ndim == 2 and arr.shape[1] == 2 and np.isfinite(arr).all():
+    if (arr.dtype.kind == "f" and arr.ndim == 2 and arr.shape[1] == 2 and np.isfinite(arr).all()
+            and np.abs(arr).max(initial=0.0) <= MAX_COORD):
         pts = list(map(tuple, arr.tolist()))  # the fast path: finite floats already
     else:
         pts = [check_point(p, file=file, field=f"{field}.{i}") for i, p in enumerate(points)]
@@ -170,7 +174,7 @@ def check_obstacles(world: World, *, file: str | None = None,
                                  hole_fields=names[1:] if fields else None)
         else:
             check_point(ob.center, file=file, field=f"{field}.center")
-            if not (math.isfinite(ob.radius) and ob.radius > 0):
+            if not (math.isfinite(ob.radius) and 0 < ob.radius <= MAX_COORD):
                 raise InputError(f"radius must be a finite number > 0, got {ob.radius}", file=file,
                                  field=f"{field}.radius")
         if _outside(ob, poly, box, world.workspace):

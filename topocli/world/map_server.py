@@ -12,7 +12,7 @@ import numpy as np
 
 from topocli.errors import InputError
 from topocli.world.gridmap import grid_world
-from topocli.world.model import World
+from topocli.world.model import MAX_COORD, World
 from topocli.world.reading import is_number
 
 Point = tuple[float, float]
@@ -154,9 +154,11 @@ def load_map_server(path: Path, data: dict[str, Any], min_obstacle_area: float |
     blocked = ~free[::-1]  # image row 0 is the top; raster row 0 is the bottom
     h, w = blocked.shape
     x0, y0 = float(origin[0]), float(origin[1])
-    if not all(math.isfinite(v) and v > lo for v, lo in ((x0 + w * res, x0), (y0 + h * res, y0))):
+    if not all(abs(lo) <= MAX_COORD and abs(v) <= MAX_COORD and v > lo
+               for v, lo in ((x0 + w * res, x0), (y0 + h * res, y0))):
         raise InputError(f"resolution {res:g} with origin ({x0:g}, {y0:g}) gives a map extent that is not "
-                         "a finite positive size", file=file, field="resolution", hint="metres per pixel, e.g. 0.05")
+                         f"a positive size within {MAX_COORD:g} m of 0", file=file, field="resolution",
+                         hint="metres per pixel, e.g. 0.05")
     name = path.stem
     desc = (f"map_server {path.name}: {w}x{h} cells at {res:g} m, origin ({origin[0]:g}, {origin[1]:g}), "
             f"mode {mode}; unknown counts as blocked")

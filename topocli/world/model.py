@@ -16,8 +16,13 @@ from typing import Annotated, Literal, Union
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, field_validator, model_validator
 
-#: A float that refuses NaN and +-Inf (every coordinate, bound and radius of a world).
-Finite = Annotated[float, Field(allow_inf_nan=False)]
+#: Largest magnitude of any coordinate, bound or radius, in metres: far beyond any real map,
+#: and small enough that areas, squared distances and grid indices cannot overflow.
+MAX_COORD = 1e9
+
+#: A float that refuses NaN, +-Inf and magnitudes above MAX_COORD (every coordinate, bound and
+#: radius of a world).
+Finite = Annotated[float, Field(allow_inf_nan=False, ge=-MAX_COORD, le=MAX_COORD)]
 Point = tuple[Finite, Finite]
 
 
