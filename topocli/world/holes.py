@@ -142,12 +142,16 @@ def grid_holes(blocked: np.ndarray, origin: Point, res: float, min_area: float,
     chosen[ids[order[first]]] = True
     # Filling the chosen pieces (adding the cells that are not 4-connected to the border
     # around them) removes pinch vertices: every ring vertex then has one out-edge.
-    piece_mask = chosen[pieces]
-    gaps, n_gaps = ndimage.label(~piece_mask, structure=_CROSS)
-    open_gap = np.zeros(n_gaps + 1, dtype=bool)
-    for edge in (gaps[0], gaps[-1], gaps[:, 0], gaps[:, -1]):
-        open_gap[edge] = True
-    filled = piece_mask | ~open_gap[gaps]
+    if n_pieces == int(np.count_nonzero(big)):
+        # Every hole is one piece, and all it encloses belongs to it: nothing to fill.
+        filled = keep
+    else:
+        piece_mask = chosen[pieces]
+        gaps, n_gaps = ndimage.label(~piece_mask, structure=_CROSS)
+        open_gap = np.zeros(n_gaps + 1, dtype=bool)
+        for edge in (gaps[0], gaps[-1], gaps[:, 0], gaps[:, -1]):
+            open_gap[edge] = True
+        filled = piece_mask | ~open_gap[gaps]
     region = np.where(filled, comp, 0)
 
     hole_labels = np.flatnonzero(big)
