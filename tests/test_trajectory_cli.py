@@ -27,7 +27,7 @@ def _app() -> typer.Typer:
 def test_cli_writes_run_folder_and_json(tmp_path: Path) -> None:
     out = tmp_path / "run"
     r = CliRunner().invoke(_app(), ["plan-trajectory", str(MAPS / "fig3_6.yaml"), "--class", "[1,1]",
-                                    "--time-limit", "0.3", "--out", str(out), "--json"])
+                                    "--qp-budget", "12", "--out", str(out), "--json"])
     assert r.exit_code == 0, r.output
     data = json.loads((out / "plan.json").read_text())
     assert data["schema"] == "topocli.trajectory/1" and data["status"] == "ok"
@@ -64,7 +64,7 @@ def test_cli_unreachable_class_is_infeasible_exit_3(tmp_path: Path) -> None:
     assert r.exit_code == 3, r.output
     data = json.loads((out / "plan.json").read_text())
     assert data["status"] == "infeasible" and data["trajectories"] == []
-    ok = CliRunner().invoke(_app(), ["plan-trajectory", str(world), "--class", "all", "--time-limit", "0.3",
+    ok = CliRunner().invoke(_app(), ["plan-trajectory", str(world), "--class", "all", "--qp-budget", "12",
                                      "--out", str(tmp_path / "run2")])
     assert ok.exit_code == 0, ok.output
     assert (tmp_path / "run2" / "speed.png").is_file()

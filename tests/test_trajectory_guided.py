@@ -25,7 +25,7 @@ def _world(name: str) -> World:
 
 @pytest.fixture(scope="module")
 def fig36_all():
-    return plan_trajectory(_world("fig3_6.yaml"), TrajectoryRequest(class_spec="all", time_limit=0.5))
+    return plan_trajectory(_world("fig3_6.yaml"), TrajectoryRequest(class_spec="all", qp_budget=40))
 
 
 def test_guided_finds_all_four_classes_of_fig36(fig36_all) -> None:
@@ -50,7 +50,7 @@ def test_guided_finds_all_four_classes_of_fig36(fig36_all) -> None:
 def test_single_homotopy_class_and_jerk_and_disk_robot() -> None:
     w = _world("fig3_6.yaml")
     w.robots[0].radius = 0.2
-    res = plan_trajectory(w, TrajectoryRequest(class_spec="r1+", order=3, degree=9, time_limit=0.3,
+    res = plan_trajectory(w, TrajectoryRequest(class_spec="r1+", order=3, degree=9, qp_budget=20,
                                                vehicle="unicycle"))
     assert res.status == "ok" and len(res.trajectories) == 1
     t = res.trajectories[0]
@@ -77,7 +77,7 @@ def test_nonconvex_obstacles_hulls() -> None:
             "robots": [{"start": [1, 1], "goal": [9, 9]}]}
     ell = [[3, 3], [6, 3], [6, 4], [4, 4], [4, 6], [3, 6]]
     ok = World.model_validate({**base, "obstacles": [{"type": "polygon", "points": ell}]})
-    res = plan_trajectory(ok, TrajectoryRequest(class_spec="all", k=2, time_limit=0.2))
+    res = plan_trajectory(ok, TrajectoryRequest(class_spec="all", k=2, qp_budget=10))
     assert res.status == "ok" and any("convex hull" in n for n in res.notes)
     clash = World.model_validate({**base, "obstacles": [
         {"type": "polygon", "points": ell}, {"type": "polygon", "points": [[4.5, 4.5], [5.5, 4.5], [5, 5.5]]}]})

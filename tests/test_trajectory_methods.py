@@ -51,7 +51,7 @@ def test_cancel_backtracks() -> None:
 def test_homotopy_method_two_classes() -> None:
     w = _world("fig3_6.yaml")
     for spec, h in (("r1+ r2+", [1, 2]), ("e", [])):
-        res = plan_trajectory(w, TrajectoryRequest(class_spec=spec, method="homotopy", time_limit=1.0))
+        res = plan_trajectory(w, TrajectoryRequest(class_spec=spec, method="homotopy", qp_budget=30))
         assert res.status == "ok"
         t = res.trajectories[0]
         assert t.h == h and t.verification.ok and t.solver.words_tried >= 1

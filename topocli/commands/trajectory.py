@@ -60,7 +60,10 @@ def register(app: typer.Typer) -> None:
         order: int = typer.Option(2, "--order", help="r: minimise int ||d^r q/dt^r||^2 (2 acceleration, 3 jerk)"),
         continuity: Optional[int] = typer.Option(None, "--continuity", help="C^k at junctions (default r)"),
         tf: float = typer.Option(10.0, "--tf", help="final time t_f"),
-        time_limit: float = typer.Option(5.0, "--time-limit", help="seconds per class for the anytime part"),
+        qp_budget: int = typer.Option(40, "--qp-budget", help="guided/homotopy: QP evaluations per class "
+                                                                  "(time allocation); the result depends on it, not on time"),
+        time_limit: float = typer.Option(60.0, "--time-limit", help="miqp: SCIP's seconds per class (the miqp "
+                                                                     "result then depends on the machine's speed)"),
         start: Optional[str] = typer.Option(None, "--start", help="X,Y (default: the world's robot)"),
         goal: Optional[str] = typer.Option(None, "--goal", help="X,Y"),
         start_vel: str = typer.Option("0,0", "--start-vel", help="VX,VY at the start"),
@@ -78,7 +81,7 @@ def register(app: typer.Typer) -> None:
         from pydantic import ValidationError
 
         options = dict(world=str(world), class_spec=class_, method=method, k=k, segments=segments, degree=degree,
-                       order=order, continuity=continuity, tf=tf, time_limit=time_limit, start=start, goal=goal,
+                       order=order, continuity=continuity, tf=tf, qp_budget=qp_budget, time_limit=time_limit, start=start, goal=goal,
                        start_vel=start_vel, goal_vel=goal_vel, invariant=invariant, allow_loops=allow_loops,
                        resolution=resolution, vehicle=vehicle, wheelbase=wheelbase, seed=seed)
 
@@ -90,7 +93,8 @@ def register(app: typer.Typer) -> None:
             try:
                 req = TrajectoryRequest(
                     class_spec=class_, method=method, k=k, segments=segments, degree=degree, order=order,
-                    continuity=continuity, tf=tf, time_limit=time_limit, start=parse_point(start, "--start"),
+                    continuity=continuity, tf=tf, qp_budget=qp_budget, time_limit=time_limit,
+                    start=parse_point(start, "--start"),
                     goal=parse_point(goal, "--goal"), start_vel=parse_point(start_vel, "--start-vel"),
                     goal_vel=parse_point(goal_vel, "--goal-vel"), invariant=invariant, allow_loops=allow_loops,
                     resolution=resolution, vehicle=vehicle, wheelbase=wheelbase, seed=seed)

@@ -59,11 +59,14 @@ def plot_trajectories(world, result, path: Path, color_by: str = "class") -> Non
         ax.legend(fontsize=7, loc="best", framealpha=0.8)
     ax.set_title(f"{result.world}: {result.method}, {len(result.trajectories)} trajectory(ies), "
                  f"r={result.order}, t_f={result.tf:g}", fontsize=9)
-    save(fig, path)
+    # A fixed layout: tight_layout costs as much as drawing the whole figure.
+    fig.subplots_adjust(left=0.09, right=0.97 if color_by != "speed" else 0.93, bottom=0.08, top=0.94)
+    save(fig, path, tight=False)
 
 
 def plot_anytime(result, path: Path) -> None:  # noqa: ANN001
-    """Cost against solver time for each trajectory's anytime history (Fig. 3.7/3.8 style).
+    """Cost against QP evaluations (miqp: SCIP's solving time) for each trajectory's anytime
+    history (Fig. 3.7/3.8 style).
 
     Parameters
     ----------
@@ -83,15 +86,16 @@ def plot_anytime(result, path: Path) -> None:  # noqa: ANN001
         if not tr.anytime:
             continue
         h = np.asarray(tr.anytime, float)
-        t = np.maximum(h[:, 0], 1e-4)
+        t = np.maximum(h[:, 0], 1e-2 if result.method == "miqp" else 1.0)
         ax.step(t, h[:, 1], where="post", color=cmap(i % cmap.N), label=f"{tr.H} {tr.h_text}")
         ax.plot(t[-1], h[-1, 1], "o", color=cmap(i % cmap.N), ms=3)
     ax.set_xscale("log")
-    ax.set_xlabel("solver time [s]")
+    ax.set_xlabel("SCIP solving time [s]" if result.method == "miqp" else "QP evaluations")
     ax.set_ylabel("cost J")
     ax.set_title(f"{result.world}: anytime cost ({result.method})", fontsize=9)
     if result.trajectories:
         ax.legend(fontsize=7)
     from topocli.plots.common import save
 
-    save(fig, path)
+    fig.subplots_adjust(left=0.1, right=0.97, bottom=0.13, top=0.92)
+    save(fig, path, tight=False)

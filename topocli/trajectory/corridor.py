@@ -74,10 +74,19 @@ class _Separator:
         return np.where(self.allowed, smin[None, :] - self.H, -np.inf)
 
 
-def build_corridor(guide: np.ndarray, obstacles: list[ConvexObstacle], workspace: Workspace, delta: float,
-                   segments: int | None, step: float, eps: float,
-                   face_normals: list[np.ndarray] | None = None) -> Corridor:
-    """Cut the guide into pieces and grow a convex obstacle-free region around each.
+@dataclass(frozen=True)
+class GuideCut:
+    """The densified guide, its separator and the fewest pieces the greedy cut needs."""
+
+    points: np.ndarray
+    sep: "_Separator"
+    pieces: list[tuple[int, int]]
+
+
+def cut_guide(guide: np.ndarray, obstacles: list[ConvexObstacle], delta: float, step: float, eps: float,
+              face_normals: list[np.ndarray] | None = None) -> GuideCut:
+    """Cut the guide into the fewest pieces each separable from every obstacle (greedy, optimal
+    for this guide) with a margin ``delta + eps``.
 
     Parameters
     ----------
@@ -85,13 +94,8 @@ def build_corridor(guide: np.ndarray, obstacles: list[ConvexObstacle], workspace
         Guide polyline (m, 2), from start to goal, clear of the obstacles by more than ``delta``.
     obstacles
         Convex obstacles.
-    workspace
-        Workspace box (shrunk by ``delta`` in the regions).
     delta
         Robot radius (plus padding).
-    segments
-        Number of pieces wanted; ``None`` gives the fewest the greedy cut needs. Must be at least
-        that number (see :func:`minimum_pieces`), else ``ValueError``.
     step
         Densification step of the guide.
     eps
@@ -101,11 +105,36 @@ def build_corridor(guide: np.ndarray, obstacles: list[ConvexObstacle], workspace
 
     Returns
     -------
-    Corridor
+    GuideCut
     """
     pts = densify(guide, step)
     sep = _Separator(obstacles, face_normals=face_normals)
-    pieces = _greedy_pieces(pts, sep, delta + eps)
+    return GuideCut(points=pts, sep=sep, pieces=_greedy_pieces(pts, sep, delta + eps))
+
+
+def build_corridor(cut: GuideCut, obstacles: list[ConvexObstacle], workspace: Workspace, delta: float,
+                   segments: int | None) -> Corridor:
+    """Grow a convex obstacle-free region around each piece of a cut guide.
+
+    Parameters
+    ----------
+    cut
+        The guide cut by :func:`cut_guide`.
+    obstacles
+        Convex obstacles.
+    workspace
+        Workspace box (shrunk by ``delta`` in the regions).
+    delta
+        Robot radius (plus padding).
+    segments
+        Number of pieces wanted (the longest pieces are halved); ``None`` keeps the fewest. Must be
+        at least ``len(cut.pieces)``, else ``ValueError``.
+
+    Returns
+    -------
+    Corridor
+    """
+    pts, sep, pieces = cut.points, cut.sep, cut.pieces
     if segments is not None:
         if segments < len(pieces):
             raise ValueError(f"needs at least {len(pieces)} segments")
@@ -116,13 +145,6 @@ def build_corridor(guide: np.ndarray, obstacles: list[ConvexObstacle], workspace
         regions.append(reg)
         margins.append(mg)
     return Corridor(points=pts, pieces=pieces, regions=regions, margins=margins)
-
-
-def minimum_pieces(guide: np.ndarray, obstacles: list[ConvexObstacle], delta: float, step: float,
-                   eps: float, face_normals: list[np.ndarray] | None = None) -> int:
-    """The fewest convex pieces the greedy cut of the guide needs (optimal for this guide)."""
-    pts = densify(guide, step)
-    return len(_greedy_pieces(pts, _Separator(obstacles, face_normals=face_normals), delta + eps))
 
 
 def regions_around(point_sets: list[np.ndarray], obstacles: list[ConvexObstacle], workspace: Workspace,

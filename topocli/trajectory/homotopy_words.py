@@ -13,18 +13,14 @@ cell (``c_i, Y, c_i``) loses the detour. Words are explored shortest first.
 from __future__ import annotations
 
 import heapq
-import time
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from topocli.trajectory.cells import Arrangement, Letter, build_arrangement, path_word
+from topocli.trajectory.context import ClassSolution, Context
 from topocli.trajectory.model import SolverInfo
-from topocli.trajectory.qp import QPSolution, solve_corridor_qp
+from topocli.trajectory.qp import CorridorQP, QPSolution
 from topocli.trajectory.timing import refine_durations
-
-if TYPE_CHECKING:
-    from topocli.trajectory.planner import ClassSolution, Context
 
 Word = tuple[Letter, ...]
 
@@ -111,59 +107,46 @@ def solve_homotopy(ctx: "Context", guide: np.ndarray) -> "ClassSolution | None":
     ClassSolution or None
         None when no word's QP was feasible (or the guide meets a cell inside an inflated obstacle).
     """
-    from topocli.trajectory.planner import ClassSolution
-
     req = ctx.req
-    t0 = time.perf_counter()
     arr = build_arrangement(ctx.obstacles, ctx.world.workspace, ctx.radius + ctx.pad)
     w0 = path_word(arr, guide)
     if not all(arr.is_free(c) for c in w0):
         return None
     scale = max(ctx.world.workspace.width, ctx.world.workspace.height)
     words = expand_words(arr, w0, req.max_words, 1e-8 * scale * scale)
-    history: list[tuple[float, float]] = []
-    results: list[tuple[float, Word, QPSolution]] = []
+    # The QP budget: at most half of it on one equal-time QP per word (the thesis's start),
+    # the rest on the time refinement of the three best words.
+    budget = req.qp_budget
+    history: list[tuple[int, float]] = []
+    results: list[tuple[float, int, Word, CorridorQP, QPSolution]] = []
     solves = 0
-    budget = req.time_limit
-    for w in words:
-        if time.perf_counter() - t0 > 0.5 * budget and results:
-            break
-        regions = [arr.region(c) for c in w]
-        T = np.full(len(w), req.tf / len(w))  # the thesis's start: equal time per cell
-        sol = solve_corridor_qp(regions, T, ctx.bc, req.degree, req.order, ctx.continuity)
+    for w in words[: max(1, budget // 2)]:
+        qp = CorridorQP([arr.region(c) for c in w], ctx.bc, req.degree, req.order, ctx.continuity)
+        sol = qp.solve(np.full(len(w), req.tf / len(w)), gradient=True)
         solves += 1
         if sol.status == "optimal":
-            results.append((sol.cost, w, sol))
+            results.append((sol.cost, len(results), w, qp, sol))
             if not history or sol.cost < history[-1][1]:
-                history.append((time.perf_counter() - t0, sol.cost))
+                history.append((solves, sol.cost))
     if not results:
         return None
-    results.sort(key=lambda r: r[0])
+    results.sort(key=lambda r: (r[0], r[1]))
     first_cost = history[0][1]
-    best_cost, best_word, best = results[0]
+    best_cost, _, best_word, _, best = results[0]
     iterations = 0
     top = results[:3]
-    for idx, (_, w, sol) in enumerate(top):
-        remaining = budget - (time.perf_counter() - t0)
-        if remaining <= 0:
+    for idx, (_, _, w, qp, sol) in enumerate(top):
+        share = (budget - solves) // (len(top) - idx)
+        if share < 2:
             break
-        regions = [arr.region(c) for c in w]
-
-        def solve(T: np.ndarray, gradient: bool = False, regions=regions) -> QPSolution:  # noqa: ANN001
-            return solve_corridor_qp(regions, T, ctx.bc, req.degree, req.order, ctx.continuity, gradient)
-
-        t_ref = time.perf_counter() - t0
-        tr = refine_durations(solve, sol.durations, req.tf, remaining / (len(top) - idx))
+        tr = refine_durations(qp.solve, sol.durations, req.tf, share, first=sol, evals0=solves)
         solves += tr.qp_solves
         iterations += tr.iterations
-        for t_h, c_h in tr.history:
-            if c_h < history[-1][1]:
-                history.append((t_ref + t_h, c_h))
+        history += [(e, c) for e, c in tr.history if c < history[-1][1]]
         if tr.best.status == "optimal" and tr.best.cost < best_cost:
             best_cost, best_word, best = tr.best.cost, w, tr.best
-    elapsed = time.perf_counter() - t0
     return ClassSolution(
         control=best.control, durations=best.durations, cost=best.cost, cost_initial=first_cost,
         status="locally_optimal", anytime=history, regions=[arr.region(c) for c in best_word],
         solver=SolverInfo(name="cell words + clarabel QP per word + time-allocation descent", status=best.status,
-                          solve_time=elapsed, qp_solves=solves, iterations=iterations, words_tried=len(results)))
+                          qp_solves=solves, iterations=iterations, words_tried=len(results)))

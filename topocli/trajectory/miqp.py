@@ -26,23 +26,22 @@ half-planes, so that it is feasible for this model.
 
 from __future__ import annotations
 
+import os
 import pickle
 import subprocess
 import sys
 import time
 from collections.abc import Callable
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from topocli.trajectory.bernstein import basis, cost_matrix
 from topocli.trajectory.cells import Arrangement, build_arrangement
 from topocli.trajectory.check import sample
+from topocli.trajectory.context import ClassSolution, Context
 from topocli.trajectory.model import SolverInfo
 from topocli.trajectory.qp import equality_system, trajectory_cost
-
-if TYPE_CHECKING:
-    from topocli.trajectory.planner import ClassSolution, Context
 
 
 def thesis_rays(arr: Arrangement, obstacles) -> list[np.ndarray]:  # noqa: ANN001
@@ -126,10 +125,6 @@ def _child_main() -> None:  # pragma: no cover - runs in the solver process
 
     C-level output of the solver is sent to /dev/null so that it cannot corrupt the pickle.
     """
-    import os
-    import pickle
-    import sys
-
     data = pickle.load(sys.stdin.buffer)
     out_fd = os.dup(1)
     devnull = os.open(os.devnull, os.O_WRONLY)
@@ -151,8 +146,7 @@ def _scip_solve(data: dict[str, Any]) -> dict[str, Any]:
     nL = len(c)
     x0, y0, x1, y1 = data["box"]
     m = Model("miqp_3_2_8")
-    if not data.get("debug"):
-        m.hideOutput()
+    m.hideOutput()
     m.setParam("limits/time", data["time_limit"])
     m.setParam("randomization/randomseedshift", data["seed"])
     m.setParam("parallel/maxnthreads", 1)
@@ -309,8 +303,6 @@ def solve_miqp(ctx: "Context", guide: np.ndarray,
         itself with status ``warm_start_only`` when SCIP crashed or found nothing better; None when
         there is no warm start.
     """
-    from topocli.trajectory.planner import ClassSolution
-
     req = ctx.req
     arr = build_arrangement(ctx.obstacles, ctx.world.workspace, ctx.radius + ctx.pad)
     normals = [arr.U[arr.owner == i] for i in range(arr.n_obstacles)]
@@ -338,9 +330,9 @@ def solve_miqp(ctx: "Context", guide: np.ndarray,
         status += "; warm start " + ("accepted" if info.get("warm_accepted") else "rejected")
     base = SolverInfo(name="SCIP (PySCIPOpt) MIQP 3.2.8, warm-started from guided", status=status,
                       solve_time=elapsed, qp_solves=warm.solver.qp_solves)
-    warm_time = float(warm.solver.solve_time)
-    hist = [(warm_time, float(warm.cost))] + [(warm_time + float(t), float(v)) for t, v in info.get("history", [])
-                                               if float(v) < warm.cost]
+    # SCIP's incumbents against its solving time (0: the warm start): time-dependent by nature.
+    hist = [(0.0, float(warm.cost))] + [(float(t), float(v)) for t, v in info.get("history", [])
+                                        if float(v) < warm.cost]
     if "control" in info:
         base.gap = float(info["gap"]) if np.isfinite(info["gap"]) else None
         base.bound = float(info["dual"])

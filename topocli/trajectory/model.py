@@ -21,7 +21,10 @@ class TrajectoryRequest(BaseModel):
     order: int = Field(2, ge=1, le=6, description="r: cost is int ||d^r q/dt^r||^2")
     continuity: int | None = Field(None, ge=0, description="junction smoothness C^k; default r")
     tf: float = Field(10.0, gt=0, description="final time t_f")
-    time_limit: float = Field(5.0, gt=0, description="seconds per class for the anytime part")
+    qp_budget: int = Field(40, ge=2, description="guided/homotopy: QP evaluations per class (corridor QPs of "
+                                                  "the time allocation); the result depends only on it, not on time")
+    time_limit: float = Field(60.0, gt=0, description="miqp: SCIP's time limit per class in seconds (makes the "
+                                                      "miqp result depend on the machine's speed)")
     start: tuple[float, float] | None = None
     goal: tuple[float, float] | None = None
     start_vel: tuple[float, float] = (0.0, 0.0)
@@ -72,7 +75,7 @@ class SolverInfo(BaseModel):
 
     name: str
     status: str
-    solve_time: float
+    solve_time: float | None = None
     qp_solves: int = 0
     iterations: int = 0
     gap: float | None = None
@@ -106,7 +109,9 @@ class TrajectoryOut(BaseModel):
     durations: list[float]
     segments: list[SegmentOut]
     samples: list[list[float]] = Field(description="[[t, x, y, vx, vy, ax, ay], ...]")
-    anytime: list[tuple[float, float]] = Field(default_factory=list, description="[[seconds, cost], ...]")
+    anytime: list[tuple[float, float]] = Field(
+        default_factory=list, description="[[step, cost], ...]: guided/homotopy: step = QP evaluation number; "
+                                          "miqp: seconds of SCIP's solving time (0: the warm start)")
     solver: SolverInfo
     feedforward: Feedforward | None = None
     verification: TrajectoryVerification

@@ -27,8 +27,11 @@ from topocli.topology.homotopy import format_word, has_repeat
 from topocli.topology.rays import RaySet
 from topocli.trajectory.bernstein import to_monomial
 from topocli.trajectory.check import sample, verify
-from topocli.trajectory.corridor import build_corridor, minimum_pieces, regions_around
+from topocli.trajectory.context import ClassSolution, Context
+from topocli.trajectory.corridor import build_corridor, cut_guide, regions_around
 from topocli.trajectory.flat import feedforward
+from topocli.trajectory.homotopy_words import solve_homotopy
+from topocli.trajectory.miqp import solve_miqp
 from topocli.trajectory.model import (
     FailedClass,
     Feedforward,
@@ -39,40 +42,10 @@ from topocli.trajectory.model import (
     TrajectoryResult,
 )
 from topocli.trajectory.obstacles import ConvexObstacle, convex_obstacles
-from topocli.trajectory.qp import Boundary, QPSolution, Region, solve_corridor_qp
-from topocli.trajectory.timing import refine_durations
+from topocli.trajectory.qp import Boundary, CorridorQP, QPSolution, Region
+from topocli.trajectory.timing import LbfgsMemory, initial_durations, refine_durations
 from topocli.world.geometry import path_clearance
 from topocli.world.model import Robot, World
-
-
-@dataclass
-class Context:
-    """Everything one class's solve needs (built once per request)."""
-
-    world: World
-    req: TrajectoryRequest
-    obstacles: list[ConvexObstacle]
-    rays: RaySet
-    bc: Boundary
-    radius: float
-    pad: float
-    step: float
-    eps: float
-    continuity: int
-
-
-@dataclass
-class ClassSolution:
-    """A method's output for one class, before verification."""
-
-    control: np.ndarray
-    durations: np.ndarray
-    cost: float
-    cost_initial: float | None
-    status: str
-    solver: SolverInfo
-    anytime: list[tuple[float, float]]
-    regions: list[Region] | None
 
 
 def proposition_321_segments(guide: np.ndarray, obstacles: list[ConvexObstacle], r: int) -> tuple[int, int]:
@@ -221,7 +194,7 @@ def plan_trajectory(world: World, req: TrajectoryRequest,
         guide = np.asarray(pc.path, float)
         expected_h = pc.h if req.invariant == "homotopy" else None
         try:
-            sol = _solve_class(ctx, guide, pc.H, expected_h, t_search / max(1, len(search.classes)))
+            sol = _solve_class(ctx, guide)
         except _SegmentsError as err:
             if single:
                 raise InputError(str(err), field="--segments", hint=err.hint) from None
@@ -258,11 +231,28 @@ class _SegmentsError(ValueError):
         self.hint = hint
 
 
-def _guided(ctx: Context, guide: np.ndarray, time_limit: float,
-            face_normals: list[np.ndarray] | None = None) -> ClassSolution | None:
+@dataclass
+class _GuidedRun:
+    """The state of the guided method in one corridor: continued by :func:`_improve`."""
+
+    qp: CorridorQP
+    regions: list[Region]
+    best: QPSolution
+    first: float
+    normals: list[np.ndarray] | None
+    evals: int = 1
+    iterations: int = 0
+    history: list[tuple[int, float]] | None = None
+    converged: bool = False
+    memory: LbfgsMemory | None = None
+
+
+def _guided_start(ctx: Context, guide: np.ndarray, face_normals: list[np.ndarray] | None = None) -> _GuidedRun | None:
+    """Cut the guide into a corridor and solve its QP once at the guide's minimum-effort timing."""
     req = ctx.req
     delta = ctx.radius + ctx.pad
-    need = minimum_pieces(guide, ctx.obstacles, delta, ctx.step, ctx.eps, face_normals)
+    cut = cut_guide(guide, ctx.obstacles, delta, ctx.step, ctx.eps, face_normals)
+    need = len(cut.pieces)
     if req.segments is not None and req.segments < need:
         m, ns = proposition_321_segments(guide, ctx.obstacles, req.order)
         raise _SegmentsError(
@@ -271,91 +261,105 @@ def _guided(ctx: Context, guide: np.ndarray, time_limit: float,
             f"(the guide crosses the obstacles' face lines m = {m} times, r = {req.order})",
             hint=f"use --segments {need} or more")
     ns = req.segments if req.segments is not None else max(6, need)
-    corridor = build_corridor(guide, ctx.obstacles, ctx.world.workspace, delta, ns, ctx.step, ctx.eps,
-                              face_normals)
-    lengths = corridor.piece_lengths()
-    T0 = np.maximum(lengths, 0.2 * lengths.mean())
-    T0 = T0 * (req.tf / T0.sum())
-
-    def solve(T: np.ndarray, gradient: bool = False) -> QPSolution:
-        return solve_corridor_qp(corridor.regions, T, ctx.bc, req.degree, req.order, ctx.continuity, gradient)
-
-    t0 = time.perf_counter()
-    regions = corridor.regions
-    best = solve(T0)
+    corridor = build_corridor(cut, ctx.obstacles, ctx.world.workspace, delta, ns)
+    qp = CorridorQP(corridor.regions, ctx.bc, req.degree, req.order, ctx.continuity)
+    best = qp.solve(initial_durations(corridor.piece_lengths(), req.tf, req.order), gradient=True)
     if best.status != "optimal" or best.control is None:
         return None
-    history = [(time.perf_counter() - t0, best.cost)]
-    solves, iterations = 1, 0
-    # Alternate (a) the time-allocation descent in the current corridor and (b) re-growing the
-    # corridor around the trajectory's own control points: the old solution stays feasible for
-    # the new regions, so the cost never increases, and the class is kept.
-    for _ in range(20):
-        left = time_limit - (time.perf_counter() - t0)
-        if left <= 0:
+    return _GuidedRun(qp=qp, regions=corridor.regions, best=best, first=best.cost, normals=face_normals,
+                      history=[(1, best.cost)])
+
+
+def _improve(ctx: Context, run: _GuidedRun, budget: int) -> _GuidedRun:
+    """Spend up to ``budget`` more QP evaluations on a corridor run.
+
+    Alternates (a) the time-allocation descent in the current corridor and (b) re-growing the
+    corridor around the trajectory's own control points: the old solution stays feasible for
+    the new regions, so the cost never increases, and the class is kept.
+    """
+    req = ctx.req
+    delta = ctx.radius + ctx.pad
+    stop = run.evals + budget
+    while run.evals < stop and not run.converged:
+        before = run.best.cost
+        share = max(2, (stop - run.evals) // 2)
+        tr = refine_durations(run.qp.solve, run.best.durations, req.tf, min(share, stop - run.evals),
+                              first=run.best, evals0=run.evals, state=run.memory)
+        run.evals += tr.qp_solves
+        run.iterations += tr.iterations
+        run.memory = tr.memory
+        if tr.best.status == "optimal" and tr.best.cost < run.best.cost:
+            run.best = tr.best
+            run.history += [(e, c) for e, c in tr.history if c < run.history[-1][1]]
+        if run.evals >= stop:
             break
-        before = best.cost
-
-        def solve_in(T: np.ndarray, gradient: bool = False, regs=regions) -> QPSolution:  # noqa: ANN001
-            return solve_corridor_qp(regs, T, ctx.bc, req.degree, req.order, ctx.continuity, gradient)
-
-        t_ref = time.perf_counter() - t0
-        tr = refine_durations(solve_in, best.durations, req.tf, 0.5 * left)
-        solves += tr.qp_solves
-        iterations += tr.iterations
-        if tr.best.status == "optimal" and tr.best.cost < best.cost:
-            best = tr.best
-            history += [(t_ref + t, c) for t, c in tr.history if c < history[-1][1]]
-        grown = regions_around(list(best.control), ctx.obstacles, ctx.world.workspace, delta, face_normals)
+        grown = regions_around(list(run.best.control), ctx.obstacles, ctx.world.workspace, delta, run.normals)
         if grown is not None:
-            cand = solve_corridor_qp(grown, best.durations, ctx.bc, req.degree, req.order, ctx.continuity)
-            solves += 1
-            if cand.status == "optimal" and cand.cost < best.cost:
-                best, regions = cand, grown
-                history.append((time.perf_counter() - t0, best.cost))
-        if best.cost > before * (1 - 1e-4):
-            break
-    elapsed = time.perf_counter() - t0
-    first = history[0][1] if history else best.cost
-    return ClassSolution(control=best.control, durations=best.durations, cost=best.cost, cost_initial=first,
-                         status="locally_optimal", anytime=history, regions=regions,
-                         solver=SolverInfo(name="clarabel (corridor QP) + time-allocation descent + corridor re-growth",
-                                           status=best.status, solve_time=elapsed, qp_solves=solves,
-                                           iterations=iterations))
+            gqp = CorridorQP(grown, ctx.bc, req.degree, req.order, ctx.continuity)
+            cand = gqp.solve(run.best.durations, gradient=True)
+            run.evals += 1
+            if cand.status == "optimal" and cand.cost < run.best.cost:
+                run.best, run.regions, run.qp = cand, grown, gqp
+                run.history.append((run.evals, cand.cost))
+        if tr.converged and run.best.cost > before * (1 - 1e-6):
+            run.converged = True
+    return run
 
 
-def face_normals(ctx: Context) -> list[np.ndarray]:
-    """Per obstacle the outward normals of its faces (disks: the circumscribed octagon's)."""
-    from topocli.trajectory.cells import build_arrangement
+def _solution(run: _GuidedRun, name: str) -> ClassSolution:
+    best = run.best
+    return ClassSolution(control=best.control, durations=best.durations, cost=best.cost, cost_initial=run.first,
+                         status="locally_optimal", anytime=run.history, regions=run.regions,
+                         solver=SolverInfo(name=name, status=best.status, qp_solves=run.evals,
+                                           iterations=run.iterations))
 
-    arr = build_arrangement(ctx.obstacles, ctx.world.workspace, ctx.radius + ctx.pad)
-    return [arr.U[arr.owner == i] for i in range(arr.n_obstacles)]
+
+def _guided(ctx: Context, guide: np.ndarray, budget: int,
+            face_normals: list[np.ndarray] | None = None) -> ClassSolution | None:
+    """The guided method in one corridor with at most ``budget`` QP evaluations."""
+    run = _guided_start(ctx, guide, face_normals)
+    if run is None:
+        return None
+    return _solution(_improve(ctx, run, budget - 1), GUIDED_NAME)
 
 
-def _solve_class(ctx: Context, guide: np.ndarray, H: list[int], h: list[int] | None,
-                 guide_time: float) -> ClassSolution | None:
+GUIDED_NAME = "clarabel (corridor QP) + time-allocation descent + corridor re-growth"
+
+
+def _solve_class(ctx: Context, guide: np.ndarray) -> ClassSolution | None:
     method = ctx.req.method
     if method == "guided":
         # Two corridors: max-margin lines in any direction, and lines restricted to the obstacles'
         # faces (the cells of eq. 3.1.1); they lead to different local optima: keep the cheaper.
-        sol = _guided(ctx, guide, 0.5 * ctx.req.time_limit)
-        try:
-            alt = _guided(ctx, guide, 0.5 * ctx.req.time_limit, face_normals(ctx))
-        except (_SegmentsError, ValueError):
-            alt = None
-        if alt is not None and (sol is None or alt.cost < sol.cost):
-            alt.solver.name += " (face-restricted corridor)"
-            sol = alt
+        # Two corridors: max-margin lines in any direction, and lines restricted to the obstacles'
+        # faces (the cells of eq. 3.1.1); they lead to different local optima, and which is the
+        # better one shows only near convergence (a shorter trial picked the wrong one on Fig.
+        # 3.6). Each gets half of the class's QP budget, the cheaper one what the other left.
+        budget = ctx.req.qp_budget
+        trial = max(2, budget // 2)
+        runs = []
+        for normals in (None, ctx.face_normals()):
+            try:
+                run = _guided_start(ctx, guide, normals)
+            except (_SegmentsError, ValueError):
+                if normals is None:
+                    raise
+                run = None
+            if run is not None:
+                runs.append(_improve(ctx, run, trial - 1))
+        if not runs:
+            return None
+        win = min(runs, key=lambda rn: rn.best.cost)
+        spent = sum(rn.evals for rn in runs)
+        trial_evals = win.evals
+        _improve(ctx, win, budget - spent)
+        name = GUIDED_NAME + (" (face-restricted corridor)" if win.normals is not None else "")
+        sol = _solution(win, name)
+        sol.solver.qp_solves = spent + win.evals - trial_evals  # both corridors' evaluations
     elif method == "homotopy":
-        from topocli.trajectory.homotopy_words import solve_homotopy
-
         sol = solve_homotopy(ctx, guide)
     else:
-        from topocli.trajectory.miqp import solve_miqp
-
-        sol = solve_miqp(ctx, guide, lambda normals: _guided(ctx, guide, min(ctx.req.time_limit, 2.0), normals))
-    if sol is not None:
-        sol.solver.guide_time = guide_time
+        sol = solve_miqp(ctx, guide, lambda normals: _guided(ctx, guide, ctx.req.qp_budget, normals))
     return sol
 
 

@@ -56,7 +56,7 @@ class QPSolution:
 
 def solve_corridor_qp(regions: list[Region], durations: np.ndarray, bc: Boundary, degree: int,
                       r: int, continuity: int, gradient: bool = False) -> QPSolution:
-    """Solve the corridor QP for a fixed time allocation.
+    """Solve the corridor QP for one time allocation (builds a :class:`CorridorQP` and solves once).
 
     Parameters
     ----------
@@ -73,83 +73,159 @@ def solve_corridor_qp(regions: list[Region], durations: np.ndarray, bc: Boundary
     continuity
         The trajectory is ``continuity`` times continuously differentiable at junctions.
     gradient
-        Also return ``dJ*/dT`` from the multipliers (envelope theorem: only the cost and the
-        equality rows depend on the durations; the region constraints do not).
+        Also return ``dJ*/dT`` from the multipliers (envelope theorem).
 
     Returns
     -------
     QPSolution
         ``status`` is ``optimal``, ``infeasible`` or ``error``.
     """
-    import clarabel
+    return CorridorQP(regions, bc, degree, r, continuity).solve(durations, gradient)
 
-    ns = len(regions)
-    p = degree
-    nb = p + 1
-    T = np.asarray(durations, dtype=float)
-    nv = ns * nb * 2
 
-    # Cost: block diagonal, the same per-segment matrix for x and y (assembled as COO directly).
-    bs = 2 * nb
-    li, lj = np.meshgrid(np.arange(bs), np.arange(bs), indexing="ij")
-    vals = np.concatenate([np.kron(cost_matrix(p, r, float(T[j])), np.eye(2)).ravel() for j in range(ns)])
-    offs = np.repeat(np.arange(ns) * bs, bs * bs)
-    P = sp.csc_matrix((2.0 * vals, (np.tile(li.ravel(), ns) + offs, np.tile(lj.ravel(), ns) + offs)),
-                      shape=(nv, nv))  # Clarabel minimises 1/2 x'Px
-    q = np.zeros(nv)
+class CorridorQP:
+    """The corridor QP of fixed regions, assembled once and re-solved for many time allocations.
 
-    eqs = equality_system(ns, p, T, bc, continuity)
-    Aeq, beq = eqs.A, eqs.b
+    Only the cost blocks (``T_j^(1 - 2r)`` times a fixed matrix, Bernstein on normalised time) and
+    the values of the equality rows (parts scaling as ``T_seg^-m``) depend on the durations; the
+    sparsity pattern and the region rows do not. So the matrices are built once and each solve
+    only rescales their values. (Clarabel's in-place ``update`` was tried: it keeps the first
+    solve's equilibration, which made minimum-jerk problems fail where a fresh solver succeeds,
+    and it would make a solve depend on the ones before it; a fresh solver is cheap here.)
 
-    # Inequalities: every control point of segment j in region j (COO assembled directly).
-    rows_l, cols_l, vals_l, h_parts = [], [], [], []
-    r0 = 0
-    for j, reg in enumerate(regions):
-        A = np.asarray(reg.A, float)
-        norms = np.linalg.norm(A, axis=1)
-        A = A / norms[:, None]
-        b = np.asarray(reg.b, float) / norms
-        mj = len(A)
-        kk, ff = np.meshgrid(np.arange(nb), np.arange(mj), indexing="ij")
-        rr = (r0 + kk * mj + ff).ravel()
-        base = ((j * nb) + kk.ravel()) * 2
-        rows_l += [rr, rr]
-        cols_l += [base, base + 1]
-        vals_l += [np.tile(A[:, 0], nb), np.tile(A[:, 1], nb)]
-        h_parts.append(np.tile(b, nb))
-        r0 += nb * mj
-    G = sp.csr_matrix((np.concatenate(vals_l), (np.concatenate(rows_l), np.concatenate(cols_l))), shape=(r0, nv))
-    h = np.concatenate(h_parts)
-    Afull = sp.vstack([Aeq, G], format="csc")
-    bfull = np.concatenate([beq, np.asarray(h)])
-    cones = [clarabel.ZeroConeT(Aeq.shape[0]), clarabel.NonnegativeConeT(r0)]
-    settings = clarabel.DefaultSettings()
-    settings.verbose = False
-    settings.tol_gap_abs = 1e-9
-    settings.tol_gap_rel = 1e-9
-    settings.tol_feas = 1e-9
-    t0 = time.perf_counter()
-    try:
-        solver = clarabel.DefaultSolver(sp.triu(P, format="csc"), q, Afull, bfull, cones, settings)
-        sol = solver.solve()
-    except Exception:  # noqa: BLE001 - a solver failure is a status, not a crash
-        return QPSolution("error", float("inf"), None, T, time.perf_counter() - t0)
-    dt = time.perf_counter() - t0
-    st = str(sol.status)
-    if st not in ("Solved", "AlmostSolved", "SolverStatus.Solved", "SolverStatus.AlmostSolved") \
-            or not np.all(np.isfinite(np.asarray(sol.x))):
-        status = "infeasible" if "Infeasible" in st else "error"
-        return QPSolution(status, float("inf"), None, T, dt)
-    x = np.asarray(sol.x)
-    ctrl = x.reshape(ns, nb, 2)
-    cost = float(x @ (P @ x)) / 2.0
-    grad = None
-    if gradient:
-        z = np.asarray(sol.z)[: Aeq.shape[0]]
-        seg_cost = np.array([sum(float(ctrl[j, :, c] @ cost_matrix(p, r, float(T[j])) @ ctrl[j, :, c])
-                                 for c in range(2)) for j in range(ns)])
-        grad = (1 - 2 * r) / T * seg_cost + eqs.residual_derivative(x, T).T @ z
-    return QPSolution("optimal", cost, ctrl, T, dt, grad)
+    Parameters
+    ----------
+    regions, bc, degree, r, continuity
+        As for :func:`solve_corridor_qp`.
+    """
+
+    def __init__(self, regions: list[Region], bc: Boundary, degree: int, r: int, continuity: int) -> None:
+        import clarabel
+
+        self._clarabel = clarabel
+        ns = len(regions)
+        p = degree
+        nb = p + 1
+        self.ns, self.p, self.nb, self.r = ns, p, nb, r
+        nv = ns * nb * 2
+        self.nv = nv
+        # Cost: block diagonal, per segment kron(Q(T=1), I2), scaled by T_j^(1-2r); upper triangle only.
+        bs = 2 * nb
+        self.Q1 = cost_matrix(p, r, 1.0)
+        blk = np.kron(self.Q1, np.eye(2))
+        bi, bj = np.nonzero(np.triu(np.ones((bs, bs))))
+        rows = np.concatenate([bi + j * bs for j in range(ns)])
+        cols = np.concatenate([bj + j * bs for j in range(ns)])
+        base = np.tile(2.0 * blk[bi, bj], ns)  # Clarabel minimises 1/2 x'Px
+        seg = np.repeat(np.arange(ns), len(bi))
+        order = np.lexsort((rows, cols))
+        self._P_rows, self._P_cols = rows[order], cols[order]
+        self._P_base, self._P_seg = base[order], seg[order]
+        self._P_indptr = np.searchsorted(self._P_cols, np.arange(nv + 1)).astype(np.int64)
+
+        eqs = equality_system(ns, p, np.ones(ns), bc, continuity)
+        self.eqs = eqs
+        n_eq = eqs.A.shape[0]
+        self.n_eq = n_eq
+        # Equality entries: one COO entry per nonzero of each part (parts of one row are in
+        # different segments' columns, so no two entries share a position).
+        pc = eqs.parts.tocoo()
+        e_rows = eqs.part_row[pc.row]
+        e_cols = pc.col
+        e_base = pc.data
+        e_part = pc.row
+        # Row scale for conditioning: the largest |entry| of the row at the current T.
+        self._part_absmax = np.asarray(abs(eqs.parts).max(axis=1).todense()).ravel()
+        # Inequalities: every control point of segment j in region j (normalised rows).
+        g_rows, g_cols, g_vals, h_parts = [], [], [], []
+        r0 = 0
+        for j, reg in enumerate(regions):
+            A = np.asarray(reg.A, float)
+            norms = np.linalg.norm(A, axis=1)
+            A = A / norms[:, None]
+            b = np.asarray(reg.b, float) / norms
+            mj = len(A)
+            kk, ff = np.meshgrid(np.arange(nb), np.arange(mj), indexing="ij")
+            rr = (r0 + kk * mj + ff).ravel()
+            cb = ((j * nb) + kk.ravel()) * 2
+            g_rows += [rr, rr]
+            g_cols += [cb, cb + 1]
+            g_vals += [np.tile(A[:, 0], nb), np.tile(A[:, 1], nb)]
+            h_parts.append(np.tile(b, nb))
+            r0 += nb * mj
+        self.n_ineq = r0
+        g_rows_a = np.concatenate(g_rows) + n_eq if g_rows else np.zeros(0, int)
+        rows = np.concatenate([e_rows, g_rows_a])
+        cols = np.concatenate([e_cols, np.concatenate(g_cols) if g_cols else np.zeros(0, int)])
+        vals = np.concatenate([e_base, np.concatenate(g_vals) if g_vals else np.zeros(0)])
+        part = np.concatenate([e_part, np.full(len(g_rows_a), -1)])
+        order = np.lexsort((rows, cols))
+        self._A_rows, self._A_cols = rows[order], cols[order]
+        self._A_base, self._A_part = vals[order], part[order]
+        self._A_indptr = np.searchsorted(self._A_cols, np.arange(nv + 1)).astype(np.int64)
+        self._eq_mask = self._A_part >= 0
+        self._b = np.concatenate([eqs.b, np.concatenate(h_parts) if h_parts else np.zeros(0)])
+        self._cones = [clarabel.ZeroConeT(n_eq), clarabel.NonnegativeConeT(r0)]
+        settings = clarabel.DefaultSettings()
+        settings.verbose = False
+        settings.tol_gap_abs = 1e-9
+        settings.tol_gap_rel = 1e-9
+        settings.tol_feas = 1e-9
+        self._settings = settings
+        self.solves = 0
+
+    def _factors(self, T: np.ndarray) -> np.ndarray:
+        """Per equality part: ``T_seg^-m`` divided by its row's scale (largest entry at T)."""
+        eqs = self.eqs
+        f = T[eqs.part_seg] ** (-eqs.part_m)
+        scale = np.zeros(self.n_eq)
+        np.maximum.at(scale, eqs.part_row, self._part_absmax * f)
+        # Boundary rows keep their unit scale (they are not rescaled in equality_system either).
+        single = np.bincount(eqs.part_row, minlength=self.n_eq) == 1
+        scale[single] = 1.0
+        return f / scale[eqs.part_row]
+
+    def matrices(self, T: np.ndarray) -> tuple[sp.csc_matrix, sp.csc_matrix, np.ndarray]:
+        """``(P_upper, A, b)`` of the QP at durations ``T`` (Clarabel's form)."""
+        Pdata = self._P_base * T[self._P_seg] ** (1 - 2 * self.r)
+        fac = self._factors(T)
+        Adata = self._A_base.copy()
+        Adata[self._eq_mask] *= fac[self._A_part[self._eq_mask]]
+        P = sp.csc_matrix((Pdata, self._P_rows, self._P_indptr), shape=(self.nv, self.nv))
+        A = sp.csc_matrix((Adata, self._A_rows, self._A_indptr), shape=(self.n_eq + self.n_ineq, self.nv))
+        return P, A, self._b
+
+    def solve(self, durations: np.ndarray, gradient: bool = False) -> QPSolution:
+        """Solve at ``durations``; with ``gradient`` also ``dJ*/dT`` (envelope theorem: only the
+        cost and the equality rows depend on the durations; the region rows do not)."""
+        T = np.asarray(durations, dtype=float)
+        P, A, b = self.matrices(T)
+        self.solves += 1
+        t0 = time.perf_counter()
+        try:
+            sol = self._clarabel.DefaultSolver(P, np.zeros(self.nv), A, b, self._cones, self._settings).solve()
+        except Exception:  # noqa: BLE001 - a solver failure is a status, not a crash
+            return QPSolution("error", float("inf"), None, T, time.perf_counter() - t0)
+        dt = time.perf_counter() - t0
+        st = str(sol.status)
+        if st not in ("Solved", "AlmostSolved", "SolverStatus.Solved", "SolverStatus.AlmostSolved") \
+                or not np.all(np.isfinite(np.asarray(sol.x))):
+            status = "infeasible" if "Infeasible" in st else "error"
+            return QPSolution(status, float("inf"), None, T, dt)
+        x = np.asarray(sol.x)
+        ctrl = x.reshape(self.ns, self.nb, 2)
+        # per-segment cost x_j' Q(T_j) x_j (both coordinates)
+        seg_cost = np.einsum("jkc,kl,jlc->j", ctrl, self.Q1, ctrl) * T ** (1 - 2 * self.r)
+        cost = float(seg_cost.sum())
+        grad = None
+        if gradient:
+            z = np.asarray(sol.z)[: self.n_eq]
+            eqs = self.eqs
+            fac = self._factors(T)
+            part_val = (eqs.parts @ x) * fac * (-eqs.part_m / T[eqs.part_seg])
+            dres = np.bincount(eqs.part_seg, weights=part_val * z[eqs.part_row], minlength=self.ns)
+            grad = (1 - 2 * self.r) / T * seg_cost + dres
+        return QPSolution("optimal", cost, ctrl, T, dt, grad)
 
 
 @dataclass(frozen=True)

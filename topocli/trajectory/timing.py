@@ -1,159 +1,211 @@
-"""Time-allocation refinement (eq. 3.3.2) as an anytime loop.
+"""Time allocation (eq. 3.3.2): the segment durations of a fixed-corridor QP.
 
-With ``t_f`` fixed, the segment durations are optimised by descent on the QP's optimal cost
-``J*(T)``: a finite-difference gradient in log-durations (one QP per segment), projected so the
-durations keep summing to ``t_f``, with a backtracking step. Every accepted step is recorded
-as (elapsed time, cost), the anytime curve of Fig. 3.7/3.8.
+With ``t_f`` fixed, the durations are first set from the guide (:func:`initial_durations`: the
+rest-to-rest minimum-effort timing of a point moving along the guide's arc length), then
+improved by L-BFGS on the QP's optimal cost ``J*(T)`` with its exact gradient (envelope
+theorem), under a budget of QP evaluations. The budget, not a clock, ends the descent, so the
+result depends only on the inputs and options. Every improvement is recorded as
+(QP evaluation number, cost): the anytime curve of Fig. 3.7/3.8.
 """
 
 from __future__ import annotations
 
-import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from math import comb
 
 import numpy as np
-
 from topocli.trajectory.qp import QPSolution
 
 
 @dataclass
 class TimingResult:
-    """The best solution found and the anytime history."""
+    """The best solution found and the anytime history ``[(evaluation, cost), ...]``."""
 
     best: QPSolution
-    history: list[tuple[float, float]] = field(default_factory=list)
+    history: list[tuple[int, float]] = field(default_factory=list)
     iterations: int = 0
     qp_solves: int = 0
+    converged: bool = False
+    memory: "LbfgsMemory | None" = None
+
+
+@dataclass
+class LbfgsMemory:
+    """L-BFGS correction pairs and the last accepted step length, carried between calls."""
+
+    S: list[np.ndarray] = field(default_factory=list)
+    Y: list[np.ndarray] = field(default_factory=list)
+    step: float | None = None
+
+
+def smoothstep(tau: np.ndarray, r: int) -> np.ndarray:
+    """The rest-to-rest minimiser of ``int (s^(r))^2`` on [0, 1] from 0 to 1 (degree 2r - 1).
+
+    Its first ``r - 1`` derivatives vanish at both ends: ``3 t^2 - 2 t^3`` for r = 2.
+    """
+    tau = np.clip(np.asarray(tau, float), 0.0, 1.0)
+    n = r - 1
+    out = np.zeros_like(tau)
+    for k in range(n + 1):
+        out += comb(n + k, k) * comb(2 * n + 1, n - k) * (-tau) ** k
+    return tau ** (n + 1) * out
+
+
+def initial_durations(lengths: np.ndarray, tf: float, r: int, min_fraction: float = 0.02) -> np.ndarray:
+    """Durations of pieces of the given arc lengths for a point moving along them with the
+    rest-to-rest minimum-effort profile (``s(t) = L smoothstep(t / t_f)``).
+
+    Parameters
+    ----------
+    lengths
+        Arc length of each piece (non-negative).
+    tf
+        Final time.
+    r
+        Cost order (the profile's degree is 2r - 1).
+    min_fraction
+        Each duration is at least this fraction of ``t_f / N_s``.
+
+    Returns
+    -------
+    numpy.ndarray
+        Positive durations summing to ``t_f``.
+    """
+    L = np.maximum(np.asarray(lengths, float), 0.0)
+    n = len(L)
+    if n == 0 or L.sum() <= 0:
+        return np.full(n, tf / max(n, 1))
+    cum = np.concatenate([[0.0], np.cumsum(L)]) / L.sum()
+    grid = np.linspace(0.0, 1.0, 2001)
+    t = np.interp(cum, smoothstep(grid, max(r, 1)), grid)  # inverse of a monotone profile
+    T = np.maximum(np.diff(t) * tf, min_fraction * tf / n)
+    return T * (tf / T.sum())
 
 
 def refine_durations(solve: Callable[..., QPSolution], durations0: np.ndarray, tf: float,
-                     time_limit: float, max_iter: int = 300, min_fraction: float = 0.02,
-                     rel_tol: float = 1e-5) -> TimingResult:
-    """Improve the durations of a fixed-corridor QP.
+                     max_evals: int, min_fraction: float = 0.02, rel_tol: float = 1e-7,
+                     first: QPSolution | None = None, evals0: int = 0, max_step: float = 0.3,
+                     memory: int = 6, state: LbfgsMemory | None = None) -> TimingResult:
+    """Improve the durations of a fixed-corridor QP by L-BFGS in softmax coordinates.
+
+    ``T = tmin + (t_f - N tmin) softmax(z)``, the exact gradient dJ*/dT mapped to z, an Armijo
+    backtracking line search. Written here rather than with ``scipy.optimize.minimize``: the
+    evaluation budget must be exact (each evaluation is a QP) and importing scipy.optimize
+    costs more than the whole descent.
 
     Parameters
     ----------
     solve
-        Maps durations (and ``gradient=True``) to the QP solution, with ``dJ*/dT`` when it can;
-        otherwise the gradient is taken by finite differences.
+        Maps durations and ``gradient=True`` to the QP solution with ``dJ*/dT``.
     durations0
         Initial durations (positive, summing to ``tf``).
     tf
         Final time.
-    time_limit
-        Wall-clock budget in seconds (the initial solve always runs).
-    max_iter
-        Maximum number of descent iterations.
+    max_evals
+        Budget of QP evaluations (including the initial one unless ``first`` is given).
     min_fraction
         Lower bound on each duration as a fraction of ``tf / N_s``.
     rel_tol
-        Stop when an iteration improves the cost by less than this fraction.
+        Stop when an accepted step improves the cost by less than this fraction.
+    first
+        The solution at ``durations0`` with its gradient, when the caller has it already.
+    evals0
+        Evaluation count at entry (the history numbers continue from it).
+    max_step
+        Largest change of a log-duration in a first (steepest-descent) step.
+    memory
+        Number of L-BFGS correction pairs kept.
+    state
+        The memory of an earlier call on the same (or a re-grown) corridor, to continue from.
 
     Returns
     -------
     TimingResult
+        ``converged`` is true when the descent stopped by itself (no more progress), false when
+        the budget ended it; ``memory`` continues it.
     """
-    t0 = time.perf_counter()
     T = np.asarray(durations0, dtype=float) * (tf / float(np.sum(durations0)))
-    best = solve(T, gradient=True)
-    res = TimingResult(best=best, qp_solves=1)
-    if best.status != "optimal":
+    res = TimingResult(best=first if first is not None else solve(T, gradient=True))
+    if first is None:
+        res.qp_solves = 1
+    if res.best.status != "optimal" or res.best.gradient is None:
         return res
-    res.history.append((time.perf_counter() - t0, best.cost))
+    res.history.append((evals0 + res.qp_solves, res.best.cost))
     n = len(T)
-    if n < 2:
-        return res
     tmin = min_fraction * tf / n
-    if best.gradient is not None and np.all(T > tmin):
-        return _lbfgs(solve, res, T, tf, tmin, t0, time_limit, max_iter, rel_tol)
-    z = np.log(T)
-    step = 0.5
-    h = 1e-4
-    for it in range(max_iter):
-        if time.perf_counter() - t0 > time_limit:
-            break
-        if best.gradient is not None:
-            # z = log-weights, T = tf softmax(z): dJ/dz_k = T_k (dJ/dT_k - sum_j T_j dJ/dT_j / tf)
-            dT = best.gradient
-            Tb = best.durations
-            g = Tb * (dT - float(Tb @ dT) / tf)
-        else:
-            g = np.zeros(n)
-            for j in range(n):
-                zz = z.copy()
-                zz[j] += h
-                sj = solve(_normalise(np.exp(zz), tf, tmin))
-                res.qp_solves += 1
-                g[j] = (sj.cost - best.cost) / h if sj.status == "optimal" else 0.0
-            g -= g.mean()
-        gn = np.linalg.norm(g)
-        if gn == 0:
-            break
-        d = -g / gn
-        improved = False
-        while step > 1e-4:
-            if time.perf_counter() - t0 > time_limit:
-                break
-            zt = np.log(_normalise(np.exp(z + step * d), tf, tmin))
-            st = solve(np.exp(zt), gradient=True)
-            res.qp_solves += 1
-            if st.status == "optimal" and st.cost < best.cost:
-                rel = (best.cost - st.cost) / max(best.cost, 1e-300)
-                best, z = st, zt
-                res.history.append((time.perf_counter() - t0, best.cost))
-                step = min(step * 1.5, 2.0)
-                improved = True
-                break
-            step *= 0.5
-        res.iterations = it + 1
-        if not improved or rel < rel_tol:
-            break
-    res.best = best
-    return res
-
-
-def _lbfgs(solve: Callable[..., QPSolution], res: TimingResult, T: np.ndarray, tf: float, tmin: float,
-           t0: float, time_limit: float, max_iter: int, rel_tol: float) -> TimingResult:
-    """L-BFGS on ``T = tmin + (tf - n tmin) softmax(z)`` with the exact gradient dJ*/dT."""
-    from scipy.optimize import minimize
-
-    n = len(T)
+    if n < 2 or res.qp_solves >= max_evals or not np.all(T > tmin):
+        return res
     span = tf - n * tmin
-    z0 = np.log(np.maximum(T - tmin, 1e-12 * tf) / span)
+    z = np.log(np.maximum(T - tmin, 1e-12 * tf) / span)
 
-    def durations(z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        e = np.exp(z - z.max())
+    def durations(zz: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        e = np.exp(zz - zz.max())
         sig = e / e.sum()
         return tmin + span * sig, sig
 
-    def fun(z: np.ndarray) -> tuple[float, np.ndarray]:
-        if time.perf_counter() - t0 > time_limit:
-            raise StopIteration
-        Tz, sig = durations(z)
-        sol = solve(Tz, gradient=True)
-        res.qp_solves += 1
-        if sol.status != "optimal" or sol.gradient is None:
-            return 1e30, np.zeros(n)
-        if sol.cost < res.best.cost:
-            res.best = sol
-            res.history.append((time.perf_counter() - t0, sol.cost))
+    def grad_z(sol: QPSolution, sig: np.ndarray) -> np.ndarray:
         g = sol.gradient
-        return sol.cost, span * sig * (g - float(sig @ g))
+        return span * sig * (g - float(sig @ g))
 
-    def callback(*_args: object) -> None:
+    g = grad_z(res.best, durations(z)[1])
+    f = res.best.cost
+    mem = state if state is not None else LbfgsMemory()
+    res.memory = mem
+    S, Y = mem.S, mem.Y
+    while res.qp_solves < max_evals:
+        d = -_two_loop(g, S, Y)
+        if float(d @ g) >= 0:  # not a descent direction: restart from steepest descent
+            S.clear()
+            Y.clear()
+            d = -g
+        if not S:  # first step (or restart): move the log-durations by at most max_step
+            d *= min(max_step, mem.step or max_step) / max(float(np.abs(d).max()), 1e-300)
+        t = 1.0
+        accepted = False
+        while res.qp_solves < max_evals and t > 1e-4:
+            zt = z + t * d
+            Tt, sig = durations(zt)
+            sol = solve(Tt, gradient=True)
+            res.qp_solves += 1
+            if sol.status == "optimal" and sol.gradient is not None and sol.cost <= f + 1e-4 * t * float(d @ g):
+                accepted = True
+                break
+            t *= 0.3
+        if not accepted:
+            res.converged = t <= 1e-4
+            break
+        gt = grad_z(sol, sig)
+        s_k, y_k = zt - z, gt - g
+        if float(s_k @ y_k) > 1e-12 * float(np.linalg.norm(s_k) * np.linalg.norm(y_k)):
+            S.append(s_k)
+            Y.append(y_k)
+            if len(S) > memory:
+                S.pop(0)
+                Y.pop(0)
+        mem.step = float(np.abs(s_k).max())
+        rel = (f - sol.cost) / max(abs(f), 1e-300)
+        z, g, f = zt, gt, sol.cost
+        res.best = sol
+        res.history.append((evals0 + res.qp_solves, sol.cost))
         res.iterations += 1
-        if time.perf_counter() - t0 > time_limit:
-            raise StopIteration
-
-    try:
-        minimize(fun, z0, jac=True, method="L-BFGS-B", callback=callback,
-                 options={"maxiter": max_iter, "ftol": rel_tol * 1e-2, "gtol": 1e-9})
-    except StopIteration:
-        pass
+        if rel < rel_tol:
+            res.converged = True
+            break
     return res
 
 
-def _normalise(T: np.ndarray, tf: float, tmin: float) -> np.ndarray:
-    T = np.maximum(T, tmin)
-    return T * (tf / T.sum())
+def _two_loop(g: np.ndarray, S: list[np.ndarray], Y: list[np.ndarray]) -> np.ndarray:
+    """The L-BFGS product ``H g`` (two-loop recursion, initial scaling s'y / y'y)."""
+    q = g.copy()
+    alphas = []
+    for s, y in zip(reversed(S), reversed(Y)):
+        a = float(s @ q) / float(y @ s)
+        alphas.append(a)
+        q -= a * y
+    if S:
+        q *= float(S[-1] @ Y[-1]) / float(Y[-1] @ Y[-1])
+    for (s, y), a in zip(zip(S, Y), reversed(alphas)):
+        b = float(y @ q) / float(y @ s)
+        q += (a - b) * s
+    return q
