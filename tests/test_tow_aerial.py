@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from pydantic import ValidationError
 
-from topocli.commands.tow import load_scene
+from topocli.tow.scene import load_scene
 from topocli.tow.aerial import kkt_multipliers, solve_relaxation
 from topocli.tow.aerial_model import AerialScene
 from topocli.tow.aerial_solve import solve_aerial

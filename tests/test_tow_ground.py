@@ -121,7 +121,7 @@ def test_theorem_5_1_1_phi_converges_to_zero(phi0):
 def test_theorem_5_1_2_two_robots_in_parallel_reach_eq_5_1_23():
     from pathlib import Path
 
-    from topocli.commands.tow import load_scene
+    from topocli.tow.scene import load_scene
 
     sc = load_scene(Path(__file__).parent.parent / "maps/tow/two_robots_parallel.yaml", GroundScene)
     trace, system = simulate_scene(sc)
@@ -140,7 +140,7 @@ def test_theorem_5_1_2_two_robots_in_parallel_reach_eq_5_1_23():
 def test_plan_reaches_goal_around_obstacles():
     from pathlib import Path
 
-    from topocli.commands.tow import load_scene
+    from topocli.tow.scene import load_scene
 
     sc = load_scene(Path(__file__).parent.parent / "maps/tow/plan_obstacles.yaml", GroundScene)
     r = plan_to_goal(sc, sc.goal)
@@ -156,7 +156,7 @@ def test_plan_reaches_goal_around_obstacles():
 def test_plan_goal_inside_obstacle_is_input_error():
     from pathlib import Path
 
-    from topocli.commands.tow import load_scene
+    from topocli.tow.scene import load_scene
 
     sc = load_scene(Path(__file__).parent.parent / "maps/tow/plan_obstacles.yaml", GroundScene)
     goal = sc.goal.model_copy(update={"pose": (2.5, 0.0, 0.0)})
@@ -181,7 +181,7 @@ def test_robots_pulling_apart_is_an_infeasible_result():
 def test_three_robots_cables_go_slack_and_taut():
     from pathlib import Path
 
-    from topocli.commands.tow import load_scene
+    from topocli.tow.scene import load_scene
 
     sc = load_scene(Path(__file__).parent.parent / "maps/tow/three_robots.yaml", GroundScene)
     trace, system = simulate_scene(sc)
@@ -208,7 +208,7 @@ def test_simulation_reports_collision_with_obstacle():
 def test_two_robot_formation_plan_reaches_goal():
     from pathlib import Path
 
-    from topocli.commands.tow import load_scene
+    from topocli.tow.scene import load_scene
 
     sc = load_scene(Path(__file__).parent.parent / "maps/tow/plan_two_robots.yaml", GroundScene)
     r = plan_to_goal(sc, sc.goal)
@@ -230,7 +230,7 @@ def test_formation_equilibrium_matches_theorems():
     assert delta == pytest.approx(0.0) and np.allclose(w, [[1.4, 0.0]])  # alpha = 0, |rho| + L
     from pathlib import Path
 
-    from topocli.commands.tow import load_scene
+    from topocli.tow.scene import load_scene
 
     sc2 = load_scene(Path(__file__).parent.parent / "maps/tow/plan_two_robots.yaml", GroundScene)
     s2 = TowSystem.from_scene(sc2)

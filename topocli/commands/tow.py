@@ -7,70 +7,17 @@ The CLI reads the scene (the one place with file I/O), calls one library functio
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, Optional, TypeVar
+from typing import Any, Optional
 
 import typer
-from pydantic import BaseModel, ValidationError
+from pydantic import BaseModel
 
 from topocli.commands.common import execute, parse_floats
 from topocli.errors import InputError
-
-M = TypeVar("M", bound=BaseModel)
+from topocli.tow.scene import load_scene
 
 tow_app = typer.Typer(name="tow", help="Tow a payload with ground robots or carry it with aerial "
                       "robots (thesis chapter 5).", no_args_is_help=True)
-
-
-def load_scene(path: Path, model: type[M]) -> M:
-    """Read a YAML (or JSON) scene file into ``model``.
-
-    Parameters
-    ----------
-    path
-        The scene file.
-    model
-        The pydantic scene model.
-
-    Returns
-    -------
-    M
-        The validated scene.
-
-    Raises
-    ------
-    InputError
-        Missing or unreadable file, bad YAML, or a scene that fails validation (naming the
-        dotted field path).
-    """
-    import yaml
-
-    if not path.is_file():
-        raise InputError("scene file not found", file=str(path), hint="give the path of a YAML scene")
-    try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"cannot read the scene: {exc}", file=str(path)) from None
-    except yaml.YAMLError as exc:
-        raise InputError(f"not valid YAML: {exc}".replace("\n", " "), file=str(path)) from None
-    if not isinstance(data, dict):
-        raise InputError("a scene must be a mapping of fields", file=str(path),
-                         hint="see maps/tow/*.yaml for examples")
-    try:
-        return model.model_validate(data)
-    except ValidationError as exc:
-        err = exc.errors()[0]
-        loc = ".".join(str(p) for p in err["loc"]) or None
-        msg = str(err["msg"]).removeprefix("Value error, ")
-        hint = None
-        if err["type"] == "extra_forbidden":
-            msg = "unknown field"
-            hint = "remove it or check its spelling (the schema is in schemas/)"
-        elif err["type"] == "missing":
-            hint = "add this required field"
-        more = len(exc.errors()) - 1
-        if more:
-            msg += f" (and {more} more problem{'s' if more > 1 else ''})"
-        raise InputError(msg, file=str(path), field=loc, hint=hint) from None
 
 
 def _ground_plots(result: Any) -> dict[str, Any]:

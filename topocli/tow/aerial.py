@@ -12,6 +12,7 @@ payload's equalities to <= gives the convex programs (5.2.7, 5.2.13). The multip
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -97,9 +98,7 @@ def solve_relaxation(q: np.ndarray, l: float, size: float, mass: float, gravity:
     DirectSolution
         Anchors, centre of mass, tensions (multipliers) and whether the relaxation is tight.
     """
-    import time
-
-    import cvxpy as cp
+    import cvxpy as cp  # heavy: imported only when a relaxation is solved
 
     q = np.asarray(q, dtype=float)
     n, d = q.shape

@@ -14,16 +14,17 @@ import numpy as np
 from pydantic import Field, model_validator
 
 from topocli.tow._base import Strict
+from topocli.world.model import Finite
 
 
 class AerialPayload(Strict):
     """The suspended payload."""
 
-    mass: float = Field(1.0, gt=0)
-    gravity: float = Field(9.81, gt=0)
-    size: float = Field(1.0, gt=0, description="R: distance between anchor points (n = 2) or edge "
+    mass: Finite = Field(1.0, gt=0)
+    gravity: Finite = Field(9.81, gt=0)
+    size: Finite = Field(1.0, gt=0, description="R: distance between anchor points (n = 2) or edge "
                         "of the equilateral anchor triangle (n = 3)")
-    com_offset: float = Field(0.2, gt=0, description="r: anchor to centre of mass distance (n = 1)")
+    com_offset: Finite = Field(0.2, gt=0, description="r: anchor to centre of mass distance (n = 1)")
 
 
 class AerialScene(Strict):
@@ -31,12 +32,12 @@ class AerialScene(Strict):
 
     name: str = "tow-aerial"
     n: Literal[1, 2, 3] = Field(..., description="number of aerial robots / cables")
-    cable_length: float = Field(..., gt=0, description="l, the same for every cable")
+    cable_length: Finite = Field(..., gt=0, description="l, the same for every cable")
     payload: AerialPayload = Field(default_factory=AerialPayload)
-    robots: list[list[float]] | None = Field(None, description="direct problem: robot positions q_i")
-    pose: list[float] | None = Field(None, description="inverse problem: desired payload pose")
-    path: list[list[float]] | None = Field(None, description="inverse problem: payload poses")
-    spread: float = Field(0.3, ge=0, description="inverse problem: internal payload tension per "
+    robots: list[list[Finite]] | None = Field(None, description="direct problem: robot positions q_i")
+    pose: list[Finite] | None = Field(None, description="inverse problem: desired payload pose")
+    path: list[list[Finite]] | None = Field(None, description="inverse problem: payload poses")
+    spread: Finite = Field(0.3, ge=0, description="inverse problem: internal payload tension per "
                           "anchor pair as a fraction of m g (0 = cables meet above the payload)")
 
     @property

@@ -25,6 +25,8 @@ import clarabel
 import numpy as np
 import scipy.sparse as sp
 
+from topocli.tow.body import normal_forces
+
 __all__ = ["normal_forces", "support_matrices", "cable_rows", "TwistSolution", "solve_twist",
            "solve_twist_cvxpy", "CvxpyTwistSolver", "integrate_pose", "rot"]
 
@@ -33,27 +35,6 @@ def rot(theta: float) -> np.ndarray:
     """2x2 rotation matrix."""
     c, s = math.cos(theta), math.sin(theta)
     return np.array([[c, -s], [s, c]])
-
-
-def normal_forces(supports: np.ndarray, mass: float, gravity: float) -> np.ndarray:
-    """Support normal forces from eq. 5.1.7.
-
-    Parameters
-    ----------
-    supports
-        (3, 2) support points in the body frame (origin at the centre of mass).
-    mass, gravity
-        Payload mass and gravitational acceleration.
-
-    Returns
-    -------
-    numpy.ndarray
-        The three normal forces lambda_n,i (negative entries mean the centre of mass is outside
-        the support triangle).
-    """
-    s = np.asarray(supports, dtype=float)
-    M = np.array([np.ones(3), s[:, 1], s[:, 0]])
-    return np.linalg.solve(M, np.array([mass * gravity, 0.0, 0.0]))
 
 
 def support_matrices(supports: np.ndarray) -> np.ndarray:

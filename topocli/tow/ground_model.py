@@ -12,19 +12,19 @@ from typing import Annotated, Literal, Union
 import numpy as np
 from pydantic import Field, model_validator
 
-from topocli.tow._base import Point, Strict
-from topocli.world.model import Obstacle
-
-Pose = tuple[float, float, float]
+from topocli.tow._base import Point, Pose, Strict
+from topocli.tow.body import footprint, normal_forces
+from topocli.tow.scene import check_scene_obstacles
+from topocli.world.model import Finite, Obstacle
 
 
 class Payload(Strict):
     """A planar payload resting on three frictional support points."""
 
     pose: Pose = Field((0.0, 0.0, 0.0), description="initial X, Y, theta in the world frame")
-    mass: float = Field(1.0, gt=0, description="kg")
-    mu: float = Field(0.5, gt=0, description="Coulomb friction coefficient at the supports")
-    gravity: float = Field(9.81, gt=0)
+    mass: Finite = Field(1.0, gt=0, description="kg")
+    mu: Finite = Field(0.5, gt=0, description="Coulomb friction coefficient at the supports")
+    gravity: Finite = Field(9.81, gt=0)
     supports: list[Point] = Field(..., min_length=3, max_length=3,
                                   description="three non-collinear support points, body frame")
     outline: list[Point] | None = Field(
@@ -39,8 +39,6 @@ class Payload(Strict):
         if abs(area2) < 1e-9 * scale:
             raise ValueError("the three support points are collinear, so eq. 5.1.7 has no unique "
                              "normal forces; move one of them off the line")
-        from topocli.tow.ground import normal_forces
-
         lam = normal_forces(s, self.mass, self.gravity)
         if np.any(lam < -1e-12):
             raise ValueError("the centre of mass (body origin) lies outside the support triangle, "
@@ -54,7 +52,7 @@ class LineMotion(Strict):
 
     kind: Literal["line"] = "line"
     velocity: Point = Field(..., description="world-frame velocity, m/s")
-    duration: float = Field(..., gt=0)
+    duration: Finite = Field(..., gt=0)
 
 
 class GotoMotion(Strict):
@@ -62,7 +60,7 @@ class GotoMotion(Strict):
 
     kind: Literal["goto"] = "goto"
     to: Point
-    duration: float = Field(..., gt=0)
+    duration: Finite = Field(..., gt=0)
 
 
 class ArcMotion(Strict):
@@ -70,15 +68,15 @@ class ArcMotion(Strict):
 
     kind: Literal["arc"] = "arc"
     center: Point
-    angle: float
-    duration: float = Field(..., gt=0)
+    angle: Finite
+    duration: Finite = Field(..., gt=0)
 
 
 class WaitMotion(Strict):
     """Stand still."""
 
     kind: Literal["wait"] = "wait"
-    duration: float = Field(..., gt=0)
+    duration: Finite = Field(..., gt=0)
 
 
 Motion = Annotated[Union[LineMotion, GotoMotion, ArcMotion, WaitMotion], Field(discriminator="kind")]
@@ -89,7 +87,7 @@ class GroundRobot(Strict):
 
     id: str = "robot"
     anchor: Point = Field(..., description="cable attachment point P_j on the payload, body frame")
-    cable_length: float = Field(..., gt=0)
+    cable_length: Finite = Field(..., gt=0)
     start: Point | None = Field(
         None, description="world position R_j at t=0; default: cable taut along the line from the "
         "centre of mass through the anchor")
@@ -99,8 +97,8 @@ class GroundRobot(Strict):
 class Simulation(Strict):
     """Time stepping of the quasi-static model."""
 
-    dt: float = Field(0.02, gt=0, le=1.0)
-    duration: float | None = Field(None, gt=0, description="default: the longest robot motion")
+    dt: Finite = Field(0.02, gt=0, le=1.0)
+    duration: Finite | None = Field(None, gt=0, description="default: the longest robot motion")
     record_every: int = Field(1, ge=1, description="keep every k-th step in the result")
 
 
@@ -108,10 +106,10 @@ class Goal(Strict):
     """A goal pose for `tow ground --goal` planning."""
 
     pose: Pose
-    tolerance_xy: float = Field(0.05, gt=0)
-    tolerance_theta: float = Field(0.05, gt=0, description="radians")
-    speed: float = Field(0.3, gt=0, description="robot speed along the planned lines, m/s")
-    clearance: float = Field(0.05, ge=0, description="extra distance kept from obstacles")
+    tolerance_xy: Finite = Field(0.05, gt=0)
+    tolerance_theta: Finite = Field(0.05, gt=0, description="radians")
+    speed: Finite = Field(0.3, gt=0, description="robot speed along the planned lines, m/s")
+    clearance: Finite = Field(0.05, ge=0, description="extra distance kept from obstacles")
 
 
 class GroundScene(Strict):
@@ -126,17 +124,16 @@ class GroundScene(Strict):
 
     @model_validator(mode="after")
     def _cables_reach(self) -> "GroundScene":
+        check_scene_obstacles(self.obstacles)  # InputError: the world package's geometry validator
         ids = [r.id for r in self.robots]
         if len(set(ids)) != len(ids):
             raise ValueError(f"robot ids must be unique, got {ids}")
         x, y, th = self.payload.pose
         c, s = math.cos(th), math.sin(th)
-        from shapely.geometry import Point as _P
+        from shapely.geometry import Point as _P  # shapely: lazily, for start-up speed
         from shapely.geometry import Polygon
 
-        from topocli.tow.simulate import default_outline
-
-        body = Polygon(default_outline(self))
+        body = Polygon(footprint(self.payload.supports, [r.anchor for r in self.robots], self.payload.outline))
         for j, r in enumerate(self.robots):
             if r.start is None:
                 continue

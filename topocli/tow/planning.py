@@ -23,7 +23,7 @@ import math
 
 import networkx as nx
 import numpy as np
-from shapely.geometry import LineString, Point, Polygon
+from shapely.geometry import LineString, MultiPoint, Point, Polygon
 from shapely.ops import unary_union
 from shapely.prepared import prep
 
@@ -31,18 +31,20 @@ from topocli.errors import InputError
 from topocli.tow.ground_model import Goal, GotoMotion, GroundScene
 from topocli.tow.ground_result import GroundResult, PlanInfo
 from topocli.tow.simulate import (TowSystem, build_result, default_outline, default_start,
-                                  robot_trajectories, simulate_arrays, wrap)
+                                  robot_trajectories, simulate_arrays, simulate_scene, wrap)
 
 __all__ = ["plan_to_goal", "formation", "simulate_checked", "obstacle_shapes", "route",
            "collision_free"]
 
 
 def obstacle_shapes(scene: GroundScene) -> list:
-    """Shapely geometries of the scene's obstacles."""
+    """Shapely geometries of the scene's obstacles, as given (the scene validator refuses
+    polygons that are not simple, so no repair such as ``buffer(0)`` is needed or wanted: it
+    would cut a bow-tie to one lobe)."""
     out = []
     for ob in scene.obstacles:
         if ob.type == "polygon":
-            out.append(Polygon(ob.points).buffer(0))
+            out.append(Polygon(ob.points, ob.holes))
         else:
             out.append(Point(ob.center).buffer(ob.radius, quad_segs=16))
     return out
@@ -54,7 +56,7 @@ def inflate(scene: GroundScene, d: float) -> list:
     out = []
     for ob in scene.obstacles:
         if ob.type == "polygon":
-            out.append(Polygon(ob.points).buffer(0).buffer(d, join_style="mitre", mitre_limit=3.0))
+            out.append(Polygon(ob.points, ob.holes).buffer(d, join_style="mitre", mitre_limit=3.0))
         else:
             out.append(Point(ob.center).buffer((ob.radius + d) / math.cos(math.pi / 8), quad_segs=2))
     return out
@@ -276,8 +278,6 @@ def plan_to_goal(scene: GroundScene, goal: Goal, max_iterations: int = 8) -> Gro
         c, s_ = math.cos(gth), math.sin(gth)
         body = np.asarray(outline) @ np.array([[c, s_], [-s_, c]])
         pts = np.vstack([body + A, body + G, A + w @ Rg.T, G + w @ Rg.T])
-        from shapely.geometry import MultiPoint
-
         return not obs_clear.intersects(MultiPoint([tuple(p) for p in pts]).convex_hull)
 
     best = None
@@ -324,8 +324,6 @@ def plan_to_goal(scene: GroundScene, goal: Goal, max_iterations: int = 8) -> Gro
 
 def simulate_checked(scene: GroundScene) -> GroundResult:
     """Simulate the scene's prescribed robot motion; with obstacles, check and report collisions."""
-    from topocli.tow.simulate import simulate_scene
-
     trace, system = simulate_scene(scene)
     shapes = obstacle_shapes(scene)
     free = collision_free(scene, default_outline(scene), trace.poses, trace.robots, shapes) if shapes else None

@@ -11,6 +11,7 @@ import numpy as np
 
 from topocli.tow.ground import (cable_rows, integrate_pose, normal_forces, rot, solve_twist,
                                 support_matrices)
+from topocli.tow.body import footprint
 from topocli.tow.ground_model import GroundScene
 from topocli.tow.ground_result import FinalState, GroundResult, GroundVerification, PlanInfo, RobotTrace
 from topocli.tow.motion import Trajectory
@@ -242,15 +243,7 @@ def eq_5_1_23_residual(system: TowSystem, pose: np.ndarray, robots: np.ndarray,
 
 def default_outline(scene: GroundScene) -> list[tuple[float, float]]:
     """The payload footprint: the given outline or the hull of supports and anchors."""
-    if scene.payload.outline is not None:
-        return [tuple(p) for p in scene.payload.outline]
-    from shapely.geometry import MultiPoint
-
-    pts = list(scene.payload.supports) + [r.anchor for r in scene.robots]
-    hull = MultiPoint(pts).convex_hull
-    if hull.geom_type != "Polygon":
-        hull = hull.buffer(0.02).convex_hull
-    return [tuple(c) for c in list(hull.exterior.coords)[:-1]]
+    return footprint(scene.payload.supports, [r.anchor for r in scene.robots], scene.payload.outline)
 
 
 def simulate_scene(scene: GroundScene) -> tuple[SimTrace, TowSystem]:
