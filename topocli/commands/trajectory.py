@@ -9,34 +9,8 @@ import typer
 from pydantic import BaseModel
 
 from topocli.commands.common import execute, parse_point
+from topocli.commands.core import _inputs as world_inputs  # TODO(lead): move to commands/common.py
 from topocli.errors import InputError
-
-
-def load_world_file(path: Path):  # noqa: ANN201 - World
-    """Read a world with the core loader when present, else as a YAML world; errors become InputError."""
-    try:
-        from topocli.world.load import load_world
-    except ImportError:
-        load_world = None
-    if load_world is not None:
-        try:
-            return load_world(path)
-        except InputError:
-            raise
-        except Exception as exc:  # noqa: BLE001 - the loader's failure is about the user's file
-            raise InputError(f"cannot read the world ({exc.__class__.__name__}: {exc})", file=str(path)) from None
-    import yaml
-    from pydantic import ValidationError
-
-    from topocli.world.model import World
-
-    try:
-        data = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
-        return World.model_validate(data)
-    except FileNotFoundError:
-        raise InputError("file not found", file=str(path)) from None
-    except (yaml.YAMLError, ValidationError) as exc:
-        raise InputError(f"invalid world: {exc}", file=str(path)) from None
 
 
 def schemas() -> dict[str, type[BaseModel]]:
@@ -89,7 +63,9 @@ def register(app: typer.Typer) -> None:
             from topocli.trajectory.model import TrajectoryRequest
             from topocli.trajectory.planner import plan_trajectory
 
-            w = load_world_file(world)
+            from topocli.world.load import load_world
+
+            w = load_world(world)
             try:
                 req = TrajectoryRequest(
                     class_spec=class_, method=method, k=k, segments=segments, degree=degree, order=order,
@@ -100,8 +76,9 @@ def register(app: typer.Typer) -> None:
                     resolution=resolution, vehicle=vehicle, wheelbase=wheelbase, seed=seed)
             except ValidationError as exc:
                 err = exc.errors()[0]
-                loc = ".".join(str(x) for x in err["loc"])
-                raise InputError(err["msg"], field=f"--{loc.replace('_', '-')}") from None
+                option = "--" + str(err["loc"][0]).replace("_", "-").replace("class-spec", "class")
+                hint = "give finite numbers" if err["type"] == "finite_number" else None
+                raise InputError(f"{err['msg']} (got {err.get('input')!r})", field=option, hint=hint) from None
             result = plan_trajectory(w, req)
 
             def render(path: Path) -> None:
@@ -121,5 +98,5 @@ def register(app: typer.Typer) -> None:
 
             return result, {"plot.png": render, "speed.png": render_speed, "anytime.png": render_anytime}
 
-        execute("plan-trajectory", compute, inputs=[world] if world.is_file() else [], options=options, out=out,
+        execute("plan-trajectory", compute, inputs=world_inputs(world), options=options, out=out,
                 json_out=json_out, seed=seed)

@@ -32,6 +32,7 @@ import subprocess
 import sys
 import time
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -317,15 +318,17 @@ def solve_miqp(ctx: "Context", guide: np.ndarray,
     Hd = [ray_crossings(S[:, 1:3], ray) for ray in thesis_rays(arr, ctx.obstacles)]
     n_c = 4
     data = build_data(ctx, arr, warm, Hd, n_c, req.time_limit)
-    payload, exitcode = _run_watchdog(data, req.time_limit + 20.0 + 0.5 * req.time_limit)
+    outcome = run_watchdog(data, req.time_limit + 20.0 + 0.5 * req.time_limit)
     elapsed = time.perf_counter() - t0
-    if payload is None:
-        status = "solver_hung (killed by the watchdog)" if exitcode is None else f"solver_crashed (exit {exitcode})"
-    elif payload[0] == "error":
-        status = f"solver_error: {payload[1]}"
+    if outcome.status == "hung":
+        status = f"solver_hung ({outcome.reason})"
+    elif outcome.status == "crashed":
+        status = f"solver_crashed ({outcome.reason})"
+    elif outcome.status == "error":
+        status = f"solver_error: {outcome.reason}"
     else:
-        status = str(payload[1]["status"])
-    info = payload[1] if payload is not None and payload[0] == "ok" else {}
+        status = str(outcome.payload["status"])
+    info = outcome.payload or {}
     if info:
         status += "; warm start " + ("accepted" if info.get("warm_accepted") else "rejected")
     base = SolverInfo(name="SCIP (PySCIPOpt) MIQP 3.2.8, warm-started from guided", status=status,
@@ -348,19 +351,51 @@ def solve_miqp(ctx: "Context", guide: np.ndarray,
                          status="warm_start_only", solver=base, anytime=hist, regions=warm.regions)
 
 
-def _run_watchdog(data: dict[str, Any], timeout: float) -> tuple[tuple | None, int | None]:
-    """Run the SCIP child; kill it after ``timeout`` seconds. Returns (payload or None, exit code)."""
-    proc = subprocess.Popen([sys.executable, "-c", "from topocli.trajectory.miqp import _child_main; _child_main()"],
-                            stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
+@dataclass(frozen=True)
+class WatchdogOutcome:
+    """How the solver child ended: ``ok`` (a payload), ``hung`` (killed after the timeout),
+    ``crashed`` (died, or wrote no readable payload) or ``error`` (the solver raised)."""
+
+    status: str
+    reason: str
+    payload: dict[str, Any] | None = None
+    exit_code: int | None = None
+
+
+CHILD_ENTRY = "from topocli.trajectory.miqp import _child_main; _child_main()"
+
+
+def run_watchdog(data: dict[str, Any], timeout: float, entry: str = CHILD_ENTRY) -> WatchdogOutcome:
+    """Run the SCIP child (``python -c entry``) on ``data``; kill it after ``timeout`` seconds.
+
+    Parameters
+    ----------
+    data
+        The model data, pickled to the child's stdin.
+    timeout
+        Seconds before the child is killed.
+    entry
+        The child's code (tests pass a child that hangs or crashes).
+
+    Returns
+    -------
+    WatchdogOutcome
+    """
+    proc = subprocess.Popen([sys.executable, "-c", entry], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                            stderr=subprocess.DEVNULL)
     try:
         out, _ = proc.communicate(pickle.dumps(data), timeout=timeout)
     except subprocess.TimeoutExpired:
         proc.kill()
         proc.communicate()
-        return None, None
-    if proc.returncode != 0 or not out:
-        return None, proc.returncode
+        return WatchdogOutcome("hung", f"killed by the watchdog after {timeout:g} s")
+    code = proc.returncode
+    if code != 0 or not out:
+        return WatchdogOutcome("crashed", f"the solver process died (exit {code})", exit_code=code)
     try:
-        return pickle.loads(out), proc.returncode
+        kind, value = pickle.loads(out)
     except Exception:  # noqa: BLE001 - a truncated pickle means the child died mid-write
-        return None, proc.returncode
+        return WatchdogOutcome("crashed", "the solver process wrote no readable result", exit_code=code)
+    if kind == "error":
+        return WatchdogOutcome("error", str(value), exit_code=code)
+    return WatchdogOutcome("ok", "", payload=value, exit_code=code)

@@ -6,6 +6,9 @@ from typing import Literal
 
 from pydantic import BaseModel, Field
 
+from topocli.result import Check, ResultBase, Verification
+from topocli.world.model import Finite
+
 Method = Literal["guided", "homotopy", "miqp"]
 Vehicle = Literal["none", "unicycle", "car"]
 
@@ -20,20 +23,20 @@ class TrajectoryRequest(BaseModel):
     degree: int = Field(8, ge=2, le=20, description="N_p: Bezier degree (N_p + 1 basis functions)")
     order: int = Field(2, ge=1, le=6, description="r: cost is int ||d^r q/dt^r||^2")
     continuity: int | None = Field(None, ge=0, description="junction smoothness C^k; default r")
-    tf: float = Field(10.0, gt=0, description="final time t_f")
+    tf: Finite = Field(10.0, gt=0, description="final time t_f")
     qp_budget: int = Field(40, ge=2, description="guided/homotopy: QP evaluations per class (corridor QPs of "
                                                   "the time allocation); the result depends only on it, not on time")
-    time_limit: float = Field(60.0, gt=0, description="miqp: SCIP's time limit per class in seconds (makes the "
+    time_limit: Finite = Field(60.0, gt=0, description="miqp: SCIP's time limit per class in seconds (makes the "
                                                       "miqp result depend on the machine's speed)")
-    start: tuple[float, float] | None = None
-    goal: tuple[float, float] | None = None
-    start_vel: tuple[float, float] = (0.0, 0.0)
-    goal_vel: tuple[float, float] = (0.0, 0.0)
+    start: tuple[Finite, Finite] | None = None
+    goal: tuple[Finite, Finite] | None = None
+    start_vel: tuple[Finite, Finite] = (0.0, 0.0)
+    goal_vel: tuple[Finite, Finite] = (0.0, 0.0)
     invariant: Literal["homology", "homotopy"] = "homology"
     allow_loops: bool = Field(False, description="--class all: also classes whose path crosses a ray twice")
-    resolution: float | None = Field(None, gt=0, description="grid resolution of the guide search")
+    resolution: Finite | None = Field(None, gt=0, description="grid resolution of the guide search")
     vehicle: Vehicle = "none"
-    wheelbase: float = Field(0.5, gt=0, description="kinematic car wheelbase (for --vehicle car)")
+    wheelbase: Finite = Field(0.5, gt=0, description="kinematic car wheelbase (for --vehicle car)")
     max_words: int = Field(40, ge=1, description="homotopy: most words of W_h tried")
     seed: int = 0
 

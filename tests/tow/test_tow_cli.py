@@ -11,7 +11,7 @@ from typer.testing import CliRunner
 
 from topocli.commands import tow
 
-MAPS = Path(__file__).parent.parent / "maps" / "tow"
+MAPS = Path(__file__).parents[2] / "maps" / "tow"
 
 
 @pytest.fixture(scope="module")

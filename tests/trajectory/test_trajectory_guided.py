@@ -16,7 +16,7 @@ from topocli.trajectory.model import TrajectoryRequest
 from topocli.trajectory.planner import plan_trajectory
 from topocli.world.model import World
 
-MAPS = Path(__file__).resolve().parents[1] / "maps" / "trajectory"
+MAPS = Path(__file__).resolve().parents[2] / "maps" / "trajectory"
 
 
 def _world(name: str) -> World:

@@ -123,7 +123,7 @@ def test_theorem_5_1_2_two_robots_in_parallel_reach_eq_5_1_23():
 
     from topocli.tow.scene import load_scene
 
-    sc = load_scene(Path(__file__).parent.parent / "maps/tow/two_robots_parallel.yaml", GroundScene)
+    sc = load_scene(Path(__file__).parents[2] / "maps/tow/two_robots_parallel.yaml", GroundScene)
     trace, system = simulate_scene(sc)
     r = build_result(sc, system, trace)
     from topocli.tow.simulate import eq_5_1_23_residual
@@ -142,7 +142,7 @@ def test_plan_reaches_goal_around_obstacles():
 
     from topocli.tow.scene import load_scene
 
-    sc = load_scene(Path(__file__).parent.parent / "maps/tow/plan_obstacles.yaml", GroundScene)
+    sc = load_scene(Path(__file__).parents[2] / "maps/tow/plan_obstacles.yaml", GroundScene)
     r = plan_to_goal(sc, sc.goal)
     assert r.status == "ok", r.message
     end = np.array(r.payload[-1])
@@ -158,7 +158,7 @@ def test_plan_goal_inside_obstacle_is_input_error():
 
     from topocli.tow.scene import load_scene
 
-    sc = load_scene(Path(__file__).parent.parent / "maps/tow/plan_obstacles.yaml", GroundScene)
+    sc = load_scene(Path(__file__).parents[2] / "maps/tow/plan_obstacles.yaml", GroundScene)
     goal = sc.goal.model_copy(update={"pose": (2.5, 0.0, 0.0)})
     with pytest.raises(InputError, match="overlaps an obstacle"):
         plan_to_goal(sc, goal)
@@ -183,7 +183,7 @@ def test_three_robots_cables_go_slack_and_taut():
 
     from topocli.tow.scene import load_scene
 
-    sc = load_scene(Path(__file__).parent.parent / "maps/tow/three_robots.yaml", GroundScene)
+    sc = load_scene(Path(__file__).parents[2] / "maps/tow/three_robots.yaml", GroundScene)
     trace, system = simulate_scene(sc)
     r = build_result(sc, system, trace)
     assert r.status == "ok" and r.verification.passed
@@ -210,7 +210,7 @@ def test_two_robot_formation_plan_reaches_goal():
 
     from topocli.tow.scene import load_scene
 
-    sc = load_scene(Path(__file__).parent.parent / "maps/tow/plan_two_robots.yaml", GroundScene)
+    sc = load_scene(Path(__file__).parents[2] / "maps/tow/plan_two_robots.yaml", GroundScene)
     r = plan_to_goal(sc, sc.goal)
     assert r.status == "ok", r.message
     assert r.plan.final_error_xy <= sc.goal.tolerance_xy
@@ -232,7 +232,7 @@ def test_formation_equilibrium_matches_theorems():
 
     from topocli.tow.scene import load_scene
 
-    sc2 = load_scene(Path(__file__).parent.parent / "maps/tow/plan_two_robots.yaml", GroundScene)
+    sc2 = load_scene(Path(__file__).parents[2] / "maps/tow/plan_two_robots.yaml", GroundScene)
     s2 = TowSystem.from_scene(sc2)
     starts = np.array([r.start for r in sc2.robots])
     delta, w, rate = formation(sc2, s2, starts, 0.5)

@@ -17,7 +17,7 @@ from topocli.tow.aerial_model import AerialScene
 from topocli.tow.aerial_solve import solve_aerial
 from topocli.tow.equilibria import _anchors, four_bar_equilibria, pendulum_equilibria
 
-MAPS = Path(__file__).parent.parent / "maps" / "tow"
+MAPS = Path(__file__).parents[2] / "maps" / "tow"
 
 
 def scene(name: str) -> AerialScene:

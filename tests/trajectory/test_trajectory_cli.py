@@ -10,7 +10,7 @@ from typer.testing import CliRunner
 
 from topocli.commands import trajectory
 
-MAPS = Path(__file__).resolve().parents[1] / "maps" / "trajectory"
+MAPS = Path(__file__).resolve().parents[2] / "maps" / "trajectory"
 
 
 def _app() -> typer.Typer:
@@ -68,3 +68,49 @@ def test_cli_unreachable_class_is_infeasible_exit_3(tmp_path: Path) -> None:
                                      "--out", str(tmp_path / "run2")])
     assert ok.exit_code == 0, ok.output
     assert (tmp_path / "run2" / "speed.png").is_file()
+
+
+def test_two_identical_runs_give_byte_identical_plans(tmp_path: Path) -> None:
+    # The QP budget, not a clock, ends the time allocation: nothing in plan.json depends on time.
+    args = ["plan-trajectory", str(MAPS / "fig3_6.yaml"), "--class", "all", "-k", "2", "--qp-budget", "16"]
+    for name in ("a", "b"):
+        r = CliRunner().invoke(_app(), args + ["--out", str(tmp_path / name)])
+        assert r.exit_code == 0, r.output
+    a, b = (tmp_path / "a" / "plan.json").read_bytes(), (tmp_path / "b" / "plan.json").read_bytes()
+    assert a == b
+    t = json.loads(a)["trajectories"][0]
+    assert t["solver"]["qp_solves"] <= 16 and all(float(s).is_integer() for s, _ in t["anytime"])
+
+
+def _block_map(folder: Path) -> Path:
+    """A 40 x 40 map_server map (10 m x 10 m) with one square block."""
+    import numpy as np
+
+    img = np.full((40, 40), 254, np.uint8)
+    img[15:25, 12:22] = 0
+    (folder / "block.pgm").write_bytes(b"P5\n40 40\n255\n" + img.tobytes())
+    y = folder / "block.yaml"
+    y.write_text("image: block.pgm\nresolution: 0.25\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+                 "occupied_thresh: 0.65\nfree_thresh: 0.196\n")
+    return y
+
+
+def test_map_server_image_is_copied_and_hashed(tmp_path: Path) -> None:
+    world = _block_map(tmp_path)
+    out = tmp_path / "run"
+    r = CliRunner().invoke(_app(), ["plan-trajectory", str(world), "--start", "1,1", "--goal", "9,9",
+                                    "--class", "[0]", "--qp-budget", "8", "--out", str(out)])
+    assert r.exit_code == 0, r.output
+    assert (out / "inputs" / "block.pgm").read_bytes() == (tmp_path / "block.pgm").read_bytes()
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert sorted(Path(i["path"]).name for i in manifest["inputs"]) == ["block.pgm", "block.yaml"]
+
+
+def test_non_finite_velocities_are_bad_input(tmp_path: Path) -> None:
+    w = str(MAPS / "fig3_6.yaml")
+    for option, value in (("--start-vel", "inf,0"), ("--start-vel", "nan,0"), ("--goal-vel", "0,-inf"),
+                          ("--tf", "nan"), ("--start", "nan,1")):
+        out = tmp_path / option.strip("-")
+        r = CliRunner().invoke(_app(), ["plan-trajectory", w, "--class", "[0,0]", option, value, "--out", str(out)])
+        assert r.exit_code == 2, (option, value, r.output)
+        assert option in r.output and not out.exists()

@@ -10,13 +10,13 @@ import yaml
 
 from topocli.trajectory.cells import build_arrangement, path_word
 from topocli.trajectory.homotopy_words import cancel_backtracks, expand_words
-from topocli.trajectory.miqp import _run_watchdog, ray_crossings, thesis_rays
+from topocli.trajectory.miqp import run_watchdog, ray_crossings, thesis_rays
 from topocli.trajectory.model import TrajectoryRequest
 from topocli.trajectory.obstacles import convex_obstacles
 from topocli.trajectory.planner import plan_trajectory
 from topocli.world.model import World
 
-MAPS = Path(__file__).resolve().parents[1] / "maps" / "trajectory"
+MAPS = Path(__file__).resolve().parents[2] / "maps" / "trajectory"
 
 
 def _world(name: str) -> World:
@@ -73,8 +73,17 @@ def test_thesis_rays_count_like_the_world_rays_up_to_a_constant() -> None:
 
 
 def test_watchdog_kills_a_hung_solver() -> None:
-    payload, code = _run_watchdog({"never": "read"}, timeout=0.01)
-    assert payload is None
+    out = run_watchdog({}, timeout=0.5, entry="import time; time.sleep(30)")
+    assert out.status == "hung" and "killed by the watchdog after 0.5 s" in out.reason
+    assert out.payload is None
+
+
+def test_watchdog_reports_a_crash_and_a_solver_error() -> None:
+    crash = run_watchdog({}, timeout=20, entry="import os; os.abort()")
+    assert crash.status == "crashed" and crash.exit_code not in (0, None) and "died" in crash.reason
+    # the real child on data SCIP cannot use: the solver's exception comes back as an error
+    err = run_watchdog({"never": "read"}, timeout=60)
+    assert err.status == "error" and "KeyError" in err.reason
 
 
 @pytest.mark.slow
