@@ -199,7 +199,7 @@ def test_simulation_reports_collision_with_obstacle():
     base = one_robot(0.0, duration=6.0).model_dump()
     base["obstacles"] = [dict(type="disk", center=[2.5, 0.0], radius=0.3)]
     r = simulate_checked(GroundScene.model_validate(base))
-    assert r.status == "collision" and r.verification.collision_free is False
+    assert r.status == "infeasible" and r.reason == "collision" and r.verification.collision_free is False
     base["obstacles"] = [dict(type="disk", center=[2.5, 2.0], radius=0.3)]
     r = simulate_checked(GroundScene.model_validate(base))
     assert r.status == "ok" and r.verification.collision_free is True and len(r.obstacles) == 1

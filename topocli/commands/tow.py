@@ -10,7 +10,7 @@ from pathlib import Path
 from typing import Any, Optional
 
 import typer
-from pydantic import BaseModel
+from pydantic import BaseModel, ValidationError
 
 from topocli.commands.common import execute, parse_floats
 from topocli.errors import InputError
@@ -43,6 +43,9 @@ def ground(
                                        "(overrides the scene's goal)"),
     tolerance: Optional[float] = typer.Option(None, "--tolerance", help="goal position tolerance (m)"),
     dt: Optional[float] = typer.Option(None, "--dt", help="time step (overrides the scene's)"),
+    max_steps: Optional[int] = typer.Option(None, "--max-steps", help="time steps all simulations may take "
+                                            "together (default: the scene's simulation.max_steps, 20000); "
+                                            "more ends with status truncated"),
     out: Optional[Path] = typer.Option(None, "--out", help="write the run folder here"),
     json_out: bool = typer.Option(False, "--json", help="also print the result JSON on stdout"),
     plot: bool = typer.Option(True, "--plot/--no-plot", help="render plot.png and phi.png"),
@@ -50,38 +53,29 @@ def ground(
     """Simulate the scene's robot motion, or plan straight-line towing to a goal pose."""
 
     def compute() -> tuple[BaseModel, dict[str, Any]]:
-        from topocli.tow.ground_model import Goal, GroundScene
-        from topocli.tow.planning import plan_to_goal, simulate_checked
+        # library imports here, not at the top: `topocli --help` must not pay for them
+        from topocli.commands.common import Progress
+        from topocli.tow.ground_model import GroundRequest, GroundScene
+        from topocli.tow.solve import solve
 
+        try:
+            req = GroundRequest(goal=parse_floats(goal, "--goal", 3) if goal is not None else None,
+                                tolerance=tolerance, dt=dt, max_steps=max_steps)
+        except ValidationError as exc:
+            err = exc.errors()[0]
+            option = "--" + str(err["loc"][0]).replace("_", "-")
+            raise InputError(f"{err['msg']} (got {err.get('input')!r})", field=option) from None
         sc = load_scene(scene, GroundScene)
-        if dt is not None:
-            if not 0 < dt <= 1:
-                raise InputError(f"time step must be in (0, 1], got {dt}", field="--dt")
-            sc.simulation.dt = dt
-        g = sc.goal
-        if goal is not None:
-            pose = parse_floats(goal, "--goal", 3)
-            g = Goal(pose=pose) if g is None else g.model_copy(update={"pose": pose})
-        if tolerance is not None:
-            if g is None:
-                raise InputError("--tolerance needs a goal", field="--tolerance", hint="add --goal X,Y,THETA")
-            if tolerance <= 0:
-                raise InputError("tolerance must be positive", field="--tolerance")
-            g = g.model_copy(update={"tolerance_xy": tolerance})
-        if g is not None:
+        # elapsed time only: Progress counts "states expanded", not time steps (TODO(lead): a unit)
+        with Progress("simulating"):
             try:
-                result = plan_to_goal(sc, g)
+                result = solve(sc, req)
             except InputError as err:
                 raise err.with_file(str(scene)) from None
-        else:
-            if not any(r.motion for r in sc.robots):
-                raise InputError("no robot has a motion and no goal is given", file=str(scene),
-                                 field="robots.0.motion", hint="add motion primitives or pass --goal X,Y,THETA")
-            result = simulate_checked(sc)
         return result, (_ground_plots(result) if plot else {})
 
     execute("tow-ground", compute, inputs=[scene], out=out, json_out=json_out,
-            options={"goal": goal, "tolerance": tolerance, "dt": dt, "plot": plot})
+            options={"goal": goal, "tolerance": tolerance, "dt": dt, "max_steps": max_steps, "plot": plot})
 
 
 @tow_app.command("aerial")
@@ -95,11 +89,10 @@ def aerial(
     """Solve the direct problem (robots given) or the inverse problem (payload pose or path given)."""
 
     def compute() -> tuple[BaseModel, dict[str, Any]]:
-        from topocli.tow.aerial_model import AerialScene
-        from topocli.tow.aerial_solve import solve_aerial
+        from topocli.tow.aerial_model import AerialRequest, AerialScene
+        from topocli.tow.solve import solve
 
-        sc = load_scene(scene, AerialScene)
-        result = solve_aerial(sc, seed=seed)
+        result = solve(load_scene(scene, AerialScene), AerialRequest(seed=seed))
         return result, (_aerial_plots(result) if plot else {})
 
     execute("tow-aerial", compute, inputs=[scene], out=out, json_out=json_out, seed=seed,

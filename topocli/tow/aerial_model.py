@@ -82,3 +82,9 @@ class AerialScene(Strict):
                 raise ValueError(f"pose {k}: with the payload vertical both cables lie on one line "
                                  "and cannot balance it; tilt it less than 90 degrees")
         return self
+
+
+class AerialRequest(Strict):
+    """Options of `tow aerial`."""
+
+    seed: int = Field(0, description="seed of the multi-start search (n = 3, relaxation not tight)")

@@ -7,6 +7,7 @@ from typing import Literal
 from pydantic import BaseModel, Field
 
 import topocli.tow._base  # noqa: F401  (silences the `schema` field warning)
+from topocli.result import ResultBase, Status, Verification
 
 
 class Configuration(BaseModel):
@@ -70,8 +71,8 @@ class InverseSample(BaseModel):
     uniqueness_holds: bool
 
 
-class AerialVerification(BaseModel):
-    """Checks made by code independent of the solver."""
+class AerialVerification(Verification):
+    """Checks made by code independent of the solver (``checks`` names each; values follow)."""
 
     kkt_residual: float = Field(description="force balance residual / (m g) of the configuration, "
                                 "with multipliers recomputed by least squares")
@@ -79,14 +80,15 @@ class AerialVerification(BaseModel):
     cable_excess: float = Field(description="max (||p_i - q_i|| - l) / l (<= 0 up to tolerance)")
     min_tension: float
     inverse_max_error: float | None = None
-    passed: bool
 
 
-class AerialResult(BaseModel):
-    """Result of `topocli tow aerial`."""
+class AerialResult(ResultBase):
+    """Result of `topocli tow aerial` (``status`` from the shared set; ``reason`` the detail)."""
 
-    schema: Literal["topocli.tow-aerial/1"] = "topocli.tow-aerial/1"
-    status: str = Field(description="ok | infeasible | solver_failed")
+    schema_: Literal["topocli.tow-aerial/1"] = Field("topocli.tow-aerial/1", alias="schema")
+    status: Status
+    reason: Literal["solved", "no_stable_configuration", "not_recovered", "solver_failed"] = Field(
+        description="solved (ok); no_stable_configuration, not_recovered (infeasible); solver_failed (error)")
     message: str = ""
     mode: Literal["direct", "inverse"]
     scene: str

@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 
+from topocli.result import Check
+
 from topocli.tow.aerial import (DirectSolution, cone_coefficients, inverse_robots, kkt_multipliers,
                                 pairs_of, planar_anchors, solve_relaxation, spatial_anchors)
 from topocli.tow.aerial_model import AerialScene
@@ -52,19 +54,27 @@ def direct_info(scene: AerialScene, q: np.ndarray) -> tuple[DirectInfo, DirectSo
 
 def _verify(q: np.ndarray, conf: Configuration | None, l: float, mg: float, mass: float,
             gravity: float, inverse_err: float | None = None) -> AerialVerification:
+    method = "force balance with least-squares multipliers recomputed from the geometry; cable lengths"
     if conf is None:
-        return AerialVerification(kkt_residual=math.nan, tension_gap=math.nan, cable_excess=math.nan,
-                                  min_tension=math.nan, inverse_max_error=inverse_err, passed=False)
+        return AerialVerification(passed=False, checks=[Check(name="configuration", passed=False,
+                                                              detail="no configuration to check")],
+                                  method=method, kkt_residual=math.nan, tension_gap=math.nan,
+                                  cable_excess=math.nan, min_tension=math.nan, inverse_max_error=inverse_err)
     P = np.asarray(conf.anchors)
     C = np.asarray(conf.com)
     tens, _, res = kkt_multipliers(P, C, q, mass, gravity)
     gap = float(np.max(np.abs(tens - np.asarray(conf.tensions)))) / mg
     excess = float(np.max((np.linalg.norm(P - q, axis=1) - l) / l))
     tmin = float(np.min(tens)) / mg
-    passed = res < 1e-4 and gap < 1e-3 and excess < 1e-6 and tmin > -1e-6 and \
-        (inverse_err is None or inverse_err < 1e-4)
-    return AerialVerification(kkt_residual=res, tension_gap=gap, cable_excess=excess, min_tension=tmin,
-                              inverse_max_error=inverse_err, passed=passed)
+    checks = [Check(name="force_balance", passed=res < 1e-4, detail=f"{res:.3g}"),
+              Check(name="tensions_match", passed=gap < 1e-3, detail=f"{gap:.3g}"),
+              Check(name="cables_within_length", passed=excess < 1e-6, detail=f"{excess:.3g}"),
+              Check(name="tensions_non_negative", passed=tmin > -1e-6, detail=f"{tmin:.3g}")]
+    if inverse_err is not None:
+        checks.append(Check(name="inverse_recovered", passed=inverse_err < 1e-4, detail=f"{inverse_err:.3g}"))
+    return AerialVerification(passed=all(c.passed for c in checks), checks=checks, method=method,
+                              kkt_residual=res, tension_gap=gap, cable_excess=excess, min_tension=tmin,
+                              inverse_max_error=inverse_err)
 
 
 def _local_minima(scene: AerialScene, q: np.ndarray, seed: int, starts: int = 12) -> list[Configuration]:
@@ -156,19 +166,20 @@ def solve_direct(scene: AerialScene, seed: int = 0) -> AerialResult:
             minima = _local_minima(scene, q, seed)
             feas = [c for c in minima if c.feasible]
             info.configuration = feas[0] if feas else None
-    status, msg = "ok", ""
+    status, reason, msg = "ok", "solved", ""
     if sol.status not in ("optimal", "optimal_inaccurate"):
-        status, msg = "solver_failed", f"the relaxation solver returned {sol.status}"
+        status, reason, msg = "error", "solver_failed", f"the relaxation solver returned {sol.status}"
     elif info.configuration is None:
-        status, msg = "infeasible", "no stable configuration with all tensions non-negative was found"
+        status, reason, msg = ("infeasible", "no_stable_configuration",
+                               "no stable configuration with all tensions non-negative was found")
     elif not sol.tight:
         msg = "relaxation not tight: the configuration is the lowest stable feasible equilibrium"
     ver = _verify(q, info.configuration, scene.cable_length, mg, pl.mass, pl.gravity)
-    return AerialResult(status=status, message=msg, mode="direct", scene=scene.name, n=scene.n,
+    return AerialResult(status=status, reason=reason, message=msg, mode="direct", scene=scene.name, n=scene.n,
                         dim=scene.dim, cable_length=scene.cable_length, size=pl.size,
                         com_offset=pl.com_offset, mass=pl.mass, direct=info, equilibria=eqs,
                         equilibrium_counts=counts, local_minima=minima, coupler_curve=curve,
-                        seed=seed if scene.n == 3 else None, verification=ver)
+                        seed=seed if scene.n == 3 else None, verification=ver).finalize()
 
 
 def pose_anchors(scene: AerialScene, pose: list[float]) -> tuple[np.ndarray, np.ndarray]:
@@ -203,14 +214,14 @@ def solve_inverse(scene: AerialScene) -> AerialResult:
     assert last_info is not None
     bad = [k for k, s in enumerate(samples) if not (s.direct_back_tight and s.uniqueness_holds
                                                      and s.direct_back_error < 1e-4)]
-    status = "ok" if not bad else "infeasible"
+    status, reason = ("ok", "solved") if not bad else ("infeasible", "not_recovered")
     msg = "" if not bad else f"{len(bad)} of {len(samples)} poses not recovered by the direct problem (first: {bad[0]})"
     q_last = np.asarray(samples[-1].robots)
     ver = _verify(q_last, last_info.configuration, scene.cable_length, mg, pl.mass, pl.gravity, worst)
-    return AerialResult(status=status, message=msg, mode="inverse", scene=scene.name, n=scene.n,
+    return AerialResult(status=status, reason=reason, message=msg, mode="inverse", scene=scene.name, n=scene.n,
                         dim=scene.dim, cable_length=scene.cable_length, size=pl.size,
                         com_offset=pl.com_offset, mass=pl.mass, direct=last_info, inverse=samples,
-                        verification=ver)
+                        verification=ver).finalize()
 
 
 def solve_aerial(scene: AerialScene, seed: int = 0) -> AerialResult:

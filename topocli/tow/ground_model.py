@@ -100,6 +100,8 @@ class Simulation(Strict):
     dt: Finite = Field(0.02, gt=0, le=1.0)
     duration: Finite | None = Field(None, gt=0, description="default: the longest robot motion")
     record_every: int = Field(1, ge=1, description="keep every k-th step in the result")
+    max_steps: int = Field(20_000, ge=1, description="time steps all simulations of a run may take together; "
+                           "a longer run ends with status truncated (about 1000 steps/s here)")
 
 
 class Goal(Strict):
@@ -152,3 +154,13 @@ class GroundScene(Strict):
                     f"distance {d:.4g} from its start to its anchor; lengthen the cable or move "
                     "the start closer")
         return self
+
+
+class GroundRequest(Strict):
+    """Options of `tow ground` (the CLI flags map one to one; None keeps the scene's value)."""
+
+    goal: Pose | None = Field(None, description="plan to this payload pose (overrides the scene's goal)")
+    tolerance: Finite | None = Field(None, gt=0, description="goal position tolerance (m)")
+    dt: Finite | None = Field(None, gt=0, le=1.0, description="time step (overrides the scene's)")
+    max_steps: int | None = Field(None, ge=1, description="time steps all simulations may take together "
+                                  "(default: the scene's simulation.max_steps)")

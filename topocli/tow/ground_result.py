@@ -6,6 +6,7 @@ from typing import Literal
 
 from pydantic import BaseModel, Field
 
+from topocli.result import ResultBase, Status, Verification
 from topocli.tow._base import Point
 
 Pose = tuple[float, float, float]
@@ -35,8 +36,9 @@ class FinalState(BaseModel):
         "force direction of eq. 5.1.22 and the robots' velocity (0 at the Theorem 5.1.2 equilibrium)")
 
 
-class GroundVerification(BaseModel):
-    """Checks of every step's solution against eq. 5.1.6-5.1.14, from primal and dual values."""
+class GroundVerification(Verification):
+    """Checks of every step's solution against eq. 5.1.6-5.1.14, from primal and dual values
+    (``checks`` names each condition; the worst values follow)."""
 
     steps: int
     solver_failures: int
@@ -48,8 +50,8 @@ class GroundVerification(BaseModel):
     min_constraint_slack: float = Field(description="min (A xi - b) / v (>= 0 up to tolerance)")
     min_tension: float
     max_cable_stretch: float = Field(description="max (|R_j - P_j| - L_j) / L_j after integration")
-    collision_free: bool | None = None
-    passed: bool
+    collision_free: bool | None = Field(None, description="payload footprints, robots and cables clear of "
+                                        "the obstacles as given (null: no obstacles)")
 
 
 class PlanInfo(BaseModel):
@@ -68,11 +70,18 @@ class PlanInfo(BaseModel):
                                               "settles at heading psi - delta (alpha for one robot)")
 
 
-class GroundResult(BaseModel):
-    """Result of `topocli tow ground`."""
+Reason = Literal["goal_reached", "simulated", "not_converged", "collision", "solver_failed", "cable_stretched",
+                 "step_budget"]
 
-    schema: Literal["topocli.tow-ground/1"] = "topocli.tow-ground/1"
-    status: str = Field(description="ok | not_converged | collision | solver_failed")
+
+class GroundResult(ResultBase):
+    """Result of `topocli tow ground` (``status`` from the shared set; ``reason`` the detail)."""
+
+    schema_: Literal["topocli.tow-ground/1"] = Field("topocli.tow-ground/1", alias="schema")
+    status: Status
+    reason: Reason = Field(description="goal_reached | simulated (ok); not_converged (truncated: the "
+                           "planning rounds ran out); collision, cable_stretched (infeasible); solver_failed "
+                           "(error); step_budget (truncated: --max-steps ended the run)")
     message: str = ""
     mode: Literal["simulate", "plan"] = "simulate"
     scene: str
@@ -90,4 +99,3 @@ class GroundResult(BaseModel):
     final: FinalState
     plan: PlanInfo | None = None
     verification: GroundVerification
-    steps_per_second: float

@@ -30,8 +30,9 @@ from shapely.prepared import prep
 from topocli.errors import InputError
 from topocli.tow.ground_model import Goal, GotoMotion, GroundScene
 from topocli.tow.ground_result import GroundResult, PlanInfo
-from topocli.tow.simulate import (TowSystem, build_result, default_outline, default_start,
-                                  robot_trajectories, simulate_arrays, simulate_scene, wrap)
+from topocli.tow.simulate import (StepBudget, StepBudgetExhausted, TowSystem, budget_times, build_result,
+                                  default_outline, default_start, robot_trajectories, simulate_arrays,
+                                  simulate_scene, wrap)
 
 __all__ = ["plan_to_goal", "formation", "simulate_checked", "obstacle_shapes", "route",
            "collision_free"]
@@ -143,7 +144,7 @@ def _synchronised_motion(wps: list[list[np.ndarray]], speed: float) -> list[list
 
 
 def formation(scene: GroundScene, system: TowSystem, starts: np.ndarray, speed: float,
-              ) -> tuple[float, np.ndarray, float]:
+              budget: StepBudget | None = None) -> tuple[float, np.ndarray, float]:
     """The straight-line equilibrium of the robots' formation (Theorems 5.1.1 and 5.1.2).
 
     One robot: theta = psi - alpha with the robot |rho| + L ahead of the centre of mass.
@@ -168,9 +169,11 @@ def formation(scene: GroundScene, system: TowSystem, starts: np.ndarray, speed: 
     u = np.array([math.cos(psi), math.sin(psi)])
     dt = scene.simulation.dt
     dist = 15.0 * float(np.max(np.linalg.norm(system.anchors, axis=1) + system.lengths))
-    n = int(math.ceil(dist / (speed * dt)))
-    robots = starts[None, :, :] + (np.arange(n + 1) * dt * speed)[:, None, None] * u
-    trace = simulate_arrays(system, pose0, robots, dt)
+    times, cut = budget_times(int(math.ceil(dist / (speed * dt))), dt, budget)
+    robots = starts[None, :, :] + (times * speed)[:, None, None] * u
+    trace = simulate_arrays(system, pose0, robots, dt, budget=budget)
+    if cut and trace.stopped is None:
+        raise StepBudgetExhausted(trace, budget.limit)
     if trace.stopped is not None:
         raise InputError("the robots' starting formation cannot tow along a straight line: "
                          + trace.stopped, field="robots", hint="give starts that keep every cable "
@@ -182,8 +185,14 @@ def formation(scene: GroundScene, system: TowSystem, starts: np.ndarray, speed: 
 
 def _attempt(scene: GroundScene, system: TowSystem, goal: Goal, starts: np.ndarray, S: np.ndarray,
              G: np.ndarray, u: np.ndarray, w: np.ndarray, inflated: list, approach_free,
-             max_iterations: int) -> tuple | None:
-    """Simulate-and-correct rounds for one obstacle inflation; the best round or None."""
+             max_iterations: int, budget: StepBudget | None = None) -> tuple | None:
+    """Simulate-and-correct rounds for one obstacle inflation; the best round or None.
+
+    Raises
+    ------
+    StepBudgetExhausted
+        When a round needs more steps than are left (after simulating those).
+    """
     gth = goal.pose[2]
     dt = scene.simulation.dt
     lead = float(np.max(np.linalg.norm(w, axis=1)))
@@ -204,10 +213,11 @@ def _attempt(scene: GroundScene, system: TowSystem, goal: Goal, starts: np.ndarr
         robots_cfg = [r.model_copy(update={"motion": mo, "start": tuple(st)})
                       for r, mo, st in zip(scene.robots, motions, starts)]
         trajs = robot_trajectories(scene.model_copy(update={"robots": robots_cfg}))
-        n = max(1, int(math.ceil(max(t.duration for t in trajs) / dt)))
-        times = np.arange(n + 1) * dt
+        times, cut = budget_times(max(1, int(math.ceil(max(t.duration for t in trajs) / dt))), dt, budget)
         robots = np.stack([t.positions(times) for t in trajs], axis=1)
-        trace = simulate_arrays(system, scene.payload.pose, robots, dt)
+        trace = simulate_arrays(system, scene.payload.pose, robots, dt, budget=budget)
+        if cut and trace.stopped is None:
+            raise StepBudgetExhausted(trace, budget.limit)
         end = trace.poses[-1]
         err_xy = float(np.linalg.norm(end[:2] - G))
         err_th = abs(wrap(end[2] - gth))
@@ -223,7 +233,8 @@ def _attempt(scene: GroundScene, system: TowSystem, goal: Goal, starts: np.ndarr
     return best
 
 
-def plan_to_goal(scene: GroundScene, goal: Goal, max_iterations: int = 8) -> GroundResult:
+def plan_to_goal(scene: GroundScene, goal: Goal, max_iterations: int = 8,
+                 budget: StepBudget | None = None) -> GroundResult:
     """Plan straight-line towing that brings the payload to ``goal`` and verify it by simulation.
 
     Parameters
@@ -235,14 +246,17 @@ def plan_to_goal(scene: GroundScene, goal: Goal, max_iterations: int = 8) -> Gro
         Goal pose, tolerances, speed and obstacle clearance.
     max_iterations
         Simulate-and-correct rounds.
+    budget
+        Time steps all simulations may take together (default: the scene's ``simulation.max_steps``).
 
     Returns
     -------
     GroundResult
-        ``status`` is ``ok`` when the simulated plan ends within tolerance without collision,
-        ``infeasible`` when the robots' motion would stretch a cable, ``not_converged`` or
-        ``collision`` otherwise.
+        ``status`` ``ok`` (reason ``goal_reached``) when the simulated plan ends within tolerance
+        without collision; ``infeasible`` (``collision``, ``cable_stretched``); ``truncated``
+        (``not_converged``: the rounds ran out; ``step_budget``: the steps ran out).
     """
+    budget = budget if budget is not None else StepBudget(scene.simulation.max_steps)
     system = TowSystem.from_scene(scene)
     rho = np.linalg.norm(system.anchors, axis=1)
     if len(scene.robots) == 1 and rho[0] < 1e-6:
@@ -252,9 +266,8 @@ def plan_to_goal(scene: GroundScene, goal: Goal, max_iterations: int = 8) -> Gro
                        default_start(scene.payload.pose, r.anchor, r.cable_length)
                        for r in scene.robots], dtype=float)
     outline = default_outline(scene)
-    radius = max(math.hypot(*p) for p in outline)
     shapes = obstacle_shapes(scene)
-    gx, gy, gth = goal.pose
+    gx, gy, _ = goal.pose
     G = np.array([gx, gy])
     S = np.asarray(scene.payload.pose[:2], dtype=float)
     if shapes:
@@ -265,7 +278,21 @@ def plan_to_goal(scene: GroundScene, goal: Goal, max_iterations: int = 8) -> Gro
             if fp.intersects(obs):
                 raise InputError(f"the payload at {name} {tuple(round(v, 3) for v in pose)} overlaps an "
                                  "obstacle", field=name, hint="move the pose into free space")
-    delta, w, _ = formation(scene, system, starts, goal.speed)
+    try:
+        return _plan(scene, goal, system, starts, outline, shapes, S, G, max_iterations, budget)
+    except StepBudgetExhausted as exc:
+        t = exc.trace.times[-1]
+        return build_result(scene, system, exc.trace, mode="plan", obstacles=_outlines(shapes),
+                            collision_free=collision_free(scene, outline, exc.trace.poses, exc.trace.robots, shapes)
+                            if shapes else None, reason="step_budget",
+                            message=f"{exc} after {t:.4g} s of simulated time (the plan is unfinished)")
+
+
+def _plan(scene: GroundScene, goal: Goal, system: TowSystem, starts: np.ndarray, outline: list, shapes: list,
+          S: np.ndarray, G: np.ndarray, max_iterations: int, budget: StepBudget | None) -> GroundResult:
+    gth = goal.pose[2]
+    radius = max(math.hypot(*p) for p in outline)
+    delta, w, _ = formation(scene, system, starts, goal.speed, budget)
     psi = gth + delta
     u = np.array([math.cos(psi), math.sin(psi)])
     Rg = _rot(psi)
@@ -284,7 +311,7 @@ def plan_to_goal(scene: GroundScene, goal: Goal, max_iterations: int = 8) -> Gro
     for grow in (1.0, 1.6, 2.4):  # re-plan with a wider berth while the towed payload cuts a corner
         inflated = inflate(scene, grow * radius + goal.clearance)
         attempt = _attempt(scene, system, goal, starts, S, G, u, w, inflated, approach_free,
-                           max_iterations)
+                           max_iterations, budget)
         if attempt is None:
             continue
         free = collision_free(scene, outline, attempt[3].poses, attempt[3].robots, shapes)
@@ -307,28 +334,38 @@ def plan_to_goal(scene: GroundScene, goal: Goal, max_iterations: int = 8) -> Gro
                     payload_route=[tuple(p) for p in com_route], final_error_xy=err_xy,
                     final_error_theta=err_th, iterations=it,
                     equilibrium_heading_offset=delta)
-    status = None
     if not free:
-        status, msg = "collision", "the simulated plan touches an obstacle"
+        reason, msg = "collision", "the simulated plan touches an obstacle"
     elif trace.stopped is not None:
-        msg = trace.stopped
+        reason, msg = "cable_stretched", trace.stopped
     elif not ok:
-        status, msg = "not_converged", (f"after {it} rounds the simulated plan ends {err_xy:.3g} m / "
+        reason, msg = "not_converged", (f"after {it} rounds the simulated plan ends {err_xy:.3g} m / "
                                         f"{err_th:.3g} rad from the goal")
     else:
-        status, msg = "ok", f"goal reached within tolerance after {it} round(s)"
-    polys = [[tuple(c) for c in list(s.exterior.coords)[:-1]] for s in shapes]
-    return build_result(scene, system, trace, mode="plan", collision_free=free, obstacles=polys,
-                        status=status, message=msg, plan=plan)
+        reason, msg = "goal_reached", f"goal reached within tolerance after {it} round(s)"
+    return build_result(scene, system, trace, mode="plan", collision_free=free, obstacles=_outlines(shapes),
+                        reason=reason, message=msg, plan=plan)
 
 
-def simulate_checked(scene: GroundScene) -> GroundResult:
-    """Simulate the scene's prescribed robot motion; with obstacles, check and report collisions."""
-    trace, system = simulate_scene(scene)
+def _outlines(shapes: list) -> list[list[tuple[float, float]]]:
+    return [[tuple(c) for c in list(s.exterior.coords)[:-1]] for s in shapes]
+
+
+def simulate_checked(scene: GroundScene, budget: StepBudget | None = None) -> GroundResult:
+    """Simulate the scene's prescribed robot motion; with obstacles, check and report collisions.
+
+    ``budget`` bounds the steps (default: the scene's ``simulation.max_steps``): a longer motion ends ``truncated``.
+    """
+    budget = budget if budget is not None else StepBudget(scene.simulation.max_steps)
+    reason, msg = "simulated", ""
+    try:
+        trace, system = simulate_scene(scene, budget)
+    except StepBudgetExhausted as exc:
+        trace, system = exc.trace, TowSystem.from_scene(scene)
+        reason, msg = "step_budget", f"{exc} after {exc.trace.times[-1]:.4g} s of simulated time"
     shapes = obstacle_shapes(scene)
     free = collision_free(scene, default_outline(scene), trace.poses, trace.robots, shapes) if shapes else None
-    polys = [[tuple(c) for c in list(s.exterior.coords)[:-1]] for s in shapes]
-    status, msg = (("collision", "the payload or a cable touches an obstacle") if free is False
-                   else (None, ""))
-    return build_result(scene, system, trace, collision_free=free, obstacles=polys, status=status,
+    if free is False and reason == "simulated":
+        reason, msg = "collision", "the payload or a cable touches an obstacle"
+    return build_result(scene, system, trace, collision_free=free, obstacles=_outlines(shapes), reason=reason,
                         message=msg)

@@ -4,19 +4,62 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from topocli.tow.ground import (cable_rows, integrate_pose, normal_forces, rot, solve_twist,
                                 support_matrices)
+from topocli.result import Check
 from topocli.tow.body import footprint
 from topocli.tow.ground_model import GroundScene
 from topocli.tow.ground_result import FinalState, GroundResult, GroundVerification, PlanInfo, RobotTrace
 from topocli.tow.motion import Trajectory
 
 TOL = 1e-5  # relative tolerance of the verification checks
+
+
+class StepBudget:
+    """The time steps one request may simulate in all (its simulations share it).
+
+    A simulation asks for the steps it needs with :meth:`grant` before allocating anything, so
+    a tiny ``dt`` or a far goal cannot exhaust memory; when it got fewer than it asked for it
+    raises :class:`StepBudgetExhausted` with its partial trace after running them.
+
+    Parameters
+    ----------
+    limit
+        Steps in all.
+    progress
+        Called with the number of steps taken so far, every few hundred steps.
+    """
+
+    def __init__(self, limit: int, progress: Callable[[int], None] | None = None) -> None:
+        if limit < 1:
+            raise ValueError("the step budget must be at least 1")
+        self.limit = int(limit)
+        self.used = 0
+        self.progress = progress
+
+    def grant(self, wanted: int) -> int:
+        """How many of ``wanted`` steps may run (at least 1 while any are left)."""
+        return max(0, min(int(wanted), self.limit - self.used))
+
+    def spend(self, steps: int) -> None:
+        """Record ``steps`` taken."""
+        self.used += int(steps)
+        if self.progress is not None:
+            self.progress(self.used)
+
+
+class StepBudgetExhausted(Exception):
+    """The step budget ran out; ``trace`` is what was simulated until then."""
+
+    def __init__(self, trace: "SimTrace", limit: int) -> None:
+        super().__init__(f"the step budget of {limit:,} steps ran out")
+        self.trace = trace
+        self.limit = limit
 
 
 @dataclass
@@ -102,7 +145,7 @@ class SimTrace:
 
 
 def simulate_arrays(system: TowSystem, pose0: Sequence[float], robots: np.ndarray,
-                    dt: float, max_stretch: float = 0.02) -> SimTrace:
+                    dt: float, max_stretch: float = 0.02, budget: StepBudget | None = None) -> SimTrace:
     """Run the quasi-static model for prescribed robot positions.
 
     Parameters
@@ -118,6 +161,8 @@ def simulate_arrays(system: TowSystem, pose0: Sequence[float], robots: np.ndarra
     max_stretch
         Relative cable stretch at which the prescribed robot motion counts as infeasible (the
         robots pull apart faster than any payload motion can follow); the run stops there.
+    budget
+        Counts the steps taken (and reports progress); the caller sized ``robots`` by it.
 
     Returns
     -------
@@ -136,7 +181,11 @@ def simulate_arrays(system: TowSystem, pose0: Sequence[float], robots: np.ndarra
     failures = 0
     L = system.lengths
     stopped = None
+    reported = 0
     for k in range(n):
+        if budget is not None and k - reported >= 500:
+            budget.spend(k - reported)
+            reported = k
         pose = poses[k]
         Rm = rot(pose[2])
         P = pose[:2] + system.anchors @ Rm.T
@@ -177,6 +226,8 @@ def simulate_arrays(system: TowSystem, pose0: Sequence[float], robots: np.ndarra
         P = poses[n, :2] + system.anchors @ rot(poses[n, 2]).T
         chk["stretch"] = max(chk["stretch"], float(np.max((np.linalg.norm(robots[n] - P, axis=1) - L) / L)))
     tensions[n] = tensions[n - 1] if n > 0 else 0.0
+    if budget is not None:
+        budget.spend(n - reported)
     return SimTrace(np.arange(n + 1) * dt, poses, robots, tensions, xis, chk, failures,
                     time.perf_counter() - t0, stopped)
 
@@ -208,15 +259,25 @@ def verification_of(trace: SimTrace, collision_free: bool | None = None) -> Grou
     n = len(trace.xis)
     slack = c["slack"] if math.isfinite(c["slack"]) else 0.0
     tmin = c["tmin"] if math.isfinite(c["tmin"]) else 0.0
-    passed = (trace.failures == 0 and c["eq"] < 1e-4 and c["cone"] < 1e-4 and c["diss"] < 1e-2
-              and c["comp"] < 1e-4 and slack > -1e-4 and tmin > -1e-6 and c["stretch"] < 1e-2
-              and collision_free is not False)
-    return GroundVerification(steps=n, solver_failures=trace.failures,
+    checks = [Check(name="solver_ok", passed=trace.failures == 0, detail=f"{trace.failures} failed step(s)"),
+              Check(name="equilibrium_5_1_8", passed=c["eq"] < 1e-4, detail=f"{c['eq']:.3g}"),
+              Check(name="friction_cone_5_1_12", passed=c["cone"] < 1e-4, detail=f"{max(c['cone'], 0.0):.3g}"),
+              Check(name="max_dissipation_5_1_14", passed=c["diss"] < 1e-2, detail=f"{c['diss']:.3g}"),
+              Check(name="complementarity_5_1_6", passed=c["comp"] < 1e-4, detail=f"{c['comp']:.3g}"),
+              Check(name="cable_constraints", passed=slack > -1e-4 and tmin > -1e-6,
+                    detail=f"slack {slack:.3g}, tension {tmin:.3g}"),
+              Check(name="cable_stretch", passed=c["stretch"] < 1e-2, detail=f"{c['stretch']:.3g}")]
+    if collision_free is not None:
+        checks.append(Check(name="collision_free", passed=collision_free,
+                            detail="payload footprints, robots and cables against the obstacles as given"))
+    return GroundVerification(passed=all(ch.passed for ch in checks), checks=checks,
+                              method="eq. 5.1.6-5.1.14 from each step's primal and dual values; shapely "
+                                     "intersection of footprints and cables with the obstacles",
+                              steps=n, solver_failures=trace.failures,
                               max_equilibrium_residual=c["eq"], max_friction_cone_excess=max(c["cone"], 0.0),
                               max_dissipation_gap=c["diss"], max_complementarity=c["comp"],
                               min_constraint_slack=slack, min_tension=tmin,
-                              max_cable_stretch=c["stretch"], collision_free=collision_free,
-                              passed=passed)
+                              max_cable_stretch=c["stretch"], collision_free=collision_free)
 
 
 def eq_5_1_23_residual(system: TowSystem, pose: np.ndarray, robots: np.ndarray,
@@ -246,22 +307,43 @@ def default_outline(scene: GroundScene) -> list[tuple[float, float]]:
     return footprint(scene.payload.supports, [r.anchor for r in scene.robots], scene.payload.outline)
 
 
-def simulate_scene(scene: GroundScene) -> tuple[SimTrace, TowSystem]:
-    """Simulate a scene's prescribed robot motion."""
+def budget_times(wanted: int, dt: float, budget: StepBudget | None) -> tuple[np.ndarray, bool]:
+    """The sample times ``0, dt, ..., n dt`` of a simulation wanting ``wanted`` steps, cut to the
+    budget; and whether they were cut."""
+    n = budget.grant(wanted) if budget is not None else wanted
+    return np.arange(max(n, 0) + 1) * dt, n < wanted
+
+
+def simulate_scene(scene: GroundScene, budget: StepBudget | None = None) -> tuple[SimTrace, TowSystem]:
+    """Simulate a scene's prescribed robot motion.
+
+    Raises
+    ------
+    StepBudgetExhausted
+        When the motion needs more steps than the budget grants (after simulating those).
+    """
     system = TowSystem.from_scene(scene)
     trajs = robot_trajectories(scene)
     dt = scene.simulation.dt
     duration = scene.simulation.duration or max((t.duration for t in trajs), default=0.0)
-    n = max(1, int(round(duration / dt)))
-    times = np.arange(n + 1) * dt
+    times, cut = budget_times(max(1, int(round(duration / dt))), dt, budget)
     robots = np.stack([t.positions(times) for t in trajs], axis=1)
-    return simulate_arrays(system, scene.payload.pose, robots, dt), system
+    trace = simulate_arrays(system, scene.payload.pose, robots, dt, budget=budget)
+    if cut and trace.stopped is None:
+        raise StepBudgetExhausted(trace, budget.limit)
+    return trace, system
 
 
 def build_result(scene: GroundScene, system: TowSystem, trace: SimTrace, *, mode: str = "simulate",
                  collision_free: bool | None = None, obstacles: list[list[tuple[float, float]]] | None = None,
-                 status: str | None = None, message: str = "", plan: PlanInfo | None = None) -> GroundResult:
-    """Assemble the :class:`GroundResult` of a trace."""
+                 reason: str = "simulated", message: str = "", plan: PlanInfo | None = None) -> GroundResult:
+    """Assemble the :class:`GroundResult` of a trace.
+
+    ``reason`` is the caller's finding (``simulated``, ``goal_reached``, ``not_converged``,
+    ``collision``, ``step_budget``); a stretched cable or a solver failure in the trace takes
+    precedence. The status follows from the reason (see :class:`GroundResult`), and
+    ``finalize`` withholds success when a check failed.
+    """
     every = scene.simulation.record_every
     n = len(trace.times) - 1
     keep = list(range(0, n + 1, every))
@@ -282,19 +364,27 @@ def build_result(scene: GroundScene, system: TowSystem, trace: SimTrace, *, mode
                        phi=phis(system, trace.poses[n], trace.robots[n]).tolist(),
                        eq_5_1_23_residual=eq_5_1_23_residual(system, trace.poses[n], trace.robots[n], common))
     ver = verification_of(trace, collision_free)
+    notes = []
     if trace.stopped is not None:
-        status, message = "infeasible", trace.stopped
+        status, reason, message = "infeasible", "cable_stretched", trace.stopped
     elif trace.failures:
-        status, message = "solver_failed", f"the SOCP solver failed on {trace.failures} of {n} steps"
-    elif status is None or status == "ok":
+        status, reason = "error", "solver_failed"
+        message = f"the SOCP solver failed on {trace.failures} of {n} steps"
+    elif reason == "step_budget":
+        status = "truncated"
+        notes.append(f"{message}; raise it with --max-steps (or simulation.max_steps in the scene)")
+    elif reason == "collision":
+        status = "infeasible"
+    elif reason == "not_converged":
+        status = "truncated"
+        notes.append("the planning rounds ran out before the payload ended within tolerance")
+    else:
         status = "ok"
-        if not ver.passed and collision_free is not False:
-            status, message = "verification_failed", "a step violates the optimality conditions"
-    steps_per_s = n / trace.wall if trace.wall > 0 else 0.0
-    return GroundResult(status=status, message=message, mode=mode, scene=scene.name, dt=scene.simulation.dt,
+    result = GroundResult(status=status, reason=reason, message=message, notes=notes, mode=mode, scene=scene.name, dt=scene.simulation.dt,
                         steps=n, mass=system.mass, mu=system.mu,
                         supports=[tuple(s) for s in system.supports], normal_forces=system.lam_n.tolist(),
                         outline=default_outline(scene), obstacles=obstacles or [],
                         times=trace.times[keep].tolist(), payload=[tuple(p) for p in trace.poses[keep]],
-                        robots=traces, final=final, plan=plan, verification=ver,
-                        steps_per_second=steps_per_s)
+                        robots=traces, final=final, plan=plan, verification=ver)
+    result.finalize()
+    return result
