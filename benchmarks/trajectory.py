@@ -3,20 +3,30 @@
 For each scene the K = 2^n cheapest non-looping homology classes are planned with `guided`;
 each class is then planned with `homotopy` (the homotopy class of the guided trajectory) and,
 for the scenes given with --miqp-scenes, with `miqp` (the same H class, warm-started). Prints one
-row per class: costs, times, MIQP status and gap, and the ratio guided / miqp; then the class
-counts found and verified per scene.
+row per class: costs, QP evaluations, times, MIQP status and gap, and the ratio guided / miqp;
+then per scene the class counts found and verified, the library wall time of `--class all`, and
+the whole command (`topocli plan-trajectory WORLD --class all` in a fresh process, plots
+included): its median wall time and its CPU time (user + sys; on a loaded machine the wall time
+is mostly waiting).
 
 Usage::
 
     .venv/bin/python benchmarks/trajectory.py                       # guided + homotopy, all scenes
     .venv/bin/python benchmarks/trajectory.py --miqp-scenes fig3_8_n2,fig3_8_n3 --miqp-time-limit 60
+    .venv/bin/python benchmarks/trajectory.py --scenes fig3_6 --miqp-scenes none --command-runs 5
     .venv/bin/python benchmarks/trajectory.py --write-maps          # regenerate maps/trajectory/fig3_8_n*.yaml
 """
 
 from __future__ import annotations
 
 import argparse
+import os
+import resource
+import shutil
+import statistics
+import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -74,6 +84,24 @@ def _world(name: str) -> World:
     return World.model_validate(yaml.safe_load((MAPS / f"{name}.yaml").read_text()))
 
 
+def whole_command(name: str, qp_budget: int, runs: int) -> tuple[float, float]:
+    """Median wall time and median CPU time (user + sys) of the whole `--class all` command."""
+    walls, cpus = [], []
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    for _ in range(runs):
+        out = Path(tempfile.mkdtemp()) / "run"
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "topocli", "plan-trajectory", str(MAPS / f"{name}.yaml"),
+                        "--class", "all", "--qp-budget", str(qp_budget), "--out", str(out)],
+                       check=True, env=env, capture_output=True)
+        walls.append(time.perf_counter() - t0)
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpus.append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
+        shutil.rmtree(out.parent, ignore_errors=True)
+    return statistics.median(walls), statistics.median(cpus)
+
+
 def _fmt(v: float | None, spec: str = ".4g") -> str:
     return "-" if v is None else format(v, spec)
 
@@ -81,7 +109,9 @@ def _fmt(v: float | None, spec: str = ".4g") -> str:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--scenes", default=",".join(SCENES))
-    ap.add_argument("--time-limit", type=float, default=2.0, help="guided/homotopy anytime budget per class")
+    ap.add_argument("--qp-budget", type=int, default=40, help="guided/homotopy QP evaluations per class")
+    ap.add_argument("--command-runs", type=int, default=3, help="fresh-process runs of the whole command "
+                    "per scene (0: skip)")
     ap.add_argument("--no-homotopy", action="store_true")
     ap.add_argument("--miqp-scenes", default="fig3_6,fig3_8_n2", help="comma list, or 'none'")
     ap.add_argument("--miqp-time-limit", type=float, default=60.0)
@@ -92,7 +122,7 @@ def main() -> None:
         print("wrote", ", ".join(f"fig3_8_n{n}.yaml" for n in SERIES_SEEDS))
         return
     miqp_scenes = set() if args.miqp_scenes == "none" else set(args.miqp_scenes.split(","))
-    header = (f"{'scene':10} {'H':18} {'guided J':>9} {'t[s]':>5} {'homot J':>9} {'t[s]':>5} "
+    header = (f"{'scene':10} {'H':18} {'guided J':>9} {'QPs':>4} {'t[s]':>5} {'homot J':>9} {'t[s]':>5} "
               f"{'miqp J':>9} {'gap':>7} {'status':>9} {'t[s]':>5} {'g/miqp':>6}")
     print(header)
     print("-" * len(header))
@@ -102,7 +132,7 @@ def main() -> None:
         w = _world(name)
         n = len(w.obstacles)
         t0 = time.perf_counter()
-        g = plan_trajectory(w, TrajectoryRequest(class_spec="all", time_limit=args.time_limit))
+        g = plan_trajectory(w, TrajectoryRequest(class_spec="all", qp_budget=args.qp_budget))
         t_all = time.perf_counter() - t0
         n_ok = sum(t.verification.ok for t in g.trajectories)
         per_class = t_all / max(1, len(g.trajectories) + len(g.failed))
@@ -113,7 +143,7 @@ def main() -> None:
             if not args.no_homotopy:
                 t1 = time.perf_counter()
                 hr = plan_trajectory(w, TrajectoryRequest(class_spec=tr.h_text, method="homotopy", allow_loops=True,
-                                                          time_limit=args.time_limit))
+                                                          qp_budget=args.qp_budget))
                 th = time.perf_counter() - t1
                 hom = hr.trajectories[0] if hr.trajectories else None
                 h_ok += bool(hom and hom.verification.ok)
@@ -128,18 +158,20 @@ def main() -> None:
             status = mi.solver.status.split(";")[0] if mi else "-"
             if mi and status == "optimal":
                 ratios.append(ratio)
-            print(f"{name:10} {str(tr.H).replace(' ', ''):18} {tr.cost:9.4g} {per_class:5.2f} "
+            print(f"{name:10} {str(tr.H).replace(' ', ''):18} {tr.cost:9.4g} {tr.solver.qp_solves:4d} {per_class:5.2f} "
                   f"{_fmt(hom.cost if hom else None):>9} {_fmt(th, '.2f'):>5} {_fmt(mi.cost if mi else None):>9} "
                   f"{_fmt(mi.solver.gap if mi else None, '.3g'):>7} {status[:9]:>9} {_fmt(tm, '.1f'):>5} "
                   f"{_fmt(ratio, '.3f'):>6}", flush=True)
         k = min(2 ** n, 32)
+        cmd = whole_command(name, args.qp_budget, args.command_runs) if args.command_runs else (None, None)
         summary.append((name, n, k, len(g.trajectories), n_ok, h_ok if not args.no_homotopy else None,
-                        m_ok if name in miqp_scenes else None, t_all))
+                        m_ok if name in miqp_scenes else None, t_all) + cmd)
     print()
     print(f"{'scene':10} {'n':>2} {'asked':>5} {'guided found':>12} {'verified':>8} {'homotopy ok':>11} "
-          f"{'miqp ok':>7} {'guided wall[s]':>14}")
-    for name, n, k, found, ok, hok, mok, wall in summary:
-        print(f"{name:10} {n:2d} {k:5d} {found:12d} {ok:8d} {_fmt(hok, 'd'):>11} {_fmt(mok, 'd'):>7} {wall:14.1f}")
+          f"{'miqp ok':>7} {'guided wall[s]':>14} {'command wall[s]':>15} {'command cpu[s]':>14}")
+    for name, n, k, found, ok, hok, mok, wall, cwall, ccpu in summary:
+        print(f"{name:10} {n:2d} {k:5d} {found:12d} {ok:8d} {_fmt(hok, 'd'):>11} {_fmt(mok, 'd'):>7} {wall:14.2f} "
+              f"{_fmt(cwall, '.2f'):>15} {_fmt(ccpu, '.2f'):>14}")
     if ratios:
         print(f"\nguided / miqp where SCIP proved optimality: {', '.join(f'{r:.3f}' for r in ratios)}")
 

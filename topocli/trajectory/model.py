@@ -6,7 +6,7 @@ from typing import Literal
 
 from pydantic import BaseModel, Field
 
-from topocli.result import Check, ResultBase, Verification
+from topocli.result import ResultBase, Status
 from topocli.world.model import Finite
 
 Method = Literal["guided", "homotopy", "miqp"]
@@ -127,11 +127,19 @@ class FailedClass(BaseModel):
     reason: str
 
 
-class TrajectoryResult(BaseModel):
-    """Result of `topocli plan-trajectory` (schema topocli.trajectory/1)."""
+class TrajectoryResult(ResultBase):
+    """Result of `topocli plan-trajectory` (schema topocli.trajectory/1).
 
-    schema_: str = Field("topocli.trajectory/1", alias="schema")
-    status: Literal["ok", "infeasible", "error"]
+    ``status``: ``ok`` (a verified trajectory for the class, or for at least one class with
+    ``--class all``), ``optimal`` (miqp: SCIP proved every returned trajectory optimal for its
+    model), ``feasible`` (miqp: SCIP failed or found nothing better, the verified warm start is
+    returned; the notes say why), ``infeasible`` (no verified trajectory). ``verification``
+    names one check per returned trajectory and property (signature, clearance, continuity,
+    boundary).
+    """
+
+    schema_: Literal["topocli.trajectory/1"] = Field("topocli.trajectory/1", alias="schema")
+    status: Status
     world: str
     method: Method
     start: tuple[float, float]
@@ -146,7 +154,3 @@ class TrajectoryResult(BaseModel):
     request: TrajectoryRequest
     trajectories: list[TrajectoryOut]
     failed: list[FailedClass] = Field(default_factory=list)
-    verification_ok: bool
-    notes: list[str] = Field(default_factory=list)
-
-    model_config = {"populate_by_name": True}

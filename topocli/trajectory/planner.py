@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from topocli.errors import InputError
+from topocli.result import Check, Verification
 from topocli.search.classes import ClassesRequest, robot_endpoints, find_classes, parse_class_spec
 from topocli.topology.homotopy import format_word, has_repeat
 from topocli.topology.rays import RaySet
@@ -40,6 +41,7 @@ from topocli.trajectory.model import (
     TrajectoryOut,
     TrajectoryRequest,
     TrajectoryResult,
+    TrajectoryVerification,
 )
 from topocli.trajectory.obstacles import ConvexObstacle, convex_obstacles
 from topocli.trajectory.qp import Boundary, CorridorQP, QPSolution, Region
@@ -217,12 +219,48 @@ def plan_trajectory(world: World, req: TrajectoryRequest,
     if single and not search.classes:
         notes.append("the requested class was not reached by the guide search")
     status = "ok" if trajectories and (not single or not failed) else "infeasible"
-    return TrajectoryResult(
+    if status == "ok" and req.method == "miqp":
+        scip = [t.solver.status for t in trajectories]
+        if all(st.startswith("optimal") for st in scip):
+            status = "optimal"
+        elif any(t.status == "warm_start_only" for t in trajectories):
+            status = "feasible"
+            notes.append("SCIP did not improve on the warm start for some class (see each trajectory's "
+                         "solver.status: timelimit, solver_crashed, solver_hung or solver_error); the "
+                         "verified guided warm start is returned")
+    if req.method == "miqp":
+        notes.append(f"miqp: SCIP ran up to --time-limit {req.time_limit:g} s per class, so its result "
+                     "depends on the machine's speed (guided and homotopy depend only on --qp-budget)")
+    result = TrajectoryResult(
         status=status, world=world.name, method=req.method, start=start, goal=goal, tf=req.tf, degree=req.degree,
         order=r, continuity=cont, robot_radius=radius, ray_direction=tuple(world.ray_direction),
         reference_points=[(float(p[0]), float(p[1])) for p in rays.points], request=req,
-        trajectories=trajectories, failed=failed, verification_ok=all(t.verification.ok for t in trajectories),
-        notes=notes)
+        trajectories=trajectories, failed=failed, verification=_verification(trajectories), notes=notes,
+        stats={"classes_searched": len(search.classes), "qp_solves": sum(t.solver.qp_solves for t in trajectories)})
+    result.finalize()
+    return result
+
+
+def solve(world: World, request: TrajectoryRequest,
+          progress: Callable[[str], None] | None = None) -> TrajectoryResult:
+    """The package's entry point (``solve(world, request) -> Result``): :func:`plan_trajectory`."""
+    return plan_trajectory(world, request, progress)
+
+
+def _verification(trajectories: list[TrajectoryOut]) -> Verification:
+    """The result's verification: per returned trajectory, each independent check by name."""
+    checks = []
+    for t in trajectories:
+        v = t.verification
+        label = f"{t.H} {t.h_text}"
+        checks += [Check(name=f"{label}: signature", passed=v.signature_ok,
+                         detail=f"H {v.H_recomputed}, h {v.h_recomputed} from {v.samples_checked} samples"),
+                   Check(name=f"{label}: collision_free", passed=v.collision_free,
+                         detail=f"clearance {v.clearance:.4g} >= radius {v.robot_radius:g}"),
+                   Check(name=f"{label}: continuity", passed=v.continuity_ok,
+                         detail=f"C^{v.continuity_order}, max jumps {[round(x, 9) for x in v.continuity_max_jump]}"),
+                   Check(name=f"{label}: boundary", passed=v.boundary_ok, detail=f"error {v.boundary_error:.3g}")]
+    return Verification.of(checks, method=TrajectoryVerification.model_fields["method"].default)
 
 
 class _SegmentsError(ValueError):
