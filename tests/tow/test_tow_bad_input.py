@@ -8,29 +8,8 @@ import math
 from pathlib import Path
 
 import pytest
-import typer
+from tow_cli_helpers import MAPS, run
 import yaml
-from typer.testing import CliRunner
-
-from topocli.commands import tow
-
-MAPS = Path(__file__).parents[2] / "maps" / "tow"
-
-
-@pytest.fixture(scope="module")
-def app() -> typer.Typer:
-    a = typer.Typer()
-    tow.register(a)
-
-    @a.callback()
-    def _main() -> None:
-        pass
-
-    return a
-
-
-def run(app, *args):
-    return CliRunner().invoke(app, [str(a) for a in args])
 
 
 def _scene(tmp_path: Path, name: str, edit) -> Path:  # noqa: ANN001
@@ -39,6 +18,13 @@ def _scene(tmp_path: Path, name: str, edit) -> Path:  # noqa: ANN001
     path = tmp_path / f"edited_{name}"
     path.write_text(yaml.safe_dump(data))
     return path
+
+
+def _put(data: dict, path: tuple, value: object) -> None:
+    node = data
+    for key in path[:-1]:
+        node = node[key]
+    node[path[-1]] = value
 
 
 def _bad(app, tmp_path: Path, *args, field: str) -> None:  # noqa: ANN001
@@ -67,13 +53,7 @@ def test_bow_tie_obstacle_is_refused(app, tmp_path):
     (("obstacles", 0, "points", 2, 1), float("nan")), (("payload", "mass"), float("inf")),
 ])
 def test_non_finite_ground_scene_values_are_refused(app, tmp_path, path, value):
-    def put(d):
-        node = d
-        for key in path[:-1]:
-            node = node[key]
-        node[path[-1]] = value
-
-    scene = _scene(tmp_path, "plan_obstacles.yaml", put)
+    scene = _scene(tmp_path, "plan_obstacles.yaml", lambda d: _put(d, path, value))
     _bad(app, tmp_path, "tow", "ground", scene, field=".".join(str(p) for p in path[:2]))
 
 
@@ -81,13 +61,8 @@ def test_non_finite_ground_scene_values_are_refused(app, tmp_path, path, value):
                                        ("aerial_n3_pose.yaml", ("pose", 3)),
                                        ("aerial_n2_path.yaml", ("path", 0, 1))])
 def test_non_finite_aerial_robots_and_poses_are_refused(app, tmp_path, name, path):
-    def put(d):
-        node = d
-        for key in path[:-1]:
-            node = node[key]
-        node[path[-1]] = float("nan")
-
-    _bad(app, tmp_path, "tow", "aerial", _scene(tmp_path, name, put), field=path[0])
+    _bad(app, tmp_path, "tow", "aerial", _scene(tmp_path, name, lambda d: _put(d, path, float("nan"))),
+         field=path[0])
 
 
 @pytest.mark.parametrize("option,value", [("--goal", "nan,2,0"), ("--goal", "1,inf,0"), ("--dt", "nan"),

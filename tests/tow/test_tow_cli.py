@@ -3,31 +3,11 @@
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
 import pytest
-import typer
-from typer.testing import CliRunner
+from tow_cli_helpers import MAPS, run
 
 from topocli.commands import common, tow
-
-MAPS = Path(__file__).parents[2] / "maps" / "tow"
-
-
-@pytest.fixture(scope="module")
-def app() -> typer.Typer:
-    a = typer.Typer()
-    tow.register(a)
-
-    @a.callback()
-    def _main() -> None:  # keep `tow` a sub-command
-        pass
-
-    return a
-
-
-def run(app, *args):
-    return CliRunner().invoke(app, [str(a) for a in args])
 
 
 def test_ground_run_folder(app, tmp_path):
