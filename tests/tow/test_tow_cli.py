@@ -113,7 +113,6 @@ def test_schemas_cover_scenes_and_results():
 def test_registered_in_the_topocli_app(tmp_path):
     from topocli.cli import app as real_app
 
-    r = CliRunner().invoke(real_app, ["tow", "aerial", str(MAPS / "aerial_n2.yaml"), "--out",
-                                      str(tmp_path / "r"), "--no-plot"])
+    r = run(real_app, "tow", "aerial", MAPS / "aerial_n2.yaml", "--out", tmp_path / "r", "--no-plot")
     assert r.exit_code == 0, r.output
     assert json.loads((tmp_path / "r" / "plan.json").read_text())["direct"]["relaxation_tight"]
