@@ -14,7 +14,6 @@ from pydantic import BaseModel, ValidationError
 
 from topocli.commands.common import execute, parse_floats
 from topocli.errors import InputError
-from topocli.tow.scene import load_scene
 
 tow_app = typer.Typer(name="tow", help="Tow a payload with ground robots or carry it with aerial "
                       "robots (thesis chapter 5).", no_args_is_help=True)
@@ -56,6 +55,7 @@ def ground(
         # library imports here, not at the top: `topocli --help` must not pay for them
         from topocli.commands.common import Progress
         from topocli.tow.ground_model import GroundRequest, GroundScene
+        from topocli.tow.scene import load_scene
         from topocli.tow.solve import solve
 
         try:
@@ -89,7 +89,9 @@ def aerial(
     """Solve the direct problem (robots given) or the inverse problem (payload pose or path given)."""
 
     def compute() -> tuple[BaseModel, dict[str, Any]]:
+        # library imports here, not at the top: `topocli --help` must not pay for them
         from topocli.tow.aerial_model import AerialRequest, AerialScene
+        from topocli.tow.scene import load_scene
         from topocli.tow.solve import solve
 
         result = solve(load_scene(scene, AerialScene), AerialRequest(seed=seed))

@@ -60,8 +60,9 @@ def register(app: typer.Typer) -> None:
                        resolution=resolution, vehicle=vehicle, wheelbase=wheelbase, seed=seed)
 
         def compute():  # noqa: ANN202
+            # library imports here, not at the top: `topocli --help` must not pay for them
             from topocli.trajectory.model import TrajectoryRequest
-            from topocli.trajectory.planner import plan_trajectory
+            from topocli.trajectory.planner import solve
 
             from topocli.world.load import load_world
 
@@ -79,7 +80,7 @@ def register(app: typer.Typer) -> None:
                 option = "--" + str(err["loc"][0]).replace("_", "-").replace("class-spec", "class")
                 hint = "give finite numbers" if err["type"] == "finite_number" else None
                 raise InputError(f"{err['msg']} (got {err.get('input')!r})", field=option, hint=hint) from None
-            result = plan_trajectory(w, req)
+            result = solve(w, req)
 
             def render(path: Path) -> None:
                 from topocli.plots.trajectory import plot_trajectories
