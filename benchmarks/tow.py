@@ -19,7 +19,7 @@ from topocli.tow.aerial import solve_relaxation
 from topocli.tow.equilibria import four_bar_equilibria
 from topocli.tow.ground import CvxpyTwistSolver, cable_rows, rot
 from topocli.tow.ground_model import GroundScene
-from topocli.tow.simulate import TowSystem, simulate_scene
+from topocli.tow.simulate import TowSystem, simulate_scene, verification_of
 
 SUPPORTS = [[0.5, 0.0], [-0.4, 0.4], [-0.4, -0.4]]
 ROBOTS = [
@@ -62,8 +62,6 @@ def main() -> None:
         for _ in range(3):
             trace, _ = simulate_scene(sc)
             best = max(best, (len(trace.times) - 1) / trace.wall)
-        from topocli.tow.simulate import verification_of
-
         ok = verification_of(trace).passed
         taut = float(np.mean(np.sum(trace.tensions[:-1] > 1e-9, axis=1)))
         print(f"{m:>6} | {best:>26.0f} | {cvxpy_steps_per_second(m):>29.0f} | {taut:>16.2f} | {ok}")
