@@ -101,7 +101,7 @@ class Simulation(Strict):
     duration: Finite | None = Field(None, gt=0, description="default: the longest robot motion")
     record_every: int = Field(1, ge=1, description="keep every k-th step in the result")
     max_steps: int = Field(20_000, ge=1, description="time steps all simulations of a run may take together; "
-                           "a longer run ends with status truncated (about 1000 steps/s here)")
+                           "a longer run ends with status truncated (700-1400 steps/s here)")
 
 
 class Goal(Strict):
