@@ -6,6 +6,9 @@ from typing import Literal
 
 from pydantic import BaseModel, Field
 
+from topocli.result import ResultBase, Status
+from topocli.world.model import Finite
+
 Method = Literal["guided", "homotopy", "miqp"]
 Vehicle = Literal["none", "unicycle", "car"]
 
@@ -20,17 +23,20 @@ class TrajectoryRequest(BaseModel):
     degree: int = Field(8, ge=2, le=20, description="N_p: Bezier degree (N_p + 1 basis functions)")
     order: int = Field(2, ge=1, le=6, description="r: cost is int ||d^r q/dt^r||^2")
     continuity: int | None = Field(None, ge=0, description="junction smoothness C^k; default r")
-    tf: float = Field(10.0, gt=0, description="final time t_f")
-    time_limit: float = Field(5.0, gt=0, description="seconds per class for the anytime part")
-    start: tuple[float, float] | None = None
-    goal: tuple[float, float] | None = None
-    start_vel: tuple[float, float] = (0.0, 0.0)
-    goal_vel: tuple[float, float] = (0.0, 0.0)
+    tf: Finite = Field(10.0, gt=0, description="final time t_f")
+    qp_budget: int = Field(40, ge=2, description="guided/homotopy: QP evaluations per class (corridor QPs of "
+                                                  "the time allocation); the result depends only on it, not on time")
+    time_limit: Finite = Field(60.0, gt=0, description="miqp: SCIP's time limit per class in seconds (makes the "
+                                                      "miqp result depend on the machine's speed)")
+    start: tuple[Finite, Finite] | None = None
+    goal: tuple[Finite, Finite] | None = None
+    start_vel: tuple[Finite, Finite] = (0.0, 0.0)
+    goal_vel: tuple[Finite, Finite] = (0.0, 0.0)
     invariant: Literal["homology", "homotopy"] = "homology"
     allow_loops: bool = Field(False, description="--class all: also classes whose path crosses a ray twice")
-    resolution: float | None = Field(None, gt=0, description="grid resolution of the guide search")
+    resolution: Finite | None = Field(None, gt=0, description="grid resolution of the guide search")
     vehicle: Vehicle = "none"
-    wheelbase: float = Field(0.5, gt=0, description="kinematic car wheelbase (for --vehicle car)")
+    wheelbase: Finite = Field(0.5, gt=0, description="kinematic car wheelbase (for --vehicle car)")
     max_words: int = Field(40, ge=1, description="homotopy: most words of W_h tried")
     seed: int = 0
 
@@ -72,7 +78,7 @@ class SolverInfo(BaseModel):
 
     name: str
     status: str
-    solve_time: float
+    solve_time: float | None = None
     qp_solves: int = 0
     iterations: int = 0
     gap: float | None = None
@@ -106,7 +112,9 @@ class TrajectoryOut(BaseModel):
     durations: list[float]
     segments: list[SegmentOut]
     samples: list[list[float]] = Field(description="[[t, x, y, vx, vy, ax, ay], ...]")
-    anytime: list[tuple[float, float]] = Field(default_factory=list, description="[[seconds, cost], ...]")
+    anytime: list[tuple[float, float]] = Field(
+        default_factory=list, description="[[step, cost], ...]: guided/homotopy: step = QP evaluation number; "
+                                          "miqp: seconds of SCIP's solving time (0: the warm start)")
     solver: SolverInfo
     feedforward: Feedforward | None = None
     verification: TrajectoryVerification
@@ -119,11 +127,19 @@ class FailedClass(BaseModel):
     reason: str
 
 
-class TrajectoryResult(BaseModel):
-    """Result of `topocli plan-trajectory` (schema topocli.trajectory/1)."""
+class TrajectoryResult(ResultBase):
+    """Result of `topocli plan-trajectory` (schema topocli.trajectory/1).
 
-    schema_: str = Field("topocli.trajectory/1", alias="schema")
-    status: Literal["ok", "infeasible", "error"]
+    ``status``: ``ok`` (a verified trajectory for the class, or for at least one class with
+    ``--class all``), ``optimal`` (miqp: SCIP proved every returned trajectory optimal for its
+    model), ``feasible`` (miqp: SCIP failed or found nothing better, the verified warm start is
+    returned; the notes say why), ``infeasible`` (no verified trajectory). ``verification``
+    names one check per returned trajectory and property (signature, clearance, continuity,
+    boundary).
+    """
+
+    schema_: Literal["topocli.trajectory/1"] = Field("topocli.trajectory/1", alias="schema")
+    status: Status
     world: str
     method: Method
     start: tuple[float, float]
@@ -138,7 +154,3 @@ class TrajectoryResult(BaseModel):
     request: TrajectoryRequest
     trajectories: list[TrajectoryOut]
     failed: list[FailedClass] = Field(default_factory=list)
-    verification_ok: bool
-    notes: list[str] = Field(default_factory=list)
-
-    model_config = {"populate_by_name": True}

@@ -121,9 +121,9 @@ def test_theorem_5_1_1_phi_converges_to_zero(phi0):
 def test_theorem_5_1_2_two_robots_in_parallel_reach_eq_5_1_23():
     from pathlib import Path
 
-    from topocli.commands.tow import load_scene
+    from topocli.tow.scene import load_scene
 
-    sc = load_scene(Path(__file__).parent.parent / "maps/tow/two_robots_parallel.yaml", GroundScene)
+    sc = load_scene(Path(__file__).parents[2] / "maps/tow/two_robots_parallel.yaml", GroundScene)
     trace, system = simulate_scene(sc)
     r = build_result(sc, system, trace)
     from topocli.tow.simulate import eq_5_1_23_residual
@@ -140,9 +140,9 @@ def test_theorem_5_1_2_two_robots_in_parallel_reach_eq_5_1_23():
 def test_plan_reaches_goal_around_obstacles():
     from pathlib import Path
 
-    from topocli.commands.tow import load_scene
+    from topocli.tow.scene import load_scene
 
-    sc = load_scene(Path(__file__).parent.parent / "maps/tow/plan_obstacles.yaml", GroundScene)
+    sc = load_scene(Path(__file__).parents[2] / "maps/tow/plan_obstacles.yaml", GroundScene)
     r = plan_to_goal(sc, sc.goal)
     assert r.status == "ok", r.message
     end = np.array(r.payload[-1])
@@ -156,9 +156,9 @@ def test_plan_reaches_goal_around_obstacles():
 def test_plan_goal_inside_obstacle_is_input_error():
     from pathlib import Path
 
-    from topocli.commands.tow import load_scene
+    from topocli.tow.scene import load_scene
 
-    sc = load_scene(Path(__file__).parent.parent / "maps/tow/plan_obstacles.yaml", GroundScene)
+    sc = load_scene(Path(__file__).parents[2] / "maps/tow/plan_obstacles.yaml", GroundScene)
     goal = sc.goal.model_copy(update={"pose": (2.5, 0.0, 0.0)})
     with pytest.raises(InputError, match="overlaps an obstacle"):
         plan_to_goal(sc, goal)
@@ -181,9 +181,9 @@ def test_robots_pulling_apart_is_an_infeasible_result():
 def test_three_robots_cables_go_slack_and_taut():
     from pathlib import Path
 
-    from topocli.commands.tow import load_scene
+    from topocli.tow.scene import load_scene
 
-    sc = load_scene(Path(__file__).parent.parent / "maps/tow/three_robots.yaml", GroundScene)
+    sc = load_scene(Path(__file__).parents[2] / "maps/tow/three_robots.yaml", GroundScene)
     trace, system = simulate_scene(sc)
     r = build_result(sc, system, trace)
     assert r.status == "ok" and r.verification.passed
@@ -199,7 +199,7 @@ def test_simulation_reports_collision_with_obstacle():
     base = one_robot(0.0, duration=6.0).model_dump()
     base["obstacles"] = [dict(type="disk", center=[2.5, 0.0], radius=0.3)]
     r = simulate_checked(GroundScene.model_validate(base))
-    assert r.status == "collision" and r.verification.collision_free is False
+    assert r.status == "infeasible" and r.reason == "collision" and r.verification.collision_free is False
     base["obstacles"] = [dict(type="disk", center=[2.5, 2.0], radius=0.3)]
     r = simulate_checked(GroundScene.model_validate(base))
     assert r.status == "ok" and r.verification.collision_free is True and len(r.obstacles) == 1
@@ -208,9 +208,9 @@ def test_simulation_reports_collision_with_obstacle():
 def test_two_robot_formation_plan_reaches_goal():
     from pathlib import Path
 
-    from topocli.commands.tow import load_scene
+    from topocli.tow.scene import load_scene
 
-    sc = load_scene(Path(__file__).parent.parent / "maps/tow/plan_two_robots.yaml", GroundScene)
+    sc = load_scene(Path(__file__).parents[2] / "maps/tow/plan_two_robots.yaml", GroundScene)
     r = plan_to_goal(sc, sc.goal)
     assert r.status == "ok", r.message
     assert r.plan.final_error_xy <= sc.goal.tolerance_xy
@@ -230,9 +230,9 @@ def test_formation_equilibrium_matches_theorems():
     assert delta == pytest.approx(0.0) and np.allclose(w, [[1.4, 0.0]])  # alpha = 0, |rho| + L
     from pathlib import Path
 
-    from topocli.commands.tow import load_scene
+    from topocli.tow.scene import load_scene
 
-    sc2 = load_scene(Path(__file__).parent.parent / "maps/tow/plan_two_robots.yaml", GroundScene)
+    sc2 = load_scene(Path(__file__).parents[2] / "maps/tow/plan_two_robots.yaml", GroundScene)
     s2 = TowSystem.from_scene(sc2)
     starts = np.array([r.start for r in sc2.robots])
     delta, w, rate = formation(sc2, s2, starts, 0.5)
