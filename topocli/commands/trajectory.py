@@ -9,34 +9,8 @@ import typer
 from pydantic import BaseModel
 
 from topocli.commands.common import execute, parse_point
+from topocli.commands.core import _inputs as world_inputs  # TODO(lead): move to commands/common.py
 from topocli.errors import InputError
-
-
-def load_world_file(path: Path):  # noqa: ANN201 - World
-    """Read a world with the core loader when present, else as a YAML world; errors become InputError."""
-    try:
-        from topocli.world.load import load_world
-    except ImportError:
-        load_world = None
-    if load_world is not None:
-        try:
-            return load_world(path)
-        except InputError:
-            raise
-        except Exception as exc:  # noqa: BLE001 - the loader's failure is about the user's file
-            raise InputError(f"cannot read the world ({exc.__class__.__name__}: {exc})", file=str(path)) from None
-    import yaml
-    from pydantic import ValidationError
-
-    from topocli.world.model import World
-
-    try:
-        data = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
-        return World.model_validate(data)
-    except FileNotFoundError:
-        raise InputError("file not found", file=str(path)) from None
-    except (yaml.YAMLError, ValidationError) as exc:
-        raise InputError(f"invalid world: {exc}", file=str(path)) from None
 
 
 def schemas() -> dict[str, type[BaseModel]]:
@@ -60,7 +34,10 @@ def register(app: typer.Typer) -> None:
         order: int = typer.Option(2, "--order", help="r: minimise int ||d^r q/dt^r||^2 (2 acceleration, 3 jerk)"),
         continuity: Optional[int] = typer.Option(None, "--continuity", help="C^k at junctions (default r)"),
         tf: float = typer.Option(10.0, "--tf", help="final time t_f"),
-        time_limit: float = typer.Option(5.0, "--time-limit", help="seconds per class for the anytime part"),
+        qp_budget: int = typer.Option(40, "--qp-budget", help="guided/homotopy: QP evaluations per class "
+                                                                  "(time allocation); the result depends on it, not on time"),
+        time_limit: float = typer.Option(60.0, "--time-limit", help="miqp: SCIP's seconds per class (the miqp "
+                                                                     "result then depends on the machine's speed)"),
         start: Optional[str] = typer.Option(None, "--start", help="X,Y (default: the world's robot)"),
         goal: Optional[str] = typer.Option(None, "--goal", help="X,Y"),
         start_vel: str = typer.Option("0,0", "--start-vel", help="VX,VY at the start"),
@@ -78,27 +55,32 @@ def register(app: typer.Typer) -> None:
         from pydantic import ValidationError
 
         options = dict(world=str(world), class_spec=class_, method=method, k=k, segments=segments, degree=degree,
-                       order=order, continuity=continuity, tf=tf, time_limit=time_limit, start=start, goal=goal,
+                       order=order, continuity=continuity, tf=tf, qp_budget=qp_budget, time_limit=time_limit, start=start, goal=goal,
                        start_vel=start_vel, goal_vel=goal_vel, invariant=invariant, allow_loops=allow_loops,
                        resolution=resolution, vehicle=vehicle, wheelbase=wheelbase, seed=seed)
 
         def compute():  # noqa: ANN202
+            # library imports here, not at the top: `topocli --help` must not pay for them
             from topocli.trajectory.model import TrajectoryRequest
-            from topocli.trajectory.planner import plan_trajectory
+            from topocli.trajectory.planner import solve
 
-            w = load_world_file(world)
+            from topocli.world.load import load_world
+
+            w = load_world(world)
             try:
                 req = TrajectoryRequest(
                     class_spec=class_, method=method, k=k, segments=segments, degree=degree, order=order,
-                    continuity=continuity, tf=tf, time_limit=time_limit, start=parse_point(start, "--start"),
+                    continuity=continuity, tf=tf, qp_budget=qp_budget, time_limit=time_limit,
+                    start=parse_point(start, "--start"),
                     goal=parse_point(goal, "--goal"), start_vel=parse_point(start_vel, "--start-vel"),
                     goal_vel=parse_point(goal_vel, "--goal-vel"), invariant=invariant, allow_loops=allow_loops,
                     resolution=resolution, vehicle=vehicle, wheelbase=wheelbase, seed=seed)
             except ValidationError as exc:
                 err = exc.errors()[0]
-                loc = ".".join(str(x) for x in err["loc"])
-                raise InputError(err["msg"], field=f"--{loc.replace('_', '-')}") from None
-            result = plan_trajectory(w, req)
+                option = "--" + str(err["loc"][0]).replace("_", "-").replace("class-spec", "class")
+                hint = "give finite numbers" if err["type"] == "finite_number" else None
+                raise InputError(f"{err['msg']} (got {err.get('input')!r})", field=option, hint=hint) from None
+            result = solve(w, req)
 
             def render(path: Path) -> None:
                 from topocli.plots.trajectory import plot_trajectories
@@ -117,5 +99,5 @@ def register(app: typer.Typer) -> None:
 
             return result, {"plot.png": render, "speed.png": render_speed, "anytime.png": render_anytime}
 
-        execute("plan-trajectory", compute, inputs=[world] if world.is_file() else [], options=options, out=out,
+        execute("plan-trajectory", compute, inputs=world_inputs(world), options=options, out=out,
                 json_out=json_out, seed=seed)

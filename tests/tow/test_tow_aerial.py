@@ -11,13 +11,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from pydantic import ValidationError
 
-from topocli.commands.tow import load_scene
+from topocli.tow.scene import load_scene
 from topocli.tow.aerial import kkt_multipliers, solve_relaxation
 from topocli.tow.aerial_model import AerialScene
 from topocli.tow.aerial_solve import solve_aerial
 from topocli.tow.equilibria import _anchors, four_bar_equilibria, pendulum_equilibria
 
-MAPS = Path(__file__).parent.parent / "maps" / "tow"
+MAPS = Path(__file__).parents[2] / "maps" / "tow"
 
 
 def scene(name: str) -> AerialScene:
