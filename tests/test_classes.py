@@ -8,7 +8,7 @@ import networkx as nx
 import numpy as np
 import pytest
 
-from topocli.search.astar import ClassSearch
+from topocli.search.engine import AugmentedSearch as ClassSearch
 from topocli.search.classes import ClassesRequest, build_graph, find_classes
 from topocli.topology.signature import polyline_signature
 from topocli.world.load import load_world

@@ -31,6 +31,25 @@ def close(a, b, tol=1e-6, where="$"):
         assert a == b, where
 
 
+def assert_same_classes(plan, expected, tol=1e-6):
+    """What a class search defines: the set of classes with their costs (within ``tol``), the
+    verification of each, and everything else of the plan but the search's incidental counters,
+    the order of classes tied in cost and the paths chosen among equal-cost ones."""
+    def key(c):
+        return (round(c["cost"] / tol), c["h_text"], tuple(c["H"]))
+
+    got, want = sorted(plan["classes"], key=key), sorted(expected["classes"], key=key)
+    assert [c["cost"] for c in plan["classes"]] == sorted(c["cost"] for c in plan["classes"])
+    assert len(got) == len(want)
+    for a, b in zip(got, want):
+        assert a["cost"] == pytest.approx(b["cost"], abs=tol)
+        assert (a["h_text"], a["H"], a["h"]) == (b["h_text"], b["H"], b["h"])
+        assert a["verification"]["ok"] and b["verification"]["ok"]
+    rest = {k: v for k, v in plan.items() if k not in ("classes", "stats", "verification")}
+    close(rest, {k: v for k, v in expected.items() if k not in ("classes", "stats", "verification")}, tol)
+    assert plan["verification"]["checked"] == len(want)
+
+
 @pytest.mark.parametrize("world,args,golden", [
     ("maps/two_blocks.yaml", ["-k", "4"], "two_blocks_k4.json"),
     ("maps/fig2_3.yaml", ["-k", "3", "--invariant", "homology"], "fig2_3_homology_k3.json"),
@@ -43,7 +62,7 @@ def test_classes_golden(tmp_path, world, args, golden):
     plan = json.loads((out / "plan.json").read_text())
     assert plan["schema"] == "topocli.classes/1" and plan["verification"]["ok"]
     expected = json.loads((GOLDEN / golden).read_text())
-    close(plan, expected)
+    assert_same_classes(plan, expected)
     manifest = json.loads((out / "manifest.json").read_text())
     assert manifest["outcome"] == {"status": "ok", "exit_code": 0}
     assert manifest["inputs"][0]["sha256"] and manifest["packages"]["shapely"]

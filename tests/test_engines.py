@@ -4,7 +4,7 @@ from pathlib import Path
 
 import pytest
 
-from topocli.search.astar import ClassSearch
+from topocli.search.engine import AugmentedSearch
 from topocli.search.classes import build_graph
 from topocli.world.load import load_world
 
@@ -14,7 +14,7 @@ ROOT = Path(__file__).resolve().parent.parent
 def both(graph, s, g, **kw):
     out = []
     for engine in ("python", "compiled"):
-        S = ClassSearch(graph, s, [g], engine=engine, **kw)
+        S = AugmentedSearch(graph, s, [g], engine=engine, **kw)
         name = S.table.word if kw.get("invariant", "homotopy") == "homotopy" else S.table.vector
         found = [(round(f.cost, 9), name(f.signature_id), tuple(f.vertices)) for f in S]
         st = S.stats
@@ -30,7 +30,7 @@ def both(graph, s, g, **kw):
     ("maps/single_obstacle.yaml", 7, {}),
     ("maps/corridor_disk_robot.yaml", 6, {"no_repeat": True}),
     ("maps/two_blocks.yaml", 5, {"max_states": 500}),
-    ("maps/fig2_2.yaml", 4, {"max_cost": 12.5}),
+    ("maps/fig2_2.yaml", 4, {"bound": 12.5}),
     ("maps/real/movingai/random-32-32-20.map", 12, {}),
     ("maps/real/movingai/random-32-32-20.map", 12, {"invariant": "homology"}),
 ])
@@ -42,7 +42,7 @@ def test_engines_agree(world, k, opts):
         s, g = graph.vertex_at(w.robots[0].start), graph.vertex_at(w.robots[0].goal)
     else:  # the free cell farthest from the first free cell
         import numpy as np
-        from topocli.search.astar import plain_distances
+        from topocli.search.distances import plain_distances
 
         s = int(np.nonzero(graph.free)[0][0])
         d = plain_distances(graph, [s])
@@ -56,16 +56,12 @@ def test_engines_agree_on_target_and_exclusion():
     w = load_world(ROOT / "maps/fig2_3.yaml")
     graph = build_graph(w, None, None, 0.0)
     s, g = graph.vertex_at(w.robots[0].start), graph.vertex_at(w.robots[0].goal)
-    ref = ClassSearch(graph, s, [g], k=4, engine="python")
+    ref = AugmentedSearch(graph, s, [g], k=4, engine="python")
     words = [ref.table.word(f.signature_id) for f in ref]
     for engine_kw in ({"target": words[2]}, {"exclude": words[:2]}):
         res = []
         for engine in ("python", "compiled"):
-            S = ClassSearch(graph, s, [g], k=2, engine=engine)
-            if "target" in engine_kw:
-                S.target = S.table.intern(engine_kw["target"])
-            else:
-                S.exclude = frozenset(S.table.intern(x) for x in engine_kw["exclude"])
+            S = AugmentedSearch(graph, s, [g], k=2, engine=engine, **engine_kw)
             res.append([(round(f.cost, 9), S.table.word(f.signature_id)) for f in S])
         assert res[0] == res[1]
     assert res[0][0][1] == words[2]
@@ -75,15 +71,14 @@ def test_compiled_grid_distances_equal_scipy_dijkstra():
     import numpy as np
 
     from topocli.search import fast
-    from topocli.search.astar import plain_distances
+    from topocli.search.distances import plain_distances
 
     for name in ("maps/real/movingai/den312d.map", "maps/corridor_disk_robot.yaml"):
         w = load_world(ROOT / name)
         graph = build_graph(w, None, None, 0.0)
         src = [int(np.nonzero(graph.free)[0][7])]
         a = plain_distances(graph, src)
-        b = fast.grid_distances(np.asarray(graph.mask, dtype=np.int64), np.asarray(graph.offsets(), dtype=np.int64),
-                                np.asarray(graph.step_costs()), np.asarray(src, dtype=np.int64))
+        b = fast.grid_distances(*graph.kernel_arrays()[:3], np.asarray(src, dtype=np.int64))
         assert np.isfinite(a).sum() > 100
         assert np.array_equal(np.isfinite(a), np.isfinite(b))
         assert np.allclose(a[np.isfinite(a)], b[np.isfinite(b)], rtol=1e-12, atol=1e-9)

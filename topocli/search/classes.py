@@ -10,7 +10,7 @@ import numpy as np
 from pydantic import BaseModel, Field
 
 from topocli.errors import InputError
-from topocli.search.astar import ClassSearch, FoundClass
+from topocli.search.engine import AugmentedSearch, FoundClass
 from topocli.search.graph import GridGraph, build_grid_graph
 from topocli.topology.homotopy import format_word, hurewicz, parse_word
 from topocli.verify import check_path, winding_check
@@ -232,31 +232,27 @@ def find_classes(world: World, req: ClassesRequest, progress=None) -> ClassesRes
         if kind == "H":
             invariant = "homology"  # an H vector names a homology class
         target_info = {"H": list(value)} if kind == "H" else {"h": list(value), "h_text": format_word(value)}
-    search = ClassSearch(graph=graph, start=sv, goals=[gv], k=req.k, invariant=invariant,
-                         max_cost=req.max_cost if req.max_cost is not None else math.inf,
-                         no_repeat=req.no_repeat, max_states=req.max_states,
-                         heuristic=req.heuristic, prune=req.prune, start_letters=start_letters,
-                         goal_letters={gv: goal_letters} if goal_letters else {},
-                         progress=progress)
-    table = search.table
+    target_sig = None
     if target is not None:
         kind, value = target
-        if invariant == "homotopy":
-            search.target = table.intern(value)
-        else:
-            search.target = table.intern_vector(value if kind == "H" else hurewicz(value, n))
+        target_sig = value if invariant == "homotopy" or kind == "H" else hurewicz(value, n)
     excluded = set()
     for spec in req.exclude:
         kind, value = parse_class_spec(spec, n, field="--exclude")
         if invariant == "homotopy" and kind == "h":
-            excluded.add(table.intern(value))
+            excluded.add(value)
         elif invariant == "homology":
-            excluded.add(table.intern_vector(value if kind == "H" else hurewicz(value, n)))
+            excluded.add(value if kind == "H" else hurewicz(value, n))
         else:
             raise InputError("an H vector cannot exclude a homotopy class", field="--exclude",
                              hint="give an h-word, or use --invariant homology")
-    search.exclude = frozenset(excluded)
-
+    search = AugmentedSearch(graph, sv, [gv], k=req.k, invariant=invariant,
+                             bound=req.max_cost if req.max_cost is not None else math.inf,
+                             no_repeat=req.no_repeat, max_states=req.max_states,
+                             heuristic=req.heuristic, prune=req.prune, start_letters=start_letters,
+                             goal_letters={gv: goal_letters}, progress=progress,
+                             target=target_sig, exclude=frozenset(excluded))
+    table = search.table
     found = list(search)
     classes: list[PathClass] = []
     geoms: list[np.ndarray] = []
@@ -314,3 +310,13 @@ def _endpoint_cost(graph: GridGraph, fc: FoundClass, start, goal) -> float:
     a = graph.coords(fc.vertices[0])
     b = graph.coords(fc.vertices[-1])
     return float(math.dist(start, a) + math.dist(b, goal))
+
+
+def warm_up() -> None:
+    """Compile (or load from numba's on-disk cache) the search kernel with a search on a tiny grid."""
+    world = World.model_validate({"workspace": {"xmin": 0, "ymin": 0, "xmax": 4, "ymax": 4},
+                                  "grid": {"resolution": 1.0},
+                                  "obstacles": [{"type": "disk", "center": [2.0, 2.0], "radius": 0.4}]})
+    graph = build_graph(world, None, None, 0.0)
+    list(AugmentedSearch(graph, graph.vertex_at((0.5, 0.5)), [graph.vertex_at((3.5, 3.5))], k=2,
+                         engine="compiled"))

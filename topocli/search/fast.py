@@ -1,10 +1,14 @@
-"""The homotopy A* of ``astar.ClassSearch`` compiled with numba: the same algorithm, state
-encoding, tie-breaking, equal-f stack and per-vertex pruning, over flat arrays.
+"""The compiled kernel of ``topocli.search.engine.AugmentedSearch`` (numba): the same algorithm,
+state encoding, tie-breaking, equal-f stack, class keys, bounds and per-vertex pruning as the
+Python reference ``AugmentedSearch._run_python``, over flat arrays, for homotopy (a word trie)
+and homology (H vectors interned by hash with probing). Tests check both engines agree.
 
 Why by hand and compiled: this loop is the whole cost of `topocli classes`, and pure Python
 tops out near 100,000 expansions per second; no library offers A* over a lazily built product
-graph with interned words. ``astar.ClassSearch`` stays the reference (and the engine for
-homology, for incremental consumers, and where numba is missing); tests check both agree.
+graph with interned words. The search state lives in numba typed containers made by
+``new_state``; ``step`` runs until a class is found, the bound pauses or ends the search, the
+budget or the graph is exhausted, or 16,384 expansions have passed (so the caller can re-read
+a live bound and report progress), and can be called again to continue.
 The compiled code is cached on disk (``cache=True``), so only the first run pays for it.
 """
 
@@ -18,8 +22,8 @@ from numba.typed import Dict, List
 
 
 _I64 = types.int64
-
-
+FOUND, PAUSED, ENDED, CHUNK = 0, 1, 2, 3
+_CHUNK_MASK = 0x3FFF
 @njit(cache=True)
 def _vector_hash(v):
     """FNV-style hash of an H vector (collisions are resolved by probing)."""
@@ -28,52 +32,26 @@ def _vector_hash(v):
         hv = (hv ^ a) * np.int64(1099511628211)
     return hv
 
+
 _VECS = types.ListType(types.int64[::1])
-_APPEND_SIG = _I64(types.boolean, _I64, _I64, types.ListType(_I64), types.ListType(_I64),
-                   types.ListType(types.boolean), types.DictType(_I64, _I64), _I64, _I64, _VECS,
-                   types.DictType(_I64, _I64))
+_TABLE = (types.ListType(_I64), types.ListType(_I64), types.ListType(types.boolean), types.DictType(_I64, _I64),
+          _VECS, types.DictType(_I64, _I64))
 
 
-# An explicit signature: numba cannot infer the type of a loop-carried signature id otherwise.
-@njit(_APPEND_SIG, cache=True)
-def _append(homology, w, x, parent, last, repeat, children, n, stride, vecs, vindex):
-    """Id of signature ``w`` followed by letter ``x``: the reduced word (a trie: parent/last)
-    or, with ``homology``, the H vector (interned by a hash with linear probing)."""
-    if not homology and last[w] == -x:
-        return parent[w]
-    key = w * stride + x + n
-    c = children.get(key, -1)
-    if c != -1:
-        return c
-    if not homology:
-        c = len(parent)
-        rep = repeat[w]
-        if not rep:
-            ax = abs(x)
-            u = w
-            while u > 0:
-                if abs(last[u]) == ax:
-                    rep = True
-                    break
-                u = parent[u]
-        parent.append(w)
-        last.append(x)
-        repeat.append(rep)
-        children[key] = c
-        return c
-    v = vecs[w].copy()
-    v[abs(x) - 1] += 1 if x > 0 else -1
+@njit(_I64(types.int64[::1], *_TABLE), cache=True)
+def _intern_vector(v, parent, last, repeat, children, vecs, vindex):
+    """Id of the H vector ``v`` (a hash with linear probing)."""
+    n = len(v)
     hv = _vector_hash(v)
     while hv in vindex:
         old = vindex[hv]
-        same = True
         other = vecs[old]
+        same = True
         for j in range(n):
             if other[j] != v[j]:
                 same = False
                 break
         if same:
-            children[key] = old
             return old
         hv += 1
     c = len(vecs)
@@ -86,48 +64,59 @@ def _append(homology, w, x, parent, last, repeat, children, n, stride, vecs, vin
     parent.append(-1)  # unused in homology mode; kept aligned with repeat
     last.append(0)
     repeat.append(rep)
+    return c
+
+
+# An explicit signature: numba cannot infer the type of a loop-carried signature id otherwise.
+@njit(_I64(types.boolean, _I64, _I64, _I64, _I64, *_TABLE), cache=True)
+def _append(homology, w, x, n, stride, parent, last, repeat, children, vecs, vindex):
+    """Id of signature ``w`` followed by letter ``x``: the reduced word (a trie: parent/last)
+    or, with ``homology``, the H vector."""
+    if not homology and last[w] == -x:
+        return parent[w]
+    key = w * stride + x + n
+    c = children.get(key, -1)
+    if c != -1:
+        return c
+    if homology:
+        v = vecs[w].copy()
+        v[abs(x) - 1] += 1 if x > 0 else -1
+        c = _intern_vector(v, parent, last, repeat, children, vecs, vindex)
+        children[key] = c
+        return c
+    c = len(parent)
+    rep = repeat[w]
+    if not rep:
+        ax = abs(x)
+        u = w
+        while u > 0:
+            if abs(last[u]) == ax:
+                rep = True
+                break
+            u = parent[u]
+    parent.append(w)
+    last.append(x)
+    repeat.append(rep)
     children[key] = c
     return c
 
 
 @njit(cache=True)
-def _intern(letters, lo, hi, homology, parent, last, repeat, children, n, stride, vecs, vindex):
+def _intern(letters, lo, hi, homology, n, parent, last, repeat, children, vecs, vindex):
     w = np.int64(0)
+    stride = 2 * n + 1
     for i in range(lo, hi):
-        w = _append(homology, w, letters[i], parent, last, repeat, children, n, stride, vecs, vindex)
+        w = _append(homology, w, letters[i], n, stride, parent, last, repeat, children, vecs, vindex)
     return w
 
 
 @njit(cache=True)
-def _filled(lst, out):
-    """Copy a typed list into the array ``out`` (of the same length) and return it."""
-    for i in range(len(lst)):
-        out[i] = lst[i]
-    return out
+def new_state(N, n_rays, homology, start, start_letters, target_letters, has_target, excl_ptr, excl_vals, h,
+              count_cells):
+    """A fresh search state: word table, g and parent maps, heap and stack, seen classes,
+    excluded ids, per-cell visit and expansion counts, integer counters and the frontier.
 
-
-@njit(cache=True)
-def _arrays(cost, goal, word, path_ptr, path_vals, stats, parent, last, vecs, homology):
-    i64 = np.int64
-    n = len(vecs[0])
-    found_vecs = np.zeros((len(word) if homology else 0, n), dtype=i64)
-    if homology:
-        for i in range(len(word)):
-            found_vecs[i] = vecs[word[i]]
-    return (found_vecs, _filled(cost, np.empty(len(cost))), _filled(goal, np.empty(len(goal), i64)),
-            _filled(word, np.empty(len(word), i64)), _filled(path_ptr, np.empty(len(path_ptr), i64)),
-            _filled(path_vals, np.empty(len(path_vals), i64)), stats,
-            _filled(parent, np.empty(len(parent), i64)), _filled(last, np.empty(len(last), i64)))
-
-
-@njit(cache=True, nogil=True)  # nogil: the CLI's progress thread keeps drawing meanwhile
-def search_classes(mask, offs, costs, let_idx, let_ptr, let_vals, h, start, start_letters,
-                    is_goal, tail_idx, tail_ptr, tail_vals, n_rays, k, prune, no_repeat,
-                    max_states, bound, eps, target_letters, has_target, excl_ptr, excl_vals, homology):
-    """Run the search; returns arrays (H vectors of the found classes in homology mode, costs,
-    goals, signature ids, path ptr, path vertices, stats, trie parent, trie last letter)."""
-    N = mask.shape[0]
-    stride = 2 * n_rays + 1
+    Counters: expanded, pushed, pruned, truncated, exhausted, max_cost_reached, target id."""
     parent = List.empty_list(types.int64)
     parent.append(-1)
     last = List.empty_list(types.int64)
@@ -139,94 +128,142 @@ def search_classes(mask, offs, costs, let_idx, let_ptr, let_vals, h, start, star
     vecs.append(np.zeros(n_rays, dtype=np.int64))
     vindex = Dict.empty(key_type=types.int64, value_type=types.int64)
     vindex[_vector_hash(vecs[0])] = 0
-    target = np.int64(-1)
+    scal = np.zeros(7, dtype=np.int64)
+    scal[6] = -1
     if has_target:
-        target = _intern(target_letters, 0, len(target_letters), homology, parent, last, repeat, children,
-                         n_rays, stride, vecs, vindex)
+        scal[6] = _intern(target_letters, 0, len(target_letters), homology, n_rays, parent, last, repeat,
+                          children, vecs, vindex)
     excluded = Dict.empty(key_type=types.int64, value_type=types.boolean)
     for e in range(len(excl_ptr) - 1):
-        excluded[_intern(excl_vals, excl_ptr[e], excl_ptr[e + 1], homology, parent, last, repeat,
-                         children, n_rays, stride, vecs, vindex)] = True
-    out_cost = List.empty_list(types.float64)
-    out_goal = List.empty_list(types.int64)
-    out_word = List.empty_list(types.int64)
-    path_ptr = List.empty_list(types.int64)
-    path_ptr.append(0)
-    path_vals = List.empty_list(types.int64)
-    # stats: expanded, pushed, pruned, truncated, exhausted, max_cost_reached
-    stats = np.zeros(6, dtype=np.int64)
-    w0 = _intern(start_letters, 0, len(start_letters), homology, parent, last, repeat, children, n_rays, stride, vecs, vindex)
-    if no_repeat and repeat[w0]:
-        stats[4] = 1
-        return _arrays(out_cost, out_goal, out_word, path_ptr, path_vals, stats, parent, last, vecs, homology)
+        excluded[_intern(excl_vals, excl_ptr[e], excl_ptr[e + 1], homology, n_rays, parent, last, repeat,
+                         children, vecs, vindex)] = True
     g = Dict.empty(key_type=types.int64, value_type=types.float64)
     par = Dict.empty(key_type=types.int64, value_type=types.int64)
+    heap = List()
+    heap.append((0.0, -0.0, np.int64(0)))
+    heap.pop()
+    stack = List()
+    stack.append((0.0, -0.0, np.int64(0)))
+    stack.pop()
+    w0 = _intern(start_letters, 0, len(start_letters), homology, n_rays, parent, last, repeat, children,
+                 vecs, vindex)
+    if repeat[w0]:
+        scal[3] = -1  # a start signature with a repeat: step() ends at once under no_repeat
     key0 = w0 * N + start
     g[key0] = 0.0
     par[key0] = -1
-    heap = [(h[start], -0.0, key0)]
-    stack = [(0.0, 0.0, key0)]
-    stack.pop()
-    visits = np.zeros(N, dtype=np.int32)
+    heap.append((h[start], -0.0, key0))
+    scal[1] = 1
     seen = Dict.empty(key_type=types.int64, value_type=types.boolean)
-    expanded = 0
-    pushed = 1
-    pruned = 0
-    n_found = 0
+    visits = np.zeros(N, dtype=np.int32)
+    counts = np.zeros(N if count_cells else 0, dtype=np.int64)
+    frontier = np.zeros(1)
+    return (parent, last, repeat, children, vecs, vindex, g, par, heap, stack, seen, excluded, visits, counts,
+            scal, frontier)
+
+
+@njit(cache=True)
+def _path(par, key, N):
+    n = 0
+    kk = key
+    while kk != -1:
+        n += 1
+        kk = par[kk]
+    out = np.empty(n, dtype=np.int64)
+    kk = key
+    for i in range(n - 1, -1, -1):
+        out[i] = kk % N
+        kk = par[kk]
+    return out
+
+
+@njit(cache=True, nogil=True)  # nogil: the CLI's progress thread and separate's threads run meanwhile
+def step(mask, offs, costs, let_idx, let_ptr, let_vals, h, is_goal, tail_idx, tail_ptr, tail_vals, group_of,
+         modulo_ones, n_groups, class_key, n_rays, k, prune, no_repeat, max_states, eps, homology, resumable,
+         bound, parent, last, repeat, children, vecs, vindex, g, par, heap, stack, seen, excluded, visits,
+         counts, scal, frontier):
+    """Run the search from ``state`` (the arguments after ``bound``) until something to report.
+
+    Returns ``(code, cost, goal, signature id, path)``: code FOUND (a new class), PAUSED (the
+    next state's f exceeds ``bound`` and ``resumable``; it is back on the heap, f in
+    ``frontier[0]``), CHUNK (16,384 more expansions) or ENDED (see the counters)."""
+    N = mask.shape[0]
+    stride = 2 * n_rays + 1
+    empty = np.empty(0, dtype=np.int64)
+    count = len(counts) > 0
+    push_bound = np.inf if resumable else bound
+    target = scal[6]
+    if scal[3] == -1:
+        scal[3] = 0
+        if no_repeat:
+            heap.clear()
+    expanded, pushed, pruned = scal[0], scal[1], scal[2]
+    code = ENDED
+    cost = 0.0
+    goal = np.int64(-1)
+    found_w = np.int64(-1)
+    path = empty
     while True:
         if len(stack) > 0:
             f, ng, key = stack.pop()
         elif len(heap) > 0:
             f, ng, key = heapq.heappop(heap)
         else:
-            stats[4] = 1
+            scal[4] = 1
             break
         gk = -ng
         if gk > g[key]:
             continue
+        if f > bound:
+            if resumable:
+                heapq.heappush(heap, (f, ng, key))
+                frontier[0] = f
+                code = PAUSED
+            else:
+                scal[5] = 1
+            break
         v = key % N
         if prune:
             if visits[v] >= k:
                 pruned += 1
                 continue
             visits[v] += 1
-        if f > bound:
-            stats[5] = 1
-            break
         if expanded >= max_states:
-            stats[3] = 1
+            scal[3] = 1
             break
         expanded += 1
+        if count:
+            counts[v] += 1
         w = key // N
+        hit = False
         if is_goal[v]:
             wf = w
             t = tail_idx[v]
             if t >= 0:
                 for i in range(tail_ptr[t], tail_ptr[t + 1]):
-                    wf = _append(homology, wf, tail_vals[i], parent, last, repeat, children, n_rays, stride, vecs, vindex)
-            if wf not in seen and not (no_repeat and repeat[wf]):
-                seen[wf] = True
-                if wf not in excluded and (not has_target or wf == target):
-                    n_found += 1
-                    out_cost.append(gk)
-                    out_goal.append(v)
-                    out_word.append(wf)
-                    kk = key
-                    start_at = len(path_vals)
-                    while kk != -1:
-                        path_vals.append(kk % N)
-                        kk = par[kk]
-                    # reverse this path in place
-                    i, j = start_at, len(path_vals) - 1
-                    while i < j:
-                        tmp = path_vals[i]
-                        path_vals[i] = path_vals[j]
-                        path_vals[j] = tmp
-                        i += 1
-                        j -= 1
-                    path_ptr.append(len(path_vals))
-                    if has_target or (k > 0 and n_found >= k):
-                        break
+                    wf = _append(homology, wf, tail_vals[i], n_rays, stride, parent, last, repeat, children,
+                                 vecs, vindex)
+            if not (no_repeat and repeat[wf]):
+                if class_key == 0:
+                    ck = wf
+                elif class_key == 1:
+                    ck = wf * N + v
+                else:
+                    grp = group_of[v]
+                    cw = wf
+                    if homology and modulo_ones[grp]:
+                        vec = vecs[wf] - vecs[wf][0]
+                        cw = _intern_vector(vec, parent, last, repeat, children, vecs, vindex)
+                    ck = cw * n_groups + grp
+                if ck not in seen:
+                    seen[ck] = True
+                    if wf not in excluded and (target < 0 or wf == target):
+                        hit = True
+                        code = FOUND
+                        cost = gk
+                        goal = v
+                        found_w = wf
+                        path = _path(par, key, N)
         f_flat = f + eps
         m = mask[v]
         li = v * 8
@@ -234,16 +271,20 @@ def search_classes(mask, offs, costs, let_idx, let_ptr, let_vals, h, start, star
             if not (m >> d) & 1:
                 continue
             u = v + offs[d]
+            hu = h[u]
+            if hu == np.inf:
+                continue
             w2 = w
             e = let_idx[li + d]
             if e >= 0:
                 for i in range(let_ptr[e], let_ptr[e + 1]):
-                    w2 = _append(homology, w2, let_vals[i], parent, last, repeat, children, n_rays, stride, vecs, vindex)
+                    w2 = _append(homology, w2, let_vals[i], n_rays, stride, parent, last, repeat, children,
+                                 vecs, vindex)
                 if no_repeat and repeat[w2]:
                     continue
             g2 = gk + costs[d]
-            f2 = g2 + h[u]
-            if f2 > bound:
+            f2 = g2 + hu
+            if f2 > push_bound:
                 continue
             k2 = w2 * N + u
             old = g.get(k2, np.inf)
@@ -255,11 +296,13 @@ def search_classes(mask, offs, costs, let_idx, let_ptr, let_vals, h, start, star
                 else:
                     heapq.heappush(heap, (f2, -g2, k2))
                 pushed += 1
-    stats[0] = expanded
-    stats[1] = pushed
-    stats[2] = pruned
-    # Plain arrays out: touching numba's typed containers from Python would compile more code.
-    return _arrays(out_cost, out_goal, out_word, path_ptr, path_vals, stats, parent, last, vecs, homology)
+        if hit:
+            break
+        if not (expanded & _CHUNK_MASK):
+            code = CHUNK
+            break
+    scal[0], scal[1], scal[2] = expanded, pushed, pruned
+    return code, cost, goal, found_w, path
 
 
 @njit(cache=True, nogil=True)
@@ -318,19 +361,7 @@ def word_of(w: int, parent, last) -> tuple[int, ...]:
     return tuple(reversed(out))
 
 
-def warm_up() -> None:
-    """Compile (or load from the on-disk cache) the kernel with a search on a tiny grid."""
-    from topocli.search.astar import ClassSearch
-    from topocli.search.classes import build_graph
-    from topocli.world.model import World
+if __name__ == "__main__":  # `make warm`: compile the kernels into numba's cache
+    from topocli.search.classes import warm_up
 
-    world = World.model_validate({"workspace": {"xmin": 0, "ymin": 0, "xmax": 4, "ymax": 4},
-                                  "grid": {"resolution": 1.0},
-                                  "obstacles": [{"type": "disk", "center": [2.0, 2.0], "radius": 0.4}]})
-    graph = build_graph(world, None, None, 0.0)
-    list(ClassSearch(graph, graph.vertex_at((0.5, 0.5)), [graph.vertex_at((3.5, 3.5))], k=2,
-                     engine="compiled"))
-
-
-if __name__ == "__main__":
     warm_up()

@@ -15,8 +15,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-
-
 from topocli.topology.exact import cross_sign
 from topocli.topology.homotopy import inverse
 from topocli.topology.rays import RaySet
@@ -49,6 +47,8 @@ class GridGraph:
     letters: dict[int, tuple[int, ...]]
     crosses: bytearray
     moves: list[RefPointMove] = field(default_factory=list)
+    _moves: list | None = field(default=None, init=False, repr=False, compare=False)
+    _arrays: tuple | None = field(default=None, init=False, repr=False, compare=False)
 
     @property
     def nx(self) -> int:
@@ -89,15 +89,28 @@ class GridGraph:
             return None
         return cell[0] * self.nx + cell[1]
 
-    def neighbors(self, v: int) -> list[tuple[int, float, tuple[int, ...]]]:
-        """(u, cost, letters) of every edge out of v (for callers outside the hot loops)."""
-        out = []
-        offs, costs = self.offsets(), self.step_costs()
-        m = self.mask[v]
-        for d in range(8):
-            if m >> d & 1:
-                out.append((v + offs[d], costs[d], self.letters.get(v * 8 + d, ())))
-        return out
+    def move_table(self) -> list[tuple[tuple[int, int, float], ...]]:
+        """Per move mask (0..255), the allowed moves ``(direction, offset, cost)``: the one moves
+        table of every search over this graph."""
+        if self._moves is None:
+            offs, costs = self.offsets(), self.step_costs()
+            self._moves = [tuple((d, offs[d], costs[d]) for d in range(8) if m >> d & 1) for m in range(256)]
+        return self._moves
+
+    def kernel_arrays(self) -> tuple[np.ndarray, ...]:
+        """The graph as flat arrays for compiled code: ``(mask, offsets, step costs, letter index
+        per v * 8 + d or -1, letter ptr, letter values)``."""
+        if self._arrays is None:
+            idx = np.full(self.n_cells * 8, -1, dtype=np.int64)
+            keys = np.fromiter(self.letters.keys(), dtype=np.int64, count=len(self.letters))
+            lens = np.fromiter((len(t) for t in self.letters.values()), dtype=np.int64, count=len(self.letters))
+            idx[keys] = np.arange(len(keys), dtype=np.int64)
+            ptr = np.zeros(len(keys) + 1, dtype=np.int64)
+            np.cumsum(lens, out=ptr[1:])
+            vals = np.fromiter((x for t in self.letters.values() for x in t), dtype=np.int64, count=int(ptr[-1]))
+            self._arrays = (np.asarray(self.mask, dtype=np.int64), np.asarray(self.offsets(), dtype=np.int64),
+                            np.asarray(self.step_costs(), dtype=np.float64), idx, ptr, vals)
+        return self._arrays
 
     def edges(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """All directed edges as arrays (src, dst, cost), for scipy's shortest paths."""
