@@ -32,8 +32,8 @@ CASES = [
 def one_case(world: str, k: int, start: str | None, goal: str | None, heuristic: str, prune: bool,
              max_states: int | None = None) -> dict:
     """Run in this process (called in a child): returns the figures as a dict."""
-    from topocli.search.astar import ClassSearch
-    from topocli.search.classes import build_graph, endpoint_vertex
+    from topocli.search.classes import build_graph, endpoint_vertex, warm_up
+    from topocli.search.engine import AugmentedSearch
     from topocli.world.load import load_world
 
     w = load_world(ROOT / world)
@@ -43,10 +43,8 @@ def one_case(world: str, k: int, start: str | None, goal: str | None, heuristic:
     s = tuple(map(float, start.split(","))) if start else tuple(w.robots[0].start)
     g = tuple(map(float, goal.split(","))) if goal else tuple(w.robots[0].goal)
     sv, gv = endpoint_vertex(graph, w, s, "start"), endpoint_vertex(graph, w, g, "goal")
-    search = ClassSearch(graph, sv, [gv], k=k, heuristic=heuristic, prune=prune, max_states=max_states)
-    from topocli.search import fast
-
-    fast.warm_up()  # load the compiled kernel before timing
+    search = AugmentedSearch(graph, sv, [gv], k=k, heuristic=heuristic, prune=prune, max_states=max_states)
+    warm_up()  # load the compiled kernel before timing
     t0 = time.perf_counter()
     found = list(search)
     t_search = time.perf_counter() - t0

@@ -82,3 +82,118 @@ def test_compiled_grid_distances_equal_scipy_dijkstra():
         assert np.isfinite(a).sum() > 100
         assert np.array_equal(np.isfinite(a), np.isfinite(b))
         assert np.allclose(a[np.isfinite(a)], b[np.isfinite(b)], rtol=1e-12, atol=1e-9)
+
+
+def _fc(found):
+    return [(round(f.cost, 9), f.signature, f.goal, f.group, tuple(f.vertices)) for f in found]
+
+
+def _stats(st):
+    return (st.expanded, st.pushed, st.pruned, st.truncated, st.exhausted, st.max_cost_reached, st.found)
+
+
+def _fig23():
+    w = load_world(ROOT / "maps/fig2_3.yaml")
+    graph = build_graph(w, None, None, 0.0)
+    return graph, graph.vertex_at(w.robots[0].start), graph.vertex_at(w.robots[0].goal)
+
+
+@pytest.mark.parametrize("opts", [
+    {"class_key": "goal", "k": 12},
+    {"class_key": "goal", "k": None, "bound": 14.0},
+    {"class_key": "group", "k": 10, "invariant": "homology", "group_modulo_ones": [True, False]},
+    {"class_key": "group", "k": 10, "invariant": "homotopy"},
+    {"start_letters": (1, 2), "k": 5},
+    {"start_letters": (1, -1, 2), "k": 5, "no_repeat": True},
+    {"k": 6, "count_cells": True, "heuristic": "euclid"},
+])
+def test_engines_agree_on_every_option(opts):
+    graph, s, g = _fig23()
+    goals = [g, g - 3, g - 3 * graph.nx]
+    if opts.get("class_key") == "group":
+        opts = {**opts, "goal_groups": [0, 1, 1]}
+    res = []
+    for engine in ("python", "compiled"):
+        S = AugmentedSearch(graph, s, goals, engine=engine, **opts)
+        res.append((_fc(S), _stats(S.stats), None if S.cell_counts is None else list(S.cell_counts)))
+    assert res[0][0], "the search found nothing"
+    assert res[0] == res[1]
+
+
+def plain_max(search):
+    found = list(search)
+    search.found_list = found
+    return found[-1].cost
+
+
+def test_group_modulo_ones_merges_classes_that_differ_by_ones():
+    w = load_world(ROOT / "maps/two_blocks.yaml")
+    graph = build_graph(w, None, None, 0.0)
+    s, g = graph.vertex_at(w.robots[0].start), graph.vertex_at(w.robots[0].goal)
+    n = graph.rays.n
+    plain = AugmentedSearch(graph, s, [g], invariant="homology", k=10, engine="python")
+    mod = AugmentedSearch(graph, s, [g], invariant="homology", k=None, bound=plain_max(plain), class_key="group",
+                          goal_groups=[0], group_modulo_ones=[True], engine="python")
+    a, b = plain.found_list, list(mod)
+    canon = {tuple(x - f.signature[0] for x in f.signature) for f in a}
+    assert len(b) == len(canon) < len(a)
+    assert {f.signature for f in b} == canon and all(f.signature[0] == 0 and len(f.signature) == n for f in b)
+
+
+@pytest.mark.parametrize("engine", ["python", "compiled"])
+def test_resumable_search_pauses_at_its_bound_and_continues(engine):
+    graph, s, g = _fig23()
+    full = _fc(AugmentedSearch(graph, s, [g], k=8, engine="python"))
+    S = AugmentedSearch(graph, s, [g], k=8, engine=engine, resumable=True, bound=full[0][0] + 1e-6)
+    got, pauses = [], 0
+    for item in S:
+        if item is None:
+            pauses += 1
+            assert S.frontier > S.bound.value
+            assert all(c[0] >= S.bound.value - 1e-9 for c in full[len(got):])
+            S.bound.value = S.frontier + 1.0
+            continue
+        got.append(item)
+    assert pauses >= 2
+    assert [c[:2] for c in _fc(got)] == [c[:2] for c in full]
+
+
+@pytest.mark.parametrize("engine", ["python", "compiled"])
+def test_live_bound_lowered_during_the_search_stops_it(engine):
+    graph, s, g = _fig23()
+    S = AugmentedSearch(graph, s, [g], k=None, engine=engine)
+    it = iter(S)
+    first = next(it)
+    S.bound.value = first.cost + 0.5
+    rest = list(it)
+    assert all(f.cost <= first.cost + 0.5 for f in rest)
+    assert S.stats.max_cost_reached and not S.stats.exhausted
+
+
+def test_separate_robot_searches_agree_between_engines():
+    from test_separate_fixtures import SMALL, world_from
+
+    from topocli.separate.problem import build_problem
+    from topocli.separate.search import RobotSearch
+
+    problem = build_problem(world_from(SMALL))
+    for robot in (0, 1):
+        out = []
+        for engine in ("python", "compiled"):
+            S = RobotSearch(problem, robot, max_states=20_000, engine=engine, count_cells=True)
+            marks = [(round(b.cost, 9), b.side, b.word, b.vertex, tuple(b.vertices), b.down_key) for b in S]
+            out.append((marks, _stats(S.stats), S.cell_counts))
+        assert len(out[0][0]) > 5
+        assert out[0] == out[1]
+        word = out[0][0][3][2]
+        side = out[0][0][3][1]
+        one = [next(iter(RobotSearch(problem, robot, target=word, target_side=side, engine=e)))
+               for e in ("python", "compiled")]
+        assert one[0] == one[1] and one[0].word == word
+
+
+@pytest.mark.parametrize("engine", ["python", "compiled"])
+def test_a_start_signature_with_a_repeat_finds_nothing_under_no_repeat(engine):
+    graph, s, g = _fig23()
+    S = AugmentedSearch(graph, s, [g], k=3, start_letters=(1, 1), no_repeat=True, engine=engine)
+    assert list(S) == [] and S.stats.exhausted and S.stats.expanded == 0

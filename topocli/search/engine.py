@@ -28,7 +28,8 @@ Bounds
     ``bound`` is a float (fixed) or a :class:`Bound` whose ``.value`` the caller may change while
     the search runs (another thread, or another process through shared memory: the compiled
     engine re-reads it every 16,384 expansions). A popped state with f > bound ends the search
-    (``stats.max_cost_reached``), or, with ``resumable=True``, is put back and ``None`` is
+    (``stats.max_cost_reached``, also set when a state was not pushed for the bound, so
+    ``exhausted`` means no class exists beyond those found), or, with ``resumable=True``, is put back and ``None`` is
     yielded (``s.frontier`` = that f, a lower bound on every later class): iterating again
     continues, typically after the caller raised the bound. Without ``resumable``, states with
     f > bound are not even pushed.
@@ -210,7 +211,8 @@ class AugmentedSearch:
             self.modulo_ones = [bool(mods[i]) if i < len(mods) else False for i in range(n_groups)]
             if any(self.modulo_ones) and invariant != "homology":
                 raise ValueError("group_modulo_ones compares H vectors: use invariant='homology'")
-        self.bound = bound if isinstance(bound, Bound) else Bound(float(bound))
+        # Anything with a float ``.value`` is a live bound (Bound, multiprocessing.RawValue('d')).
+        self.bound = bound if hasattr(bound, "value") else Bound(float(bound))
         self.max_states = max_states
         self.no_repeat = no_repeat
         self.prune = prune
@@ -355,8 +357,8 @@ class AugmentedSearch:
                 f, ng, key = pop_stack()
             elif heap:
                 f, ng, key = heappop(heap)
-            else:
-                stats.exhausted = True
+            else:  # exhausted, unless states were left out for the bound
+                stats.exhausted = not stats.max_cost_reached
                 break
             gk = -ng
             if gk > g[key]:
@@ -419,6 +421,7 @@ class AugmentedSearch:
                         hu = hw
                 f2 = g2 + hu
                 if f2 > push_bound:
+                    stats.max_cost_reached = True
                     continue
                 k2 = w2 * N + u
                 old = g.get(k2)

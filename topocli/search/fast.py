@@ -209,7 +209,7 @@ def step(mask, offs, costs, let_idx, let_ptr, let_vals, h, is_goal, tail_idx, ta
         elif len(heap) > 0:
             f, ng, key = heapq.heappop(heap)
         else:
-            scal[4] = 1
+            scal[4] = 1 - scal[5]
             break
         gk = -ng
         if gk > g[key]:
@@ -285,6 +285,7 @@ def step(mask, offs, costs, let_idx, let_ptr, let_vals, h, is_goal, tail_idx, ta
             g2 = gk + costs[d]
             f2 = g2 + hu
             if f2 > push_bound:
+                scal[5] = 1
                 continue
             k2 = w2 * N + u
             old = g.get(k2, np.inf)

@@ -23,7 +23,8 @@ from typing import Literal
 
 from topocli.separate.pairs import CostOrder, PairIndex, lower_bound_other, pair_key, robot_vector
 from topocli.separate.problem import Problem
-from topocli.separate.search import Bookmark, Bound, RobotSearch, RobotSearchStats
+from topocli.search.engine import Bound, SearchStats
+from topocli.separate.search import Bookmark, RobotSearch
 
 Workers = Literal["processes", "threads", "serial"]
 
@@ -42,7 +43,7 @@ class DecoupledOutcome:
     """What the decoupled planner returns."""
 
     best: PairSolution | None
-    stats: list[RobotSearchStats]
+    stats: list[SearchStats]
     bookmarks: list[list[tuple[float, int]]]
     pairs_checked: int
     cell_counts: list[list[int] | None] = field(default_factory=lambda: [None, None])
@@ -51,12 +52,7 @@ class DecoupledOutcome:
 
 
 def _make_search(problem: Problem, robot: int, bound, max_states: int | None, count: bool) -> RobotSearch:
-    g = problem.graph
-    h = [min(a, b) for a, b in zip(problem.dist[robot][1].tolist(), problem.dist[robot][2].tolist())]
-    return RobotSearch(graph=g, robot=robot, start=problem.start_v[robot],
-                       start_letters=problem.stub_letters[robot], side_of=problem.side_of,
-                       down_key=problem.down_key, heuristic=h, bound=bound, max_states=max_states,
-                       count_cells=count)
+    return RobotSearch(problem, robot, bound=bound, max_states=max_states, count_cells=count)
 
 
 class _Matcher:
@@ -139,7 +135,7 @@ def _serial(problem: Problem, matcher: _Matcher, max_states, count_cells) -> Dec
         b = heads[k]
         if b.cost > matcher.bound(k):  # type: ignore[union-attr]
             heads[k] = None
-            searches[k].stats.bounded = True
+            searches[k].stats.max_cost_reached = True
             continue
         matcher.receive(b)  # type: ignore[arg-type]
         for i in range(2):

@@ -28,7 +28,8 @@ from typing import Literal
 
 from topocli.separate.conditions import separates
 from topocli.separate.problem import LEFT, RIGHT, Problem
-from topocli.topology.homotopy import hurewicz, inverse, reduce_word
+from topocli.search.engine import SearchStats, trace_back
+from topocli.topology.homotopy import TwoSidedWords, hurewicz, inverse, reduce_word
 
 
 @dataclass
@@ -38,44 +39,9 @@ class JointOutcome:
     cost: float | None
     paths: tuple[list[int], list[int]] | None
     cable_word: tuple[int, ...] | None
-    expanded: int = 0
-    pushed: int = 0
-    truncated: bool = False
-    exhausted: bool = False
+    stats: SearchStats = field(default_factory=SearchStats)
     words: int = 0
     cell_counts: list[int] | None = field(default=None, repr=False)
-
-
-class _Words:
-    """Interned reduced words with O(1) amortised prepend and append (both cached)."""
-
-    def __init__(self) -> None:
-        self.words: list[tuple[int, ...]] = []
-        self.ids: dict[tuple[int, ...], int] = {}
-        self.pre: dict[tuple[int, tuple[int, ...]], int] = {}
-        self.app: dict[tuple[int, tuple[int, ...]], int] = {}
-
-    def intern(self, w: tuple[int, ...]) -> int:
-        i = self.ids.get(w)
-        if i is None:
-            i = len(self.words)
-            self.words.append(w)
-            self.ids[w] = i
-        return i
-
-    def prepend(self, i: int, letters: tuple[int, ...]) -> int:
-        k = (i, letters)
-        r = self.pre.get(k)
-        if r is None:
-            r = self.pre[k] = self.intern(reduce_word((*letters, *self.words[i])))
-        return r
-
-    def append(self, i: int, letters: tuple[int, ...]) -> int:
-        k = (i, letters)
-        r = self.app.get(k)
-        if r is None:
-            r = self.app[k] = self.intern(reduce_word((*self.words[i], *letters)))
-        return r
 
 
 def plan_joint(problem: Problem, max_states: int | None = 3_000_000,
@@ -97,8 +63,7 @@ def plan_joint(problem: Problem, max_states: int | None = 3_000_000,
     g_ = problem.graph
     N = g_.n_cells
     mask, letters = g_.mask, g_.letters
-    offs, costs = g_.offsets(), g_.step_costs()
-    dirs_of = [tuple((d, offs[d], costs[d]) for d in range(8) if m >> d & 1) for m in range(256)]
+    dirs_of = g_.move_table()
     if heuristic == "grid":
         dl1, dr1 = problem.dist[0][LEFT].tolist(), problem.dist[0][RIGHT].tolist()
         dl2, dr2 = problem.dist[1][LEFT].tolist(), problem.dist[1][RIGHT].tolist()
@@ -109,7 +74,7 @@ def plan_joint(problem: Problem, max_states: int | None = 3_000_000,
         dr1 = dr2 = [max(0.0, xr - x) for x in xs.tolist()]
     side_of = problem.side_of
     kinds, enclose, n = problem.kinds, problem.enclose, problem.n
-    words = _Words()
+    words = TwoSidedWords()
     inv_letters = {k: inverse(v) for k, v in letters.items()}
     w0 = words.intern(reduce_word((*inverse(problem.stub_letters[0]), *problem.cable_word,
                                    *problem.stub_letters[1])))
@@ -200,20 +165,14 @@ def plan_joint(problem: Problem, max_states: int | None = 3_000_000,
                 pushed += 1
     else:
         exhausted = True
-    out = JointOutcome(cost=None, paths=None, cable_word=None, expanded=expanded, pushed=pushed,
-                       truncated=truncated, exhausted=exhausted, words=len(words.words), cell_counts=counts)
+    out = JointOutcome(cost=None, paths=None, cable_word=None, words=len(words.words), cell_counts=counts,
+                       stats=SearchStats(expanded=expanded, pushed=pushed, truncated=truncated,
+                                         exhausted=exhausted, found=int(found >= 0)))
     if found < 0:
         return out
-    p1: list[int] = []
-    p2: list[int] = []
-    kk = found
-    while kk != -1:
-        rest = (kk // 2) % NN
-        p1.append(rest // N)
-        p2.append(rest % N)
-        kk = parent[kk]
-    p1.reverse()
-    p2.reverse()
+    rests = [(kk // 2) % NN for kk in trace_back(parent, found)]
+    p1 = [r // N for r in rests]
+    p2 = [r % N for r in rests]
     out.cost = g[found] + problem.stub_cost[0] + problem.stub_cost[1]
     out.paths = (_dedupe(p1), _dedupe(p2))
     out.cable_word = words.words[found // 2 // NN]

@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from topocli.errors import InputError
-from topocli.search.astar import plain_distances
+from topocli.search.distances import plain_distances
 from topocli.search.classes import build_graph
 from topocli.search.graph import GridGraph
 from topocli.separate.conditions import Enclose, separating_targets

@@ -106,10 +106,8 @@ def class_searcher(problem: Problem, geo: RayGeometry, robot: int, target: tuple
         rep = (sorted_x[i - 1] if i > 0 else -math.inf, sorted_x[i] if i < problem.n else math.inf)
         sides_of_interval.append(tuple(geo.x[j] < rep[1] and geo.x[j] <= rep[0] for j in range(problem.n)))
     cache: dict[tuple[int, int], tuple[float, float, tuple]] = {}
-    search = RobotSearch(graph=g_, robot=robot, start=problem.start_v[robot],
-                         start_letters=problem.stub_letters[robot], side_of=problem.side_of,
-                         down_key=problem.down_key, heuristic=problem.dist[robot][side].tolist(),
-                         max_states=max_states, target=target, target_side=side, resumable=resumable)
+    search = RobotSearch(problem, robot, max_states=max_states, target=target, target_side=side,
+                         resumable=resumable)
     table = search.table
 
     def hval(u: int, w: int) -> float:
@@ -121,7 +119,7 @@ def class_searcher(problem: Problem, geo: RayGeometry, robot: int, target: tuple
         fx, ch, cons = t
         return math.hypot(abs(xs[u] - fx) + ch, vertical_travel(cons, ys[u]))
 
-    search.word_heuristic = hval
+    search.set_word_heuristic(hval)
     return search
 
 

@@ -90,9 +90,9 @@ def separate(world: World, req: SeparateRequest) -> SeparateResult:
         from topocli.separate.joint import plan_joint
 
         out = plan_joint(problem, budget, req.joint_heuristic, req.joint_reduce_order)
-        searches.append(SearchStat(name="joint", expanded=out.expanded, truncated=out.truncated,
-                                   exhausted=out.exhausted))
-        truncated = out.truncated
+        searches.append(SearchStat(name="joint", expanded=out.stats.expanded, truncated=out.stats.truncated,
+                                   exhausted=out.stats.exhausted))
+        truncated = out.stats.truncated
         cell_counts = [out.cell_counts]
         if out.paths is not None:
             cells = out.paths

@@ -204,3 +204,36 @@ class VectorTable:
 
     def vector(self, w: int) -> tuple[int, ...]:
         return self.vectors[w]
+
+
+class TwoSidedWords:
+    """Interned reduced words with O(1) amortised prepend and append (both cached): the cable's
+    word in the joint search, changed at both ends."""
+
+    def __init__(self) -> None:
+        self.words: list[tuple[int, ...]] = []
+        self.ids: dict[tuple[int, ...], int] = {}
+        self.pre: dict[tuple[int, tuple[int, ...]], int] = {}
+        self.app: dict[tuple[int, tuple[int, ...]], int] = {}
+
+    def intern(self, w: tuple[int, ...]) -> int:
+        i = self.ids.get(w)
+        if i is None:
+            i = len(self.words)
+            self.words.append(w)
+            self.ids[w] = i
+        return i
+
+    def prepend(self, i: int, letters: tuple[int, ...]) -> int:
+        k = (i, letters)
+        r = self.pre.get(k)
+        if r is None:
+            r = self.pre[k] = self.intern(reduce_word((*letters, *self.words[i])))
+        return r
+
+    def append(self, i: int, letters: tuple[int, ...]) -> int:
+        k = (i, letters)
+        r = self.app.get(k)
+        if r is None:
+            r = self.app[k] = self.intern(reduce_word((*self.words[i], *letters)))
+        return r
