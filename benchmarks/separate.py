@@ -99,16 +99,16 @@ def run_one(world: str, planner: str, order: str) -> dict:
 import json, resource, time, sys
 from topocli.world.load import load_world
 from topocli.separate.models import SeparateRequest
-from topocli.separate.solve import separate
+from topocli.separate.solve import solve
 w = load_world(__import__('pathlib').Path({str(MAPS / (world + '.yaml'))!r}))
 t = time.perf_counter()
-r = separate(w, SeparateRequest(planner={planner!r}, cost_order={order!r}))
+r = solve(w, SeparateRequest(planner={planner!r}, cost_order={order!r}))
 dt = time.perf_counter() - t
 self_kb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 kids_kb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
 print(json.dumps({{"status": r.status, "cost": r.cost, "seconds": dt, "search_seconds": r.stats.seconds,
                   "states": [s.expanded for s in r.stats.searches], "searches": len(r.stats.searches),
-                  "verified": r.verification.ok,
+                  "verified": r.verification.passed,
                   "peak_mb": self_kb / 1024 + sum(r.stats.worker_peak_mib) if r.stats.worker_peak_mib
                   else max(self_kb, kids_kb) / 1024}}))
 """
@@ -129,6 +129,9 @@ def main() -> None:
             (MAPS / f"{spec[0]}.yaml").write_text(make_world(*spec), encoding="utf-8")
             print(f"wrote {MAPS / (spec[0] + '.yaml')}")
         return
+    # Compile the search kernel into numba's on-disk cache first, so no row pays for compiling.
+    subprocess.run([sys.executable, "-c", "from topocli.search.classes import warm_up; warm_up()"], cwd=ROOT,
+                   check=True)
     header = ("world", "planner", "order", "status", "cost", "states per search", "search s", "total s",
               "peak MiB", "verified", "thesis")
     rows = []

@@ -172,7 +172,7 @@ def test_no_repeat_and_max_states():
 def test_every_path_is_verified_and_disk_robot_keeps_clearance():
     world = load_world(ROOT / "maps" / "corridor_disk_robot.yaml")
     r = find_classes(world, ClassesRequest(k=4))
-    assert r.verification.ok and r.verification.checked == 4
+    assert r.verification.passed and r.verification.checked == 4
     for c in r.classes:
         assert c.verification.clearance >= 0.3 - 1e-9
         assert c.path[0] == tuple(world.robots[0].start) and c.path[-1] == tuple(world.robots[0].goal)

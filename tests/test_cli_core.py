@@ -60,7 +60,7 @@ def test_classes_golden(tmp_path, world, args, golden):
     assert r.returncode == 0, r.stderr
     assert {"plan.json", "manifest.json", "plot.png", "inputs"} <= {p.name for p in out.iterdir()}
     plan = json.loads((out / "plan.json").read_text())
-    assert plan["schema"] == "topocli.classes/1" and plan["verification"]["ok"]
+    assert plan["schema"] == "topocli.classes/1" and plan["verification"]["passed"]
     expected = json.loads((GOLDEN / golden).read_text())
     assert_same_classes(plan, expected)
     manifest = json.loads((out / "manifest.json").read_text())

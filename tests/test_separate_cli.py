@@ -39,7 +39,7 @@ def test_ok_run_writes_folder_and_json(app, tmp_path: Path) -> None:
     assert res.exit_code == 0, res.output
     plan = json.loads((out / "plan.json").read_text())
     assert plan["schema"] == "topocli.separate/1" and plan["status"] == "optimal"
-    assert plan["verification"]["ok"] and len(plan["robots"]) == 2
+    assert plan["verification"]["passed"] and len(plan["robots"]) == 2
     assert (out / "plot.png").stat().st_size > 10_000 and (out / "manifest.json").exists()
     assert json.loads(res.stdout[res.stdout.index("{"):])["cost"] == plan["cost"]
 
@@ -77,7 +77,10 @@ def test_bad_option_exits_2(app, tmp_path: Path) -> None:
 def test_no_configuration_within_limits_exits_3(app, tmp_path: Path) -> None:
     res, out = _run(app, tmp_path, SMALL, "--max-states", "20", "--workers", "serial")
     assert res.exit_code == 3, res.output
-    assert json.loads((out / "plan.json").read_text())["status"] == "infeasible"
+    plan = json.loads((out / "plan.json").read_text())
+    # the budget, not the world, ended it: truncated (never "infeasible"), with the note to raise it
+    assert plan["status"] == "truncated" and any("--max-states" in n for n in plan["notes"])
+    assert plan["verification"]["passed"] is False
 
 
 def test_schema_hook() -> None:
@@ -110,10 +113,10 @@ def test_geojson_world_with_cable_role(app, tmp_path: Path) -> None:
     assert res.exit_code == 0, res.output
     plan = json.loads((tmp_path / "run" / "plan.json").read_text())
     from topocli.separate.models import SeparateRequest
-    from topocli.separate.solve import separate
+    from topocli.separate.solve import solve as separate
 
     ref = separate(w, SeparateRequest(workers="serial"))
-    assert plan["verification"]["ok"] and abs(plan["cost"] - ref.cost) < 1e-5
+    assert plan["verification"]["passed"] and abs(plan["cost"] - ref.cost) < 1e-5
     assert plan["cable"]["initial_h"] == ref.cable.initial_h
 
 

@@ -12,7 +12,7 @@ from topocli.separate.heuristic import word_bound
 from topocli.separate.models import SeparateRequest
 from topocli.separate.problem import build_problem
 from topocli.separate.sequential import class_search, plan_sequential, problem_geometry
-from topocli.separate.solve import separate
+from topocli.separate.solve import solve as separate
 
 
 @pytest.fixture(scope="module")
@@ -38,7 +38,7 @@ def test_three_planners_agree_on_the_optimal_cost(results) -> None:
 def test_every_plan_is_verified(results) -> None:
     for r in results.values():
         v = r.verification
-        assert v.ok, v.problems
+        assert v.passed, v.problems
         assert v.separates and v.h_matches and v.H_matches and v.tightened_h_matches
         assert r.enclosed_colour in ("red", "blue")
         kinds = {p.object: p.kind for p in r.reference_points}
@@ -65,7 +65,7 @@ def test_decoupled_modes_and_orders(world) -> None:
 def test_enclose_option_is_respected(world) -> None:
     for colour in ("red", "blue"):
         r = separate(world, SeparateRequest(planner="decoupled", enclose=colour, workers="serial"))
-        assert r.status == "optimal" and r.enclosed_colour == colour and r.verification.ok
+        assert r.status == "optimal" and r.enclosed_colour == colour and r.verification.passed
 
 
 def test_class_bound_is_admissible(world) -> None:
@@ -107,7 +107,7 @@ def test_thesis_30x30_joint_and_decoupled_agree() -> None:
     dec = separate(w, SeparateRequest(planner="decoupled"))
     assert joint.status == dec.status == "optimal"
     assert math.isclose(joint.cost, dec.cost, abs_tol=1e-6)
-    assert joint.verification.ok and dec.verification.ok
+    assert joint.verification.passed and dec.verification.passed
 
 
 def _bench_module():
@@ -133,9 +133,9 @@ def test_planners_agree_on_random_worlds(seed: int) -> None:
     d = separate(w, SeparateRequest(planner="decoupled", workers="serial"))
     j = separate(w, SeparateRequest(planner="joint"))
     s = separate(w, SeparateRequest(planner="sequential"))
-    assert d.verification.ok and j.verification.ok and s.verification.ok
+    assert d.verification.passed and j.verification.passed and s.verification.passed
     assert math.isclose(d.cost, j.cost, abs_tol=1e-6)
     assert s.cost >= d.cost - 1e-6  # the sequential candidates are a subset (no ray twice)
     dm = separate(w, SeparateRequest(planner="decoupled", cost_order="max", workers="serial"))
     sm = separate(w, SeparateRequest(planner="sequential", cost_order="max"))
-    assert sm.cost >= dm.cost - 1e-6 and dm.verification.ok and sm.verification.ok
+    assert sm.cost >= dm.cost - 1e-6 and dm.verification.passed and sm.verification.passed

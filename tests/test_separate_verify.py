@@ -8,7 +8,7 @@ import pytest
 from test_separate_fixtures import SMALL, world_from
 from topocli.separate.models import SeparateRequest
 from topocli.separate.problem import LEFT, RIGHT, build_problem
-from topocli.separate.solve import separate
+from topocli.separate.solve import solve as separate
 from topocli.separate.verify import check_loop
 
 
@@ -34,7 +34,7 @@ def test_good_plan_passes(setup) -> None:
     world, problem, result = setup
     p1, p2 = (np.asarray(r.path) for r in result.robots)
     v = _check(world, problem, p1, p2, result, tightened=np.asarray(result.cable.polyline))
-    assert v.ok, v.problems
+    assert v.passed, v.problems
     assert [-w for w in v.winding] == result.cable.H_closed
 
 
@@ -45,7 +45,7 @@ def test_non_separating_paths_are_caught(setup) -> None:
     p1 = np.array([problem.starts[0], (0.5, 8.2)])
     p2 = np.array([problem.starts[1], (15.5, 8.2)])
     v = _check(world, problem, p1, p2, result)
-    assert not v.ok and not v.separates
+    assert not v.passed and not v.separates
     ids = [ob.id for ob in world.obstacles]
     assert {i for i, w in zip(ids, v.winding) if w} == {"R1", "B4"}
     assert not v.enclosed_matches and not v.h_matches
@@ -56,7 +56,7 @@ def test_swapped_path_and_wrong_claims_are_caught(setup) -> None:
     p1, p2 = (np.asarray(r.path) for r in result.robots)
     wrong_h = list(result.cable.h) + [1]
     v = _check(world, problem, p1, p2, result, reported_h=wrong_h, reported_enclosed=["R1"])
-    assert not v.ok and not v.h_matches and not v.enclosed_matches and v.separates
+    assert not v.passed and not v.h_matches and not v.enclosed_matches and v.separates
 
 
 def test_colliding_path_and_wrong_tight_cable_are_caught(setup) -> None:
@@ -64,4 +64,4 @@ def test_colliding_path_and_wrong_tight_cable_are_caught(setup) -> None:
     p1, p2 = (np.asarray(r.path) for r in result.robots)
     through = np.vstack([p1[:1], [[4.3, 5.2 + 2.0]], [[4.3, 3.0]], p1[1:]])  # crosses disk R1
     v = _check(world, problem, through, p2, result, tightened=np.array([p1[-1], p2[-1]]))
-    assert not v.ok and not v.paths_collision_free and not v.tightened_h_matches
+    assert not v.passed and not v.paths_collision_free and not v.tightened_h_matches

@@ -32,7 +32,7 @@ def separate(
 
     def compute():
         from topocli.separate.models import SeparateRequest
-        from topocli.separate.solve import separate as solve
+        from topocli.separate.solve import solve
         from topocli.world.load import load_world
 
         for name, value, allowed in (("--planner", planner, PLANNERS), ("--cost-order", cost_order, ("sum", "max")),

@@ -40,7 +40,7 @@ def plot_separate(result: SeparateResult, world: World, path: Path) -> None:
         t = np.asarray(result.cable.polyline)
         ax.plot(t[:, 0], t[:, 1], color="black", lw=1.4, ls="--",
                 label=f"final cable (tight, {result.cable.length:.2f})  H+arc={result.cable.H_closed}")
-    ver = "verified" if result.verification.ok else "VERIFICATION FAILED"
+    ver = "verified" if result.verification.passed else "VERIFICATION FAILED"
     cost = f"{result.cost:.3f}" if result.cost is not None else "-"
     ax.set_title(f"{result.world}: {result.planner} ({result.cost_order}) {result.status}, cost {cost}, "
                  f"encloses {result.enclosed_colour or '-'} ({ver})", fontsize=9)

@@ -10,6 +10,7 @@ import numpy as np
 from pydantic import BaseModel, Field
 
 from topocli.errors import InputError
+from topocli.result import Check, ResultBase, Status, Verification
 from topocli.search.engine import AugmentedSearch, FoundClass
 from topocli.search.graph import GridGraph, build_grid_graph
 from topocli.topology.homotopy import format_word, hurewicz, parse_word
@@ -19,6 +20,9 @@ from topocli.world.grid import occupancy_grid
 from topocli.world.model import World
 
 Invariant = Literal["homotopy", "homology"]
+# Expanded states a search may use unless --max-states says otherwise: about 2 GiB at the
+# compiled engine's ~100 bytes per state, and ~1 min; a run that hits it ends `truncated`.
+DEFAULT_MAX_STATES = 20_000_000
 
 
 class ClassesRequest(BaseModel):
@@ -81,19 +85,25 @@ class SearchStatsModel(BaseModel):
     max_cost_reached: bool
 
 
-class Verification(BaseModel):
-    ok: bool
-    checked: int
-    method: str = ("H and h recomputed from each path's coordinates with exact ray crossings; "
-                   "H differences re-derived from winding numbers of the complex form (eq. 2.2.1); "
-                   "clearance to every obstacle and blocked cell measured with shapely")
+METHOD = ("H and h recomputed from each path's coordinates with exact ray crossings; "
+          "H differences re-derived from winding numbers of the complex form (eq. 2.2.1); "
+          "clearance to every obstacle and blocked cell measured with shapely")
 
 
-class ClassesResult(BaseModel):
-    """Result of `topocli classes` (schema topocli.classes/1)."""
+class ClassesVerification(Verification):
+    """The envelope's verification plus how many classes were checked."""
+
+    checked: int = 0
+    method: str = METHOD
+
+
+class ClassesResult(ResultBase):
+    """Result of `topocli classes` (schema topocli.classes/1); status ``ok``, ``infeasible`` (no
+    class within the limits), ``truncated`` (the state budget ended the search before the K
+    classes or the target were found) or ``unverified``."""
 
     schema_: str = Field("topocli.classes/1", alias="schema")
-    status: Literal["ok", "infeasible"]
+    status: Status
     world: str
     invariant: Invariant
     start: tuple[float, float]
@@ -105,10 +115,8 @@ class ClassesResult(BaseModel):
     grid: GridInfo
     classes: list[PathClass]
     stats: SearchStatsModel
-    verification: Verification
+    verification: ClassesVerification
     notes: list[str] = Field(default_factory=list)
-
-    model_config = {"populate_by_name": True}
 
 
 def parse_class_spec(text: str, n: int, field: str = "--class") -> tuple[str, tuple[int, ...]]:
@@ -217,6 +225,7 @@ def find_classes(world: World, req: ClassesRequest, progress=None) -> ClassesRes
         Optional callback receiving the count of expanded states now and then.
     """
     start, goal, radius = robot_endpoints(world, req)
+    budget = req.max_states or DEFAULT_MAX_STATES
     graph = build_graph(world, req.resolution, req.connectivity, radius)
     n = graph.rays.n
     sv = endpoint_vertex(graph, world, start, "start")
@@ -248,7 +257,7 @@ def find_classes(world: World, req: ClassesRequest, progress=None) -> ClassesRes
                              hint="give an h-word, or use --invariant homology")
     search = AugmentedSearch(graph, sv, [gv], k=req.k, invariant=invariant,
                              bound=req.max_cost if req.max_cost is not None else math.inf,
-                             no_repeat=req.no_repeat, max_states=req.max_states,
+                             no_repeat=req.no_repeat, max_states=budget,
                              heuristic=req.heuristic, prune=req.prune, start_letters=start_letters,
                              goal_letters={gv: goal_letters}, progress=progress,
                              target=target_sig, exclude=frozenset(excluded))
@@ -281,7 +290,8 @@ def find_classes(world: World, req: ClassesRequest, progress=None) -> ClassesRes
         notes.append(f"reference point of {m.obstacle} moved from ({m.old[0]:.6g}, {m.old[1]:.6g}) to "
                      f"({m.new[0]:.6g}, {m.new[1]:.6g}) so that no grid vertex lies on its ray")
     if st.truncated:
-        notes.append(f"search stopped at --max-states {req.max_states}: more classes may exist")
+        notes.append(f"search stopped at its budget of {budget:,} expanded states: more classes may exist "
+                     "(raise it with --max-states)")
     if req.target is None and len(classes) < req.k and not st.truncated:
         notes.append(f"only {len(classes)} class(es) exist within the limits (asked for {req.k})")
     if req.target is not None and not classes:
@@ -292,8 +302,16 @@ def find_classes(world: World, req: ClassesRequest, progress=None) -> ClassesRes
     refs = [ReferencePoint(obstacle=ob.id, point=(float(p[0]), float(p[1])), moved_from=moved.get(ob.id))
             for ob, p in zip(world.obstacles, graph.rays.points)]
     occ = graph.occupancy
+    wanted = 1 if req.target is not None else req.k
+    if len(classes) < wanted and st.truncated:
+        status = "truncated"  # the budget, not the world, ended the search
+    else:
+        status = "ok" if classes else "infeasible"
+    checks = [_check("signature", [c.rank for c in classes if not c.verification.signature_ok]),
+              _check("collision_free", [c.rank for c in classes if not c.verification.collision_free]),
+              _check("winding", [c.rank for c in classes if c.verification.winding_check_ok is False])]
     return ClassesResult(
-        status="ok" if classes else "infeasible", world=world.name, invariant=invariant,
+        status=status, world=world.name, invariant=invariant,
         start=start, goal=goal, k=req.k, target=target_info, ray_direction=world.ray_direction,
         reference_points=refs,
         grid=GridInfo(resolution=occ.resolution, connectivity=graph.connectivity, nx=graph.nx, ny=graph.ny,
@@ -302,8 +320,13 @@ def find_classes(world: World, req: ClassesRequest, progress=None) -> ClassesRes
         stats=SearchStatsModel(expanded=st.expanded, pushed=st.pushed, pruned=st.pruned,
                                truncated=st.truncated, exhausted=st.exhausted,
                                max_cost_reached=st.max_cost_reached),
-        verification=Verification(ok=all(c.verification.ok for c in classes), checked=len(classes)),
-        notes=notes)
+        verification=ClassesVerification(passed=all(c.passed for c in checks), checks=checks, checked=len(classes)),
+        notes=notes).finalize()
+
+
+def _check(name: str, failed_ranks: list[int]) -> Check:
+    return Check(name=name, passed=not failed_ranks,
+                 detail=f"failed for class(es) {failed_ranks}" if failed_ranks else "")
 
 
 def _endpoint_cost(graph: GridGraph, fc: FoundClass, start, goal) -> float:

@@ -6,6 +6,8 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, PrivateAttr
 
+from topocli.result import Check, ResultBase, Status, Verification
+
 Planner = Literal["joint", "decoupled", "sequential"]
 
 
@@ -73,8 +75,9 @@ class SeparateStats(BaseModel):
     worker_peak_mib: list[float] = Field(default_factory=list, description="peak RSS of each search process")
 
 
-class SeparateVerification(BaseModel):
-    ok: bool
+class SeparateVerification(Verification):
+    """The envelope's verification (``passed``, named ``checks``) plus what the checks measured."""
+
     winding: list[int] = Field(default_factory=list, description="winding number of the check loop about each object")
     separates: bool = False
     enclosed_colour: str | None = None
@@ -91,6 +94,12 @@ class SeparateVerification(BaseModel):
                    "h recomputed from the coordinates of -tau1.C.tau2 and of the tightened cable with exact ray "
                    "crossings; clearances measured with shapely")
 
+    @classmethod
+    def no_plan(cls) -> "SeparateVerification":
+        """The verification of a result without a plan: nothing to check, so not passed."""
+        return cls(passed=False, checks=[Check(name="plan", passed=False, detail="no plan to verify")],
+                   problems=["no plan"])
+
 
 class ReferencePointInfo(BaseModel):
     object: str
@@ -98,13 +107,15 @@ class ReferencePointInfo(BaseModel):
     point: tuple[float, float]
 
 
-class SeparateResult(BaseModel):
-    """Result of `topocli separate` (schema topocli.separate/1)."""
+class SeparateResult(ResultBase):
+    """Result of `topocli separate` (schema topocli.separate/1); status ``optimal``, ``feasible``
+    (a budget stopped a search after a plan was found), ``truncated`` (a budget stopped the
+    planner before any plan), ``infeasible`` (no plan exists) or ``unverified``."""
 
     model_config = ConfigDict(populate_by_name=True)
 
     schema_: str = Field("topocli.separate/1", alias="schema")
-    status: Literal["optimal", "feasible", "infeasible"]
+    status: Status
     world: str
     planner: Planner
     cost_order: Literal["sum", "max"]

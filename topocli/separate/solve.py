@@ -47,11 +47,11 @@ def _no_plan(world: World, req: SeparateRequest, problem: Problem, seconds: floa
                                                                point=(float(p[0]), float(p[1])))
                                             for ob, p in zip(world.obstacles, problem.rays.points)],
                           stats=SeparateStats(seconds=seconds, searches=[], states_expanded=0),
-                          verification=SeparateVerification(ok=False, problems=["no plan"]),
+                          verification=SeparateVerification.no_plan(),
                           notes=list(problem.notes) + notes)
 
 
-def separate(world: World, req: SeparateRequest) -> SeparateResult:
+def solve(world: World, req: SeparateRequest) -> SeparateResult:
     """Plan two robot paths that carry the cable into a separating configuration.
 
     Parameters
@@ -150,11 +150,12 @@ def separate(world: World, req: SeparateRequest) -> SeparateResult:
         notes.append(f"a search stopped at its budget of {budget} states (--max-states)")
     if cells is None:
         notes.append("no separating configuration found within the limits")
-        res = SeparateResult(status="infeasible", stats=stats, notes=notes,
-                             verification=SeparateVerification(ok=False, problems=["no plan"]), **base)
+        # No plan: the budget ended a search (truncated), or none exists within the limits.
+        res = SeparateResult(status="truncated" if truncated else "infeasible", stats=stats, notes=notes,
+                             verification=SeparateVerification.no_plan(), **base)
         res._cell_counts = cell_counts
         res._grid_shape = (problem.graph.ny, problem.graph.nx)
-        return res
+        return res.finalize()
 
     paths = [_polyline(problem, k, cells[k]) for k in range(2)]
     costs = [_length(p) for p in paths]
@@ -189,10 +190,10 @@ def separate(world: World, req: SeparateRequest) -> SeparateResult:
                         initial_h=list(problem.cable_word), initial_H=list(problem.cable_H),
                         polyline=[(float(x), float(y)) for x, y in tight], length=_length(tight),
                         loose_length=_length(loose))
-    if not ver.ok:
+    if not ver.passed:
         notes.append("VERIFICATION FAILED: " + "; ".join(ver.problems))
     res = SeparateResult(status=status, cost=total, robots=robots, enclosed=enclosed, enclosed_colour=colour,
                          cable=cable, stats=stats, verification=ver, notes=notes, **base)
     res._cell_counts = cell_counts
     res._grid_shape = (problem.graph.ny, problem.graph.nx)
-    return res
+    return res.finalize()

@@ -12,8 +12,10 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
+import shapely
 
 from topocli.separate.conditions import Enclose, separates
+from topocli.result import Check
 from topocli.separate.models import SeparateVerification
 from topocli.topology.homology import winding_numbers
 from topocli.topology.homotopy import hurewicz, reduce_word
@@ -99,8 +101,6 @@ def check_loop(world: World, rays: RaySet, cable: np.ndarray, path1: np.ndarray,
     t_ok, cable_free = False, False
     if tightened is not None:
         t = np.asarray(tightened, float)
-        import shapely
-
         line = shapely.LineString(t)
         cable_free = not any(line.intersects(obstacle_shape(ob)) for ob in world.obstacles)
         if not cable_free:
@@ -112,9 +112,15 @@ def check_loop(world: World, rays: RaySet, cable: np.ndarray, path1: np.ndarray,
             t_ok = False
         if not t_ok:
             problems.append("the tightened cable is not in the final cable's homotopy class")
-    ok = (ends_ok and colour is not None and enc_ok and H_ok and h_ok and paths_free
-          and (tightened is None or (t_ok and cable_free)))
-    return SeparateVerification(ok=ok, winding=wind, separates=colour is not None, enclosed_colour=colour,
+    checks = [Check(name="endpoints", passed=bool(ends_ok)),
+              Check(name="separates", passed=colour is not None, detail=f"winding numbers {list(wind)}"),
+              Check(name="enclosed", passed=bool(enc_ok)), Check(name="H_closed", passed=bool(H_ok)),
+              Check(name="h_cable", passed=bool(h_ok)),
+              Check(name="paths_collision_free", passed=bool(paths_free), detail=f"clearances {clear}")]
+    if tightened is not None:
+        checks += [Check(name="tightened_h", passed=bool(t_ok)), Check(name="cable_collision_free", passed=bool(cable_free))]
+    return SeparateVerification(passed=all(c.passed for c in checks), checks=checks, winding=wind,
+                                separates=colour is not None, enclosed_colour=colour,
                                 enclosed_matches=enc_ok, H_matches=H_ok, h_matches=h_ok,
                                 tightened_h_matches=t_ok, paths_collision_free=paths_free,
                                 cable_collision_free=cable_free, endpoints_ok=ends_ok, problems=problems)
