@@ -17,7 +17,7 @@ import numpy as np
 
 from topocli.topology.exact import cross_sign
 from topocli.topology.homotopy import inverse
-from topocli.topology.rays import RaySet
+from topocli.topology.rays import RaySet, group_letters
 from topocli.world.geometry import point_inside, reference_points
 from topocli.world.grid import Occupancy
 
@@ -221,22 +221,26 @@ def build_grid_graph(world, occupancy: Occupancy, connectivity: int = 8) -> Grid
     points, moves = _clear_ref_points(reference_points(world), world, vertex_xy,
                                       world.ray_direction, r)
     rays = RaySet(points, world.ray_direction)
-    letters: dict[int, tuple[int, ...]] = {}
-    crosses = bytearray(nx * ny)
-    offs = [dc + dr * nx for dc, dr in DIRECTIONS]
-    # Letters are computed for the four "forward" directions (0, 1, 4, 5) and mirrored.
-    for d in (0, 1, 4, 5):
-        src = np.nonzero(mask >> d & 1)[0]
-        if len(src) == 0:
-            continue
-        dst = src + offs[d]
-        xy = lambda v: np.stack([x0 + (v % nx + 0.5) * r, y0 + (v // nx + 0.5) * r], axis=1)  # noqa: E731
-        found = rays.edge_letters(xy(src), xy(dst))
-        for i, word in found.items():
-            a, b = int(src[i]), int(dst[i])
-            letters[a * 8 + d] = word
-            letters[b * 8 + OPPOSITE[d]] = inverse(word)
-            crosses[a] = 1
-            crosses[b] = 1
+    # Letters of the four "forward" directions (0, 1, 4, 5), all at once, mirrored for the others.
+    offs = np.asarray([dc + dr * nx for dc, dr in DIRECTIONS], dtype=np.int64)
+    src = [np.nonzero(mask >> d & 1)[0] for d in (0, 1, 4, 5)]
+    dirs = np.concatenate([np.full(len(s), d, dtype=np.int64) for s, d in zip(src, (0, 1, 4, 5))])
+    src_all = np.concatenate(src).astype(np.int64)
+    dst_all = src_all + offs[dirs]
+
+    cells = np.arange(nx * ny)
+    centre = np.stack([x0 + (cells % nx + 0.5) * r, y0 + (cells // nx + 0.5) * r], axis=1)
+    seg, letter = rays.edge_crossings(centre[src_all], centre[dst_all])
+    forward = group_letters(seg, letter)
+    idx = np.fromiter(forward.keys(), dtype=np.int64, count=len(forward))
+    a_key = (src_all[idx] * 8 + dirs[idx]).tolist()
+    b_key = (dst_all[idx] * 8 + np.asarray(OPPOSITE, dtype=np.int64)[dirs[idx]]).tolist()
+    words = list(forward.values())
+    letters: dict[int, tuple[int, ...]] = dict(zip(a_key, words))
+    letters.update(zip(b_key, [(-w[0],) if len(w) == 1 else inverse(w) for w in words]))
+    crossing = np.zeros(nx * ny, dtype=np.uint8)
+    crossing[src_all[idx]] = 1
+    crossing[dst_all[idx]] = 1
+    crosses = bytearray(crossing.tobytes())
     return GridGraph(occupancy=occupancy, connectivity=connectivity, rays=rays,
                      mask=mask.tolist(), letters=letters, crosses=crosses, moves=moves)

@@ -58,21 +58,21 @@ class RaySet:
         letters = self.edge_letters(np.asarray([p], float), np.asarray([q], float))
         return letters.get(0, ())
 
-    def edge_letters(self, P: np.ndarray, Q: np.ndarray) -> dict[int, tuple[int, ...]]:
-        """Letters of many segments P[i] -> Q[i] at once (vectorised over segments).
+    def edge_crossings(self, P: np.ndarray, Q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Every ray crossing of many segments P[i] -> Q[i] at once (vectorised over segments).
 
         Returns
         -------
-        dict
-            Segment index -> its letters in order along the segment; segments that cross
-            no ray are absent.
+        (segment, letter)
+            Two int arrays, one entry per crossing, sorted by segment and, within a segment,
+            in order along it.
         """
         P = np.asarray(P, dtype=float).reshape(-1, 2)
         Q = np.asarray(Q, dtype=float).reshape(-1, 2)
-        out: dict[int, list[tuple[int, int]]] = {}
+        empty = np.zeros(0, dtype=np.int64)
         if self.n == 0 or len(P) == 0:
-            return {}
-        rank = np.empty(self.n, dtype=int)
+            return empty, empty
+        rank = np.empty(self.n, dtype=np.int64)
         rank[self._lateral_order] = np.arange(self.n)
         dx, dy = self.direction
         # Float pre-filter: only segments whose lateral extent (d x p .. d x q) comes near a
@@ -82,17 +82,16 @@ class RaySet:
         lo, hi = np.minimum(lat_p, lat_q), np.maximum(lat_p, lat_q)
         slack = 1e-9 * (np.abs(P).max() + np.abs(Q).max() + np.abs(self.points).max() + 1e-300)
         zeta_lat = dx * self.points[:, 1] - dy * self.points[:, 0]
-        # Segments sorted by their lateral lower end: a ray's candidates are a slice of them,
-        # since no segment spans more than ``reach`` across.
-        by_lo = np.argsort(lo, kind="stable")
-        lo_sorted = lo[by_lo]
-        reach = float((hi - lo).max())
+        # Keep the segments whose lateral range holds some ray's line (two binary searches
+        # each into the sorted lines), then test each ray against those only.
+        lines = np.sort(zeta_lat)
+        some = np.searchsorted(lines, hi + slack, side="right") > np.searchsorted(lines, lo - slack, side="left")
+        keep = np.nonzero(some)[0]
+        lo, hi = lo[keep], hi[keep]
+        segs, letters, ranks = [], [], []
         for j in range(self.n):
             zx, zy = self.points[j]
-            a = np.searchsorted(lo_sorted, zeta_lat[j] - reach - slack, side="left")
-            b = np.searchsorted(lo_sorted, zeta_lat[j] + slack, side="right")
-            near = by_lo[a:b]
-            near = np.sort(near[hi[near] >= zeta_lat[j] - slack])
+            near = keep[(lo <= zeta_lat[j] + slack) & (hi >= zeta_lat[j] - slack)]
             if len(near) == 0:
                 continue
             sp = cross_sign(dx, dy, 0.0, 0.0, P[near, 0], P[near, 1], zx, zy)
@@ -107,21 +106,25 @@ class RaySet:
             o = cross_sign(P[cand, 0], P[cand, 1], zx, zy, Q[cand, 0], Q[cand, 1], zx, zy)
             going_right = lp[differ]  # from left to right: d x (q - p) < 0
             on_ray = np.where(going_right, o < 0, o > 0)
-            through_point = o == 0
-            if np.any(through_point):
+            if np.any(o == 0):
                 raise ValueError(f"a segment passes through reference point {j + 1} "
                                  f"({zx:.6g}, {zy:.6g}); such a path is inside an obstacle")
-            for i, right in zip(cand[on_ray].tolist(), going_right[on_ray].tolist()):
-                out.setdefault(i, []).append((rank[j], (j + 1) if right else -(j + 1)))
-        result: dict[int, tuple[int, ...]] = {}
-        for i, hits in out.items():
-            if len(hits) > 1:
-                # Parallel lines are met in the order of their lateral coordinate d x zeta. A
-                # left-to-right crossing (positive letter) moves that coordinate down, so the
-                # sign of any of the segment's letters gives the order.
-                hits.sort(reverse=hits[0][1] > 0)
-            result[i] = tuple(letter for _, letter in hits)
-        return result
+            segs.append(cand[on_ray])
+            letters.append(np.where(going_right[on_ray], j + 1, -(j + 1)))
+            ranks.append(np.full(int(on_ray.sum()), rank[j]))
+        if not segs:
+            return empty, empty
+        seg, letter, rk = (np.concatenate(x).astype(np.int64) for x in (segs, letters, ranks))
+        # Parallel lines are met in the order of their lateral coordinate d x zeta; a segment
+        # crosses them all one way, and a left-to-right crossing (positive letter) moves that
+        # coordinate down, so positive letters come in decreasing rank.
+        order = np.lexsort((np.where(letter > 0, -rk, rk), seg))
+        return seg[order], letter[order]
+
+    def edge_letters(self, P: np.ndarray, Q: np.ndarray) -> dict[int, tuple[int, ...]]:
+        """Letters of many segments P[i] -> Q[i] at once: segment index -> its letters in order
+        along the segment; segments that cross no ray are absent."""
+        return group_letters(*self.edge_crossings(P, Q))
 
     def polyline_letters(self, points: np.ndarray) -> list[int]:
         """Unreduced letters of a polyline, in order."""
@@ -153,3 +156,16 @@ class RaySet:
             ahead = (xy[near, 0] - zx) * dx + (xy[near, 1] - zy) * dy >= 0
             hit[near[line & ahead], j] = True
         return hit
+
+
+def group_letters(seg: np.ndarray, letter: np.ndarray) -> dict[int, tuple[int, ...]]:
+    """``{segment: letters}`` from crossings sorted by segment (see ``RaySet.edge_crossings``)."""
+    if len(seg) == 0:
+        return {}
+    starts = np.flatnonzero(np.r_[True, seg[1:] != seg[:-1]])
+    ends = np.r_[starts[1:], len(seg)]
+    single = ends - starts == 1
+    out = dict(zip(seg[starts[single]].tolist(), zip(letter[starts[single]].tolist())))
+    for a, b in zip(starts[~single].tolist(), ends[~single].tolist()):
+        out[int(seg[a])] = tuple(letter[a:b].tolist())
+    return out
