@@ -128,3 +128,39 @@ def test_complex_form_open_path_real_part_is_swept_angle():
     path = np.array([[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0]])  # half turn counter-clockwise
     H = h_signature_complex(path, z)
     assert abs(H.real[0] - 0.5) < 1e-12
+
+
+def _crossings_by_definition(P, Q, rays):
+    """Per segment and ray, with rationals: the sign change across the ray's line beyond zeta,
+    ordered by where along the segment the line is met."""
+    from fractions import Fraction as F
+
+    dx, dy = map(F, rays.direction)
+    out = {}
+    for i, (p, q) in enumerate(zip(P, Q)):
+        px, py, qx, qy = map(F, (*p, *q))
+        hits = []
+        for j, (zx, zy) in enumerate(rays.points):
+            zx, zy = F(zx), F(zy)
+            sp = dx * (py - zy) - dy * (px - zx) >= 0
+            sq = dx * (qy - zy) - dy * (qx - zx) >= 0
+            if sp == sq:
+                continue
+            denom = dx * (qy - py) - dy * (qx - px)
+            t = (dx * (zy - py) - dy * (zx - px)) / denom  # where the segment meets the line
+            mx, my = px + t * (qx - px), py + t * (qy - py)
+            if (mx - zx) * dx + (my - zy) * dy > 0:
+                hits.append((t, (j + 1) if sp else -(j + 1)))
+        if hits:
+            out[i] = tuple(x for _, x in sorted(hits))
+    return out
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.integers(0, 2**31), st.sampled_from([(0.0, 1.0), (0.6, 0.8), (-1.0, 0.0)]))
+def test_edge_letters_equal_the_definition_on_random_segments(seed, d):
+    rng = np.random.default_rng(seed)
+    rays = RaySet(rng.uniform(-5, 5, size=(7, 2)), d)
+    P = rng.uniform(-9, 9, size=(300, 2))
+    Q = np.where(rng.random((300, 1)) < 0.5, P + rng.normal(0, 0.7, size=(300, 2)), rng.uniform(-9, 9, (300, 2)))
+    assert rays.edge_letters(P, Q) == _crossings_by_definition(P, Q, rays)

@@ -82,39 +82,36 @@ class RaySet:
         lo, hi = np.minimum(lat_p, lat_q), np.maximum(lat_p, lat_q)
         slack = 1e-9 * (np.abs(P).max() + np.abs(Q).max() + np.abs(self.points).max() + 1e-300)
         zeta_lat = dx * self.points[:, 1] - dy * self.points[:, 0]
-        # Keep the segments whose lateral range holds some ray's line (two binary searches
-        # each into the sorted lines), then test each ray against those only.
-        lines = np.sort(zeta_lat)
-        some = np.searchsorted(lines, hi + slack, side="right") > np.searchsorted(lines, lo - slack, side="left")
-        keep = np.nonzero(some)[0]
-        lo, hi = lo[keep], hi[keep]
-        segs, letters, ranks = [], [], []
-        for j in range(self.n):
-            zx, zy = self.points[j]
-            near = keep[(lo <= zeta_lat[j] + slack) & (hi >= zeta_lat[j] - slack)]
-            if len(near) == 0:
-                continue
-            sp = cross_sign(dx, dy, 0.0, 0.0, P[near, 0], P[near, 1], zx, zy)
-            sq = cross_sign(dx, dy, 0.0, 0.0, Q[near, 0], Q[near, 1], zx, zy)
-            lp, lq = sp >= 0, sq >= 0
-            differ = lp != lq
-            cand = near[differ]
-            if len(cand) == 0:
-                continue
-            # The segment meets the ray's line at zeta + s d with s of the sign of
-            # (p - zeta) x (q - zeta) times that of d x (q - p); s > 0 is a ray crossing.
-            o = cross_sign(P[cand, 0], P[cand, 1], zx, zy, Q[cand, 0], Q[cand, 1], zx, zy)
-            going_right = lp[differ]  # from left to right: d x (q - p) < 0
-            on_ray = np.where(going_right, o < 0, o > 0)
-            if np.any(o == 0):
-                raise ValueError(f"a segment passes through reference point {j + 1} "
-                                 f"({zx:.6g}, {zy:.6g}); such a path is inside an obstacle")
-            segs.append(cand[on_ray])
-            letters.append(np.where(going_right[on_ray], j + 1, -(j + 1)))
-            ranks.append(np.full(int(on_ray.sum()), rank[j]))
-        if not segs:
+        # Candidate (segment, ray) pairs: the rays whose line lies in the segment's lateral
+        # range (a contiguous run of the sorted lines, found by two binary searches).
+        by_lat = np.argsort(zeta_lat, kind="stable")
+        lines = zeta_lat[by_lat]
+        first = np.searchsorted(lines, lo - slack, side="left")
+        count = np.searchsorted(lines, hi + slack, side="right") - first
+        keep = np.nonzero(count > 0)[0]
+        if len(keep) == 0:
             return empty, empty
-        seg, letter, rk = (np.concatenate(x).astype(np.int64) for x in (segs, letters, ranks))
+        count = count[keep]
+        seg = np.repeat(keep, count)
+        run_start = np.repeat(np.cumsum(count) - count, count)
+        ray = by_lat[np.repeat(first[keep], count) + np.arange(len(seg)) - run_start]
+        zx, zy = self.points[ray, 0], self.points[ray, 1]
+        lp = cross_sign(dx, dy, 0.0, 0.0, P[seg, 0], P[seg, 1], zx, zy) >= 0
+        lq = cross_sign(dx, dy, 0.0, 0.0, Q[seg, 0], Q[seg, 1], zx, zy) >= 0
+        differ = np.nonzero(lp != lq)[0]
+        seg, ray, going_right = seg[differ], ray[differ], lp[differ]  # left to right: d x (q - p) < 0
+        # The segment meets the ray's line at zeta + s d with s of the sign of
+        # (p - zeta) x (q - zeta) times that of d x (q - p); s > 0 is a ray crossing.
+        zx, zy = self.points[ray, 0], self.points[ray, 1]
+        o = cross_sign(P[seg, 0], P[seg, 1], zx, zy, Q[seg, 0], Q[seg, 1], zx, zy)
+        if np.any(o == 0):
+            j = int(ray[np.nonzero(o == 0)[0][0]])
+            raise ValueError(f"a segment passes through reference point {j + 1} "
+                             f"({self.points[j, 0]:.6g}, {self.points[j, 1]:.6g}); such a path is inside an obstacle")
+        hit = np.where(going_right, o < 0, o > 0)
+        seg, ray, right = seg[hit].astype(np.int64), ray[hit], going_right[hit]
+        letter = np.where(right, ray + 1, -(ray + 1)).astype(np.int64)
+        rk = rank[ray]
         # Parallel lines are met in the order of their lateral coordinate d x zeta; a segment
         # crosses them all one way, and a left-to-right crossing (positive letter) moves that
         # coordinate down, so positive letters come in decreasing rank.
