@@ -116,7 +116,8 @@ def new_state(N, n_rays, homology, start, start_letters, target_letters, has_tar
     """A fresh search state: word table, g and parent maps, heap and stack, seen classes,
     excluded ids, per-cell visit and expansion counts, integer counters and the frontier.
 
-    Counters: expanded, pushed, pruned, truncated, exhausted, max_cost_reached, target id."""
+    Counters: expanded, pushed, pruned, truncated, exhausted, max_cost_reached, target id, heap
+    size, stack size."""
     parent = List.empty_list(types.int64)
     parent.append(-1)
     last = List.empty_list(types.int64)
@@ -128,7 +129,7 @@ def new_state(N, n_rays, homology, start, start_letters, target_letters, has_tar
     vecs.append(np.zeros(n_rays, dtype=np.int64))
     vindex = Dict.empty(key_type=types.int64, value_type=types.int64)
     vindex[_vector_hash(vecs[0])] = 0
-    scal = np.zeros(7, dtype=np.int64)
+    scal = np.zeros(9, dtype=np.int64)
     scal[6] = -1
     if has_target:
         scal[6] = _intern(target_letters, 0, len(target_letters), homology, n_rays, parent, last, repeat,
@@ -139,12 +140,14 @@ def new_state(N, n_rays, homology, start, start_letters, target_letters, has_tar
                          children, vecs, vindex)] = True
     g = Dict.empty(key_type=types.int64, value_type=types.float64)
     par = Dict.empty(key_type=types.int64, value_type=types.int64)
-    heap = List()
-    heap.append((0.0, -0.0, np.int64(0)))
-    heap.pop()
-    stack = List()
-    stack.append((0.0, -0.0, np.int64(0)))
-    stack.pop()
+    # Open list: a binary heap and the equal-f stack over growable arrays (f, -g, key); numba's
+    # heapq on a typed List is about ten times slower than on these.
+    fl = List.empty_list(types.float64[::1])
+    il = List.empty_list(types.int64[::1])
+    for _ in range(2):
+        fl.append(np.empty(1024))
+        fl.append(np.empty(1024))
+        il.append(np.empty(1024, dtype=np.int64))
     w0 = _intern(start_letters, 0, len(start_letters), homology, n_rays, parent, last, repeat, children,
                  vecs, vindex)
     if repeat[w0]:
@@ -152,14 +155,67 @@ def new_state(N, n_rays, homology, start, start_letters, target_letters, has_tar
     key0 = w0 * N + start
     g[key0] = 0.0
     par[key0] = -1
-    heap.append((h[start], -0.0, key0))
+    scal[7] = _heap_push(fl[0], fl[1], il[0], 0, h[start], -0.0, key0)
     scal[1] = 1
     seen = Dict.empty(key_type=types.int64, value_type=types.boolean)
     visits = np.zeros(N, dtype=np.int32)
     counts = np.zeros(N if count_cells else 0, dtype=np.int64)
     frontier = np.zeros(1)
-    return (parent, last, repeat, children, vecs, vindex, g, par, heap, stack, seen, excluded, visits, counts,
+    return (parent, last, repeat, children, vecs, vindex, g, par, fl, il, seen, excluded, visits, counts,
             scal, frontier)
+
+
+@njit(cache=True, inline="always")
+def _before(af, ag, ak, bf, bg, bk):
+    """Tuple order of heap entries (f, -g, key), as Python compares them."""
+    if af != bf:
+        return af < bf
+    if ag != bg:
+        return ag < bg
+    return ak < bk
+
+
+@njit(cache=True)
+def _heap_push(hf, hg, hk, n, f, g, k):
+    """Push (f, g, k) on the binary heap of size ``n`` (capacity checked by the caller)."""
+    pos = n
+    while pos > 0:
+        p = (pos - 1) >> 1
+        if not _before(f, g, k, hf[p], hg[p], hk[p]):
+            break
+        hf[pos], hg[pos], hk[pos] = hf[p], hg[p], hk[p]
+        pos = p
+    hf[pos], hg[pos], hk[pos] = f, g, k
+    return n + 1
+
+
+@njit(cache=True)
+def _heap_pop(hf, hg, hk, n):
+    """Pop the least entry of the heap of size ``n``: ``(f, g, k, new size)``."""
+    f, g, k = hf[0], hg[0], hk[0]
+    n -= 1
+    if n > 0:
+        lf, lg, lk = hf[n], hg[n], hk[n]
+        pos = 0
+        while True:
+            c = 2 * pos + 1
+            if c >= n:
+                break
+            if c + 1 < n and _before(hf[c + 1], hg[c + 1], hk[c + 1], hf[c], hg[c], hk[c]):
+                c += 1
+            if not _before(hf[c], hg[c], hk[c], lf, lg, lk):
+                break
+            hf[pos], hg[pos], hk[pos] = hf[c], hg[c], hk[c]
+            pos = c
+        hf[pos], hg[pos], hk[pos] = lf, lg, lk
+    return f, g, k, n
+
+
+@njit(cache=True)
+def _grown(a):
+    b = np.empty(2 * len(a), dtype=a.dtype)
+    b[:len(a)] = a
+    return b
 
 
 @njit(cache=True)
@@ -180,7 +236,7 @@ def _path(par, key, N):
 @njit(cache=True, nogil=True)  # nogil: the CLI's progress thread and separate's threads run meanwhile
 def step(mask, offs, costs, let_idx, let_ptr, let_vals, h, is_goal, tail_idx, tail_ptr, tail_vals, group_of,
          modulo_ones, n_groups, class_key, n_rays, k, prune, no_repeat, max_states, eps, homology, resumable,
-         bound, parent, last, repeat, children, vecs, vindex, g, par, heap, stack, seen, excluded, visits,
+         bound, parent, last, repeat, children, vecs, vindex, g, par, fl, il, seen, excluded, visits,
          counts, scal, frontier):
     """Run the search from ``state`` (the arguments after ``bound``) until something to report.
 
@@ -193,10 +249,12 @@ def step(mask, offs, costs, let_idx, let_ptr, let_vals, h, is_goal, tail_idx, ta
     count = len(counts) > 0
     push_bound = np.inf if resumable else bound
     target = scal[6]
+    hf, hg, hk, sf, sg, sk = fl[0], fl[1], il[0], fl[2], fl[3], il[1]
+    hn, sn = scal[7], scal[8]
     if scal[3] == -1:
         scal[3] = 0
         if no_repeat:
-            heap.clear()
+            hn = 0
     expanded, pushed, pruned = scal[0], scal[1], scal[2]
     code = ENDED
     cost = 0.0
@@ -204,10 +262,11 @@ def step(mask, offs, costs, let_idx, let_ptr, let_vals, h, is_goal, tail_idx, ta
     found_w = np.int64(-1)
     path = empty
     while True:
-        if len(stack) > 0:
-            f, ng, key = stack.pop()
-        elif len(heap) > 0:
-            f, ng, key = heapq.heappop(heap)
+        if sn > 0:
+            sn -= 1
+            f, ng, key = sf[sn], sg[sn], sk[sn]
+        elif hn > 0:
+            f, ng, key, hn = _heap_pop(hf, hg, hk, hn)
         else:
             scal[4] = 1 - scal[5]
             break
@@ -216,7 +275,9 @@ def step(mask, offs, costs, let_idx, let_ptr, let_vals, h, is_goal, tail_idx, ta
             continue
         if f > bound:
             if resumable:
-                heapq.heappush(heap, (f, ng, key))
+                if hn == len(hf):
+                    hf, hg, hk = _grown(hf), _grown(hg), _grown(hk)
+                hn = _heap_push(hf, hg, hk, hn, f, ng, key)
                 frontier[0] = f
                 code = PAUSED
             else:
@@ -293,9 +354,14 @@ def step(mask, offs, costs, let_idx, let_ptr, let_vals, h, is_goal, tail_idx, ta
                 g[k2] = g2
                 par[k2] = key
                 if f2 <= f_flat:
-                    stack.append((f2, -g2, k2))
+                    if sn == len(sf):
+                        sf, sg, sk = _grown(sf), _grown(sg), _grown(sk)
+                    sf[sn], sg[sn], sk[sn] = f2, -g2, k2
+                    sn += 1
                 else:
-                    heapq.heappush(heap, (f2, -g2, k2))
+                    if hn == len(hf):
+                        hf, hg, hk = _grown(hf), _grown(hg), _grown(hk)
+                    hn = _heap_push(hf, hg, hk, hn, f2, -g2, k2)
                 pushed += 1
         if hit:
             break
@@ -303,6 +369,8 @@ def step(mask, offs, costs, let_idx, let_ptr, let_vals, h, is_goal, tail_idx, ta
             code = CHUNK
             break
     scal[0], scal[1], scal[2] = expanded, pushed, pruned
+    fl[0], fl[1], il[0], fl[2], fl[3], il[1] = hf, hg, hk, sf, sg, sk
+    scal[7], scal[8] = hn, sn
     return code, cost, goal, found_w, path
 
 
