@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import os
+import sys
 from pathlib import Path
 
 import pytest
@@ -131,3 +133,52 @@ def test_objects_joined_by_blocked_cells_are_infeasible_at_once(app, tmp_path: P
     # A finer grid opens the gap again.
     res2, out2 = _run(app, tmp_path / "fine", text, "--workers", "serial", "--resolution", "0.1", "--cost-order", "max")
     assert res2.exit_code == 0, res2.output
+
+
+def _children(pid: int) -> list[int]:
+    try:
+        return [int(x) for x in Path(f"/proc/{pid}/task/{pid}/children").read_text().split()]
+    except OSError:
+        return []
+
+
+def _alive(pid: int) -> bool:
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().split(")")[-1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
+@pytest.mark.parametrize("sig", ["SIGKILL", "SIGTERM"])
+def test_search_processes_die_with_their_parent(tmp_path: Path, sig: str) -> None:
+    import signal
+    import subprocess
+    import time
+
+    root = Path(__file__).resolve().parent.parent
+    out = tmp_path / "run"
+    proc = subprocess.Popen([sys.executable, "-m", "topocli", "separate", "maps/separate/grid400.yaml",
+                             "--planner", "decoupled", "--out", str(out)], cwd=root,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    kids: list[int] = []
+    try:
+        deadline = time.time() + 120
+        while time.time() < deadline and len(kids) < 2 and proc.poll() is None:
+            time.sleep(0.2)
+            kids = _children(proc.pid)
+        assert len(kids) >= 2, "the search processes did not start"
+        time.sleep(1.0)
+        proc.send_signal(getattr(signal, sig))
+        proc.wait(timeout=20)
+        deadline = time.time() + 10
+        while time.time() < deadline and any(_alive(k) for k in kids):
+            time.sleep(0.2)
+        assert not any(_alive(k) for k in kids), "a search process outlived its parent"
+        assert not out.exists() and not [p for p in tmp_path.iterdir() if p.name.startswith(".tmp")]
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+        for k in kids:  # never leave an orphan behind, even when the test fails
+            if _alive(k):
+                os.kill(k, 9)

@@ -1,9 +1,10 @@
 """`topocli separate WORLD`: two robots carry a cable into a configuration that separates the red
 objects from the blue ones (thesis chapter 6.1-6.4). Reads the world (the one place with file
-I/O), calls ``topocli.separate.solve.separate`` and writes the run folder via ``common.execute``."""
+I/O), calls ``topocli.separate.solve.solve`` and writes the run folder via ``common.execute``."""
 
 from __future__ import annotations
 
+import signal
 from pathlib import Path
 from typing import Optional
 
@@ -14,6 +15,10 @@ from topocli.commands.common import execute
 from topocli.errors import InputError
 
 PLANNERS = ("joint", "decoupled", "sequential")
+
+
+def _interrupt(signum, frame) -> None:
+    raise KeyboardInterrupt(f"signal {signum}")
 
 
 def separate(
@@ -29,6 +34,9 @@ def separate(
     json_out: bool = typer.Option(False, "--json", help="also print the result on stdout"),
 ) -> None:
     """Optimal robot paths that carry the cable into a separating configuration."""
+    # SIGTERM ends the run like Ctrl-C: the search processes are stopped and no partial run
+    # folder is left (the default action would kill this process with its clean-up undone).
+    signal.signal(signal.SIGTERM, _interrupt)
 
     def compute():
         from topocli.separate.models import SeparateRequest

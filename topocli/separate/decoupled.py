@@ -14,9 +14,14 @@ interleaves them in cost order in one thread (deterministic, no concurrency).
 
 from __future__ import annotations
 
+import ctypes
 import math
+import os
 import queue as _queue
+import signal
+import sys
 import threading
+import time
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from typing import Literal
@@ -27,6 +32,7 @@ from topocli.search.engine import Bound, SearchStats
 from topocli.separate.search import Bookmark, RobotSearch
 
 Workers = Literal["processes", "threads", "serial"]
+_PR_SET_PDEATHSIG = 1  # linux/prctl.h
 
 
 @dataclass
@@ -176,7 +182,30 @@ def _threads(problem: Problem, matcher: _Matcher, max_states, count_cells) -> De
     return _outcome(matcher, [s.stats for s in searches], [s.cell_counts for s in searches])
 
 
-def _worker(problem: Problem, k: int, shared, max_states, count_cells, out) -> None:
+def die_with_parent(parent_pid: int, poll_s: float = 0.2) -> None:
+    """Make this (forked) process end as soon as its parent does, however the parent ends
+    (SIGKILL included): on Linux the kernel's parent-death signal; everywhere a daemon thread
+    that notices the re-parenting. Interrupts are the parent's to handle, so SIGINT (Ctrl-C
+    reaches the whole process group) is ignored here; the parent terminates its workers."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if sys.platform.startswith("linux"):
+        try:
+            ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL)
+        except (OSError, AttributeError):
+            pass
+
+    def watch() -> None:
+        while os.getppid() == parent_pid:
+            time.sleep(poll_s)
+        os._exit(1)
+
+    if os.getppid() != parent_pid:  # the parent died before we got here
+        os._exit(1)
+    threading.Thread(target=watch, daemon=True, name="parent-watch").start()
+
+
+def _worker(problem: Problem, k: int, shared, max_states, count_cells, out, parent_pid: int) -> None:
+    die_with_parent(parent_pid)
     search = _make_search(problem, k, shared, max_states, count_cells)
     try:
         for b in search:
@@ -184,7 +213,7 @@ def _worker(problem: Problem, k: int, shared, max_states, count_cells, out) -> N
             if b.cost > shared.value:
                 break
     finally:
-        import resource
+        import resource  # POSIX only, as is this fork-only code path
 
         peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
         out.put(("done", k, (search.stats, search.cell_counts, peak)))
@@ -199,8 +228,8 @@ def _processes(problem: Problem, matcher: _Matcher, max_states, count_cells) -> 
         return _threads(problem, matcher, max_states, count_cells)
     shared = [ctx.RawValue("d", math.inf), ctx.RawValue("d", math.inf)]
     q = ctx.Queue()
-    procs = [ctx.Process(target=_worker, args=(problem, k, shared[k], max_states, count_cells, q), daemon=True)
-             for k in range(2)]
+    procs = [ctx.Process(target=_worker, args=(problem, k, shared[k], max_states, count_cells, q, os.getpid()),
+                         daemon=True) for k in range(2)]
     for p in procs:
         p.start()
     stats: list = [None, None]
@@ -227,11 +256,15 @@ def _processes(problem: Problem, matcher: _Matcher, max_states, count_cells) -> 
                                          vertices=vertices, down_key=dk))
                 for i in range(2):
                     shared[i].value = matcher.bound(i)
+    except BaseException:  # interrupted (Ctrl-C, SIGTERM) or failed: stop the workers now
+        for p in procs:
+            p.terminate()
+        raise
     finally:
         for p in procs:
             p.join(timeout=5)
             if p.is_alive():
-                p.terminate()
+                p.kill()
     result = _outcome(matcher, stats, counts)
     result.worker_peak_mib = peaks
     return result
