@@ -98,3 +98,36 @@ def test_enumeration_is_in_bound_order_and_has_no_repeats() -> None:
         assert len({abs(a) for a in w}) == len(w)
     # 2 sides x sum_k 3!/(3-k)! 2^k words = 2 x (1 + 6 + 24 + 48)
     assert len(seen) == 2 * 79
+
+
+def _eager_enumeration(geo, q, sides, n):
+    """The enumeration as first written (every child pushed at once): the reference order."""
+    import heapq
+
+    from topocli.separate.heuristic import start_state, state_bound, step_state
+
+    heap = [(0.0, 0, s, (), start_state(geo, q)) for s in sides]
+    heapq.heapify(heap)
+    while heap:
+        b, done, s, w, st = heapq.heappop(heap)
+        if done:
+            yield b, s, w
+            continue
+        heapq.heappush(heap, (max(b, state_bound(geo, st, s)), 1, s, w, st))
+        used = {abs(a) for a in w}
+        for k in range(1, n + 1):
+            if k not in used:
+                for letter in (k, -k):
+                    st2 = step_state(geo, st, letter)
+                    heapq.heappush(heap, (max(b, state_bound(geo, st2, None)), 0, s, (*w, letter), st2))
+
+
+def test_lazy_enumeration_yields_the_eager_order_and_stops_at_its_budget() -> None:
+    from topocli.separate.heuristic import EnumerationBudget
+
+    for q in ((1.0, 1.0), (2.5, 0.2), (0.1, 3.0)):
+        assert list(enumerate_words(GEO, q, [1, 2], 3)) == list(_eager_enumeration(GEO, q, [1, 2], 3))
+    budget = EnumerationBudget(limit=20)
+    part = list(enumerate_words(GEO, (1.0, 1.0), [1, 2], 3, budget=budget))
+    assert budget.hit and budget.expanded == 20 and 0 < len(part) < 2 * 79
+    assert part == list(_eager_enumeration(GEO, (1.0, 1.0), [1, 2], 3))[:len(part)]

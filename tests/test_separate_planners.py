@@ -139,3 +139,26 @@ def test_planners_agree_on_random_worlds(seed: int) -> None:
     dm = separate(w, SeparateRequest(planner="decoupled", cost_order="max", workers="serial"))
     sm = separate(w, SeparateRequest(planner="sequential", cost_order="max"))
     assert sm.cost >= dm.cost - 1e-6 and dm.verification.passed and sm.verification.passed
+
+
+@pytest.mark.parametrize("seed", [4, 5, 11])
+def test_sequential_is_bounded_on_small_worlds_with_many_objects(seed: int) -> None:
+    """30 m x 30 m, 11 disks, 1 m grid: the rays are close together compared with the paths'
+    costs, so almost every word has a bound below the optimum; the enumeration budget ends the
+    run `truncated` with a note instead of growing without end."""
+    import time
+
+    import yaml
+
+    from topocli.world.model import World
+
+    text = _bench_module().make_world(f"r{seed}", 30.0, 5, 6, seed, (0.03, 0.07), "random")
+    w = World.model_validate(yaml.safe_load(text))
+    t = time.perf_counter()
+    s = separate(w, SeparateRequest(planner="sequential", max_words=3000))
+    assert time.perf_counter() - t < 60
+    assert s.status in ("optimal", "feasible", "truncated", "infeasible")
+    if s.status in ("feasible", "truncated"):
+        assert any("--max-words" in n for n in s.notes)
+    if s.status == "truncated":
+        assert s.cost is None and not s.verification.passed

@@ -29,6 +29,8 @@ def separate(
     enclose: str = typer.Option("either", "--enclose", help="red | blue | either: the colour the cable encloses"),
     resolution: Optional[float] = typer.Option(None, "--resolution", help="grid cell size (default: the world's)"),
     max_states: Optional[int] = typer.Option(None, "--max-states", help="expansion budget per search"),
+    max_words: Optional[int] = typer.Option(None, "--max-words",
+                                            help="sequential: budget of word prefixes enumerated (default 100000)"),
     workers: str = typer.Option("processes", "--workers", help="decoupled: processes | threads | serial"),
     out: Optional[Path] = typer.Option(None, "--out", help="write the run folder here (must be new)"),
     json_out: bool = typer.Option(False, "--json", help="also print the result on stdout"),
@@ -50,11 +52,12 @@ def separate(
                 raise InputError(f"unknown value {value!r}", field=name, hint=" | ".join(allowed))
         if resolution is not None and resolution <= 0:
             raise InputError("resolution must be positive", field="--resolution")
-        if max_states is not None and max_states < 1:
-            raise InputError("max-states must be at least 1", field="--max-states")
+        for name, value in (("--max-states", max_states), ("--max-words", max_words)):
+            if value is not None and value < 1:
+                raise InputError(f"{name[2:]} must be at least 1", field=name, hint="give a positive budget")
         world = load_world(world_file)
         req = SeparateRequest(planner=planner, cost_order=cost_order, enclose=enclose, resolution=resolution,
-                              max_states=max_states, workers=workers)
+                              max_states=max_states, max_words=max_words, workers=workers)
         try:
             result = solve(world, req)
         except InputError as err:
@@ -69,7 +72,7 @@ def separate(
 
     execute("separate", compute, inputs=[world_file] if world_file.is_file() else [], out=out, json_out=json_out,
             options={"planner": planner, "cost_order": cost_order, "enclose": enclose, "resolution": resolution,
-                     "max_states": max_states, "workers": workers})
+                     "max_states": max_states, "max_words": max_words, "workers": workers})
 
 
 def register(app: typer.Typer) -> None:

@@ -201,30 +201,62 @@ def vertical_travel(cons: Constraints, y: float) -> float:
     return v
 
 
+@dataclass
+class EnumerationBudget:
+    """Prefixes expanded so far by ``enumerate_words`` (shared by the streams of both robots),
+    and how many may be: each expansion keeps one small record per child, so this bounds the
+    enumeration's memory (about 2 KiB per expansion with 11 objects) as well as its time."""
+
+    limit: float = math.inf
+    expanded: int = 0
+
+    @property
+    def hit(self) -> bool:
+        return self.expanded >= self.limit
+
+
 def enumerate_words(geo: RayGeometry, q: tuple[float, float], sides: Sequence[int], n: int,
-                    floor: dict[int, float] | None = None) -> Iterator[tuple[float, int, tuple[int, ...]]]:
+                    floor: dict[int, float] | None = None,
+                    budget: EnumerationBudget | None = None) -> Iterator[tuple[float, int, tuple[int, ...]]]:
     """All words with no ray twice (the rule of 6.4.3), ending on any of ``sides``, in
     nondecreasing lower bound ``max(word_bound, floor[side])``.
 
     Yields ``(bound, side, word)``. Best-first over the tree of prefixes: an open node's bound
     (``complete=False``) is at most that of each extension and of its own completion, so
-    complete words come out in order. Bounds are updated incrementally along the tree.
+    complete words come out in order, ties broken by ``(complete, side, word)``. Bounds are
+    updated incrementally along the tree. An expanded prefix's children are kept sorted beside
+    it and enter the heap one at a time (the next one when its predecessor is popped), so the
+    heap holds about two entries per expansion instead of 2n, and a child's state is computed
+    only when it is popped. The stream ends early when ``budget`` is used up (``budget.hit``).
     """
     floor = floor or {}
+    budget = budget if budget is not None else EnumerationBudget()
     heap: list = []
     s0 = start_state(geo, q)
+    # Entries: (bound, complete, side, word, state or None, parent state, siblings, index).
     for s in sides:
-        heapq.heappush(heap, (floor.get(s, 0.0), 0, s, (), s0))
+        heapq.heappush(heap, (floor.get(s, 0.0), 0, s, (), s0, None, None, 0))
     while heap:
-        b, is_complete, s, w, st = heapq.heappop(heap)
+        b, is_complete, s, w, st, parent, sibs, i = heapq.heappop(heap)
         if is_complete:
             yield b, s, w
             continue
-        heapq.heappush(heap, (max(b, state_bound(geo, st, s)), 1, s, w, st))
+        if sibs is not None:
+            st = step_state(geo, parent, w[-1])
+            if i + 1 < len(sibs):
+                nb, nw = sibs[i + 1]
+                heapq.heappush(heap, (nb, 0, s, nw, None, parent, sibs, i + 1))
+        if budget.hit:
+            return
+        budget.expanded += 1
+        heapq.heappush(heap, (max(b, state_bound(geo, st, s)), 1, s, w, None, None, None, 0))
         used = {abs(a) for a in w}
+        children = []
         for k in range(1, n + 1):
             if k in used:
                 continue
             for letter in (k, -k):
-                st2 = step_state(geo, st, letter)
-                heapq.heappush(heap, (max(b, state_bound(geo, st2, None)), 0, s, (*w, letter), st2))
+                children.append((max(b, state_bound(geo, step_state(geo, st, letter), None)), (*w, letter)))
+        if children:
+            children.sort()
+            heapq.heappush(heap, (children[0][0], 0, s, children[0][1], None, st, children, 0))

@@ -21,6 +21,7 @@ class SeparateRequest(BaseModel):
     enclose: Literal["red", "blue", "either"] = "either"
     resolution: float | None = Field(None, gt=0)
     max_states: int | None = Field(None, ge=1, description="expansion budget per search")
+    max_words: int | None = Field(None, ge=1, description="sequential: budget of word prefixes enumerated")
     workers: Literal["processes", "threads", "serial"] = "processes"
     joint_heuristic: Literal["grid", "thesis"] = "grid"
     joint_reduce_order: bool = True

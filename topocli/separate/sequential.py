@@ -27,7 +27,14 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from topocli.errors import InputError
-from topocli.separate.heuristic import RayGeometry, enumerate_words, ray_geometry, vertical_travel, word_constraints
+from topocli.separate.heuristic import (
+    EnumerationBudget,
+    RayGeometry,
+    enumerate_words,
+    ray_geometry,
+    vertical_travel,
+    word_constraints,
+)
 from topocli.separate.pairs import CostOrder, PairIndex, pair_key, robot_vector
 from topocli.separate.problem import LEFT, RIGHT, Problem
 from topocli.separate.search import Bookmark, RobotSearch
@@ -77,6 +84,8 @@ class SequentialOutcome:
     searches: list[tuple[int, tuple[int, ...], int, float | None]] = field(default_factory=list)
     pairs_formed: int = 0
     truncated: bool = False
+    words_budget_hit: bool = False
+    prefixes_expanded: int = 0
 
 
 def problem_geometry(problem: Problem) -> RayGeometry:
@@ -134,8 +143,12 @@ def class_search(problem: Problem, geo: RayGeometry, robot: int, target: tuple[i
     return found, search.stats.expanded, search.stats.truncated
 
 
+DEFAULT_MAX_WORDS = 100_000
+
+
 def plan_sequential(problem: Problem, order: CostOrder = "sum", max_states: int | None = 500_000,
-                    max_pairs: int = 200_000, progress: Callable[[str], None] | None = None) -> SequentialOutcome:
+                    max_pairs: int = 200_000, progress: Callable[[str], None] | None = None,
+                    max_words: int | None = DEFAULT_MAX_WORDS) -> SequentialOutcome:
     """Run the sequential planner (lazy version of Algorithm 1 of section 6.4.3).
 
     Parameters
@@ -148,6 +161,13 @@ def plan_sequential(problem: Problem, order: CostOrder = "sum", max_states: int 
         Expansion budget of each class search.
     max_pairs
         Budget of candidate pairs formed.
+    max_words
+        Budget of word prefixes the two enumerations expand together (None: unbounded). The
+        number of words with no ray twice grows like (2n)!/n!, and the bound that orders them
+        ignores obstacles, so where the rays are close together compared with the paths' real
+        costs (small worlds with many objects) nearly every word has a bound below the optimum
+        and must be enumerated before optimality is proved. The budget ends such a run
+        ``truncated`` (with the cheapest pair of exact costs found so far, if any).
     progress
         Optional callback for log lines.
     """
@@ -155,6 +175,7 @@ def plan_sequential(problem: Problem, order: CostOrder = "sum", max_states: int 
         raise InputError("the sequential planner needs a boundary arc that crosses no ray",
                          field="ray_direction", hint="use upward rays or another planner")
     geo = problem_geometry(problem)
+    budget = EnumerationBudget(limit=max_words if max_words is not None else math.inf)
     streams = []
     floors = []
     for k in range(2):
@@ -162,7 +183,7 @@ def plan_sequential(problem: Problem, order: CostOrder = "sum", max_states: int 
         fl = {s: float(problem.dist[k][s][v]) + problem.stub_cost[k] for s in (LEFT, RIGHT)
               if math.isfinite(problem.dist[k][s][v])}
         floors.append(fl)
-        streams.append(enumerate_words(geo, problem.starts[k], sorted(fl), problem.n, fl))
+        streams.append(enumerate_words(geo, problem.starts[k], sorted(fl), problem.n, fl, budget))
     heads: list[tuple[float, int, tuple[int, ...]] | None] = [next(st, None) for st in streams]
     first = [h[0] if h is not None else math.inf for h in heads]
     index = PairIndex(problem)
@@ -249,6 +270,13 @@ def plan_sequential(problem: Problem, order: CostOrder = "sum", max_states: int 
             k = 0 if f1 <= f2 else 1
         b, side, word = heads[k]  # type: ignore[misc]
         heads[k] = next(streams[k], None)
+        if budget.hit:  # a stream that ran out of budget is not exhausted: optimality is unproven
+            out.truncated = out.words_budget_hit = True
+            exact = [e for e in pq if e[1] and math.isfinite(e[0][0])]
+            if exact:
+                e = min(exact, key=lambda e: (e[0], e[2]))
+                out.best, out.key = (e[3], e[4]), e[0]
+            break
         n_enum[k] += 1
         rec = records.setdefault((k, side, word), ClassRecord(robot=k, side=side, word=word, bound=b))
         share = robot_vector(problem, k, word, 0)
@@ -260,6 +288,7 @@ def plan_sequential(problem: Problem, order: CostOrder = "sum", max_states: int 
             out.truncated = True
             break
     out.classes_enumerated = (n_enum[0], n_enum[1])
+    out.prefixes_expanded = budget.expanded
     for r in records.values():  # class searches started but not finished
         if r.search is not None and not r.resolved:
             out.searches.append((r.robot, r.word, r.expanded, None))

@@ -83,6 +83,7 @@ def solve(world: World, req: SeparateRequest) -> SeparateResult:
     cell_counts = None
     notes = list(problem.notes)
     truncated = False
+    words_truncated = False
     words: tuple[tuple[int, ...], tuple[int, ...]] | None = None
     cells: tuple[list[int], list[int]] | None = None
     final_word: tuple[int, ...] | None = None
@@ -116,9 +117,9 @@ def solve(world: World, req: SeparateRequest) -> SeparateResult:
             cells = (out.best.b1.vertices, out.best.b2.vertices)
             words = (out.best.b1.word, out.best.b2.word)
     else:
-        from topocli.separate.sequential import plan_sequential
+        from topocli.separate.sequential import DEFAULT_MAX_WORDS, plan_sequential
 
-        out = plan_sequential(problem, req.cost_order, budget)
+        out = plan_sequential(problem, req.cost_order, budget, max_words=req.max_words or DEFAULT_MAX_WORDS)
         counts = {0: 0, 1: 0}
         for robot, word, exp, real in out.searches:
             counts[robot] += exp
@@ -134,6 +135,11 @@ def solve(world: World, req: SeparateRequest) -> SeparateResult:
             cells = (r1.bookmark.vertices, r2.bookmark.vertices)  # type: ignore[union-attr]
             words = (r1.word, r2.word)
         notes.append("sequential planner: robot words with no ray twice (section 6.4.3)")
+        if out.words_budget_hit:
+            notes.append(f"the word enumeration stopped at its budget of {req.max_words or DEFAULT_MAX_WORDS:,} "
+                         "prefixes (--max-words): optimality is not proven"
+                         + ("" if out.best else " and no pair was resolved; --planner decoupled may do better"))
+            words_truncated = True
     elapsed = time.perf_counter() - t0
     stats = SeparateStats(seconds=elapsed, searches=searches, states_expanded=sum(s.expanded for s in searches),
                           pairs_checked=pairs_checked, classes_found=classes_found, pairs_tried=tried,
@@ -146,7 +152,7 @@ def solve(world: World, req: SeparateRequest) -> SeparateResult:
             "connectivity": problem.graph.connectivity, "robot_radius": problem.radius}
     base = dict(world=world.name, planner=req.planner, cost_order=req.cost_order, enclose=req.enclose, grid=grid,
                 ray_direction=world.ray_direction, reference_points=refs, initial_cable=problem.cable)
-    if truncated:
+    if truncated and not words_truncated:
         notes.append(f"a search stopped at its budget of {budget} states (--max-states)")
     if cells is None:
         notes.append("no separating configuration found within the limits")
