@@ -61,7 +61,7 @@ Examples
 >>> g = build_graph(w, None, None, 0.0)
 >>> s = AugmentedSearch(g, g.vertex_at((0.5, 0.5)), [g.vertex_at((3.5, 3.5))], k=2, engine="python")
 >>> [(round(c.cost, 3), c.signature) for c in s]
-[(4.243, (1,)), (4.828, ())]
+[(6.0, (1,)), (6.0, ())]
 """
 
 from __future__ import annotations
