@@ -12,6 +12,7 @@ import typer
 from pydantic import BaseModel
 
 from topocli.errors import InputError
+from topocli.result import EXIT_CODES
 
 OK_STATUSES = {"ok", "optimal", "feasible", "truncated"}
 
@@ -110,7 +111,7 @@ def execute(
         result, plots = compute()
         wall = time.perf_counter() - t0
         status = status_of(result)
-        code = 0 if status in OK_STATUSES else 3
+        code = EXIT_CODES.get(status, 0 if status in OK_STATUSES else 3)  # the envelope's codes first
         folder = runs.write_run(command, result, inputs=inputs, options=options, seed=seed,
                                 wall_time_s=wall, outcome={"status": status, "exit_code": code},
                                 plots=plots, out=out)

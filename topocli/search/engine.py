@@ -27,7 +27,7 @@ Classes (``class_key``)
 Bounds
     ``bound`` is a float (fixed) or a :class:`Bound` whose ``.value`` the caller may change while
     the search runs (another thread, or another process through shared memory: the compiled
-    engine re-reads it every 16,384 expansions). A popped state with f > bound ends the search
+    engine re-reads it every 1,024 expansions). A popped state with f > bound ends the search
     (``stats.max_cost_reached``, also set when a state was not pushed for the bound, so
     ``exhausted`` means no class exists beyond those found), or, with ``resumable=True``, is put back and ``None`` is
     yielded (``s.frontier`` = that f, a lower bound on every later class): iterating again
@@ -78,7 +78,9 @@ from topocli.search.graph import GridGraph
 from topocli.topology.homotopy import VectorTable, WordTrie
 
 CLASS_KEYS = ("signature", "goal", "group")
-_CHUNK = 0x3FFF  # the compiled engine returns to Python every 16,384 expansions
+# The compiled engine returns to Python every 16,384 expansions, every 1,024 with a live bound
+# (which it re-reads then; a call costs about as much as a few dozen expansions).
+_CHUNK, _CHUNK_LIVE = 0x3FFF, 0x3FF
 _PROGRESS = 0xFFFF  # progress callback every 65,536 expansions
 
 
@@ -212,7 +214,8 @@ class AugmentedSearch:
             if any(self.modulo_ones) and invariant != "homology":
                 raise ValueError("group_modulo_ones compares H vectors: use invariant='homology'")
         # Anything with a float ``.value`` is a live bound (Bound, multiprocessing.RawValue('d')).
-        self.bound = bound if hasattr(bound, "value") else Bound(float(bound))
+        self.live_bound = hasattr(bound, "value")
+        self.bound = bound if self.live_bound else Bound(float(bound))
         self.max_states = max_states
         self.no_repeat = no_repeat
         self.prune = prune
@@ -470,7 +473,8 @@ class AugmentedSearch:
                 group_of, modulo, np.int64(len(modulo)), np.int64(CLASS_KEYS.index(self.class_key)),
                 np.int64(graph.rays.n), np.int64(self.k or 0), self.pruning(), bool(self.no_repeat),
                 np.int64(self.max_states if self.max_states is not None else np.iinfo(np.int64).max),
-                1e-9 * graph.occupancy.resolution, homology, bool(self.resumable))
+                1e-9 * graph.occupancy.resolution, homology, bool(self.resumable),
+                np.int64(_CHUNK_LIVE if self.live_bound else _CHUNK))
         table = self.table
         parent, last, vecs = state[0], state[1], state[4]
         while True:

@@ -7,8 +7,8 @@ Why by hand and compiled: this loop is the whole cost of `topocli classes`, and 
 tops out near 100,000 expansions per second; no library offers A* over a lazily built product
 graph with interned words. The search state lives in numba typed containers made by
 ``new_state``; ``step`` runs until a class is found, the bound pauses or ends the search, the
-budget or the graph is exhausted, or 16,384 expansions have passed (so the caller can re-read
-a live bound and report progress), and can be called again to continue.
+budget or the graph is exhausted, or ``chunk_mask + 1`` expansions have passed (so the caller
+can re-read a live bound and report progress), and can be called again to continue.
 The compiled code is cached on disk (``cache=True``), so only the first run pays for it.
 """
 
@@ -23,7 +23,6 @@ from numba.typed import Dict, List
 
 _I64 = types.int64
 FOUND, PAUSED, ENDED, CHUNK = 0, 1, 2, 3
-_CHUNK_MASK = 0x3FFF
 @njit(cache=True)
 def _vector_hash(v):
     """FNV-style hash of an H vector (collisions are resolved by probing)."""
@@ -236,13 +235,13 @@ def _path(par, key, N):
 @njit(cache=True, nogil=True)  # nogil: the CLI's progress thread and separate's threads run meanwhile
 def step(mask, offs, costs, let_idx, let_ptr, let_vals, h, is_goal, tail_idx, tail_ptr, tail_vals, group_of,
          modulo_ones, n_groups, class_key, n_rays, k, prune, no_repeat, max_states, eps, homology, resumable,
-         bound, parent, last, repeat, children, vecs, vindex, g, par, fl, il, seen, excluded, visits,
+         chunk_mask, bound, parent, last, repeat, children, vecs, vindex, g, par, fl, il, seen, excluded, visits,
          counts, scal, frontier):
     """Run the search from ``state`` (the arguments after ``bound``) until something to report.
 
     Returns ``(code, cost, goal, signature id, path)``: code FOUND (a new class), PAUSED (the
     next state's f exceeds ``bound`` and ``resumable``; it is back on the heap, f in
-    ``frontier[0]``), CHUNK (16,384 more expansions) or ENDED (see the counters)."""
+    ``frontier[0]``), CHUNK (``chunk_mask + 1`` more expansions) or ENDED (see the counters)."""
     N = mask.shape[0]
     stride = 2 * n_rays + 1
     empty = np.empty(0, dtype=np.int64)
@@ -365,7 +364,7 @@ def step(mask, offs, costs, let_idx, let_ptr, let_vals, h, is_goal, tail_idx, ta
                 pushed += 1
         if hit:
             break
-        if not (expanded & _CHUNK_MASK):
+        if not (expanded & chunk_mask):
             code = CHUNK
             break
     scal[0], scal[1], scal[2] = expanded, pushed, pruned

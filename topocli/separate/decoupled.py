@@ -28,7 +28,8 @@ from typing import Literal
 
 from topocli.separate.pairs import CostOrder, PairIndex, lower_bound_other, pair_key, robot_vector
 from topocli.separate.problem import Problem
-from topocli.search.engine import Bound, SearchStats
+from topocli.search.classes import warm_up
+from topocli.search.engine import Bound, SearchStats, numba_available
 from topocli.separate.search import Bookmark, RobotSearch
 
 Workers = Literal["processes", "threads", "serial"]
@@ -226,6 +227,8 @@ def _processes(problem: Problem, matcher: _Matcher, max_states, count_cells) -> 
         ctx = mp.get_context("fork")
     except ValueError:  # no fork on this platform
         return _threads(problem, matcher, max_states, count_cells)
+    if numba_available():  # load the compiled kernel once, here: the forked workers inherit it
+        warm_up()
     shared = [ctx.RawValue("d", math.inf), ctx.RawValue("d", math.inf)]
     q = ctx.Queue()
     procs = [ctx.Process(target=_worker, args=(problem, k, shared[k], max_states, count_cells, q, os.getpid()),
