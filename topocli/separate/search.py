@@ -96,7 +96,7 @@ class RobotSearch:
     @property
     def cell_counts(self) -> list[int] | None:
         c = self.search.cell_counts
-        return None if c is None else [int(x) for x in c]
+        return None if c is None else (c.tolist() if isinstance(c, np.ndarray) else list(c))
 
     @property
     def table(self):
