@@ -47,11 +47,11 @@ def _no_plan(world: World, req: SeparateRequest, problem: Problem, seconds: floa
                                                                point=(float(p[0]), float(p[1])))
                                             for ob, p in zip(world.obstacles, problem.rays.points)],
                           stats=SeparateStats(seconds=seconds, searches=[], states_expanded=0),
-                          verification=SeparateVerification(ok=False, problems=["no plan"]),
+                          verification=SeparateVerification.no_plan(),
                           notes=list(problem.notes) + notes)
 
 
-def separate(world: World, req: SeparateRequest) -> SeparateResult:
+def solve(world: World, req: SeparateRequest) -> SeparateResult:
     """Plan two robot paths that carry the cable into a separating configuration.
 
     Parameters
@@ -83,6 +83,7 @@ def separate(world: World, req: SeparateRequest) -> SeparateResult:
     cell_counts = None
     notes = list(problem.notes)
     truncated = False
+    words_truncated = False
     words: tuple[tuple[int, ...], tuple[int, ...]] | None = None
     cells: tuple[list[int], list[int]] | None = None
     final_word: tuple[int, ...] | None = None
@@ -90,9 +91,9 @@ def separate(world: World, req: SeparateRequest) -> SeparateResult:
         from topocli.separate.joint import plan_joint
 
         out = plan_joint(problem, budget, req.joint_heuristic, req.joint_reduce_order)
-        searches.append(SearchStat(name="joint", expanded=out.expanded, truncated=out.truncated,
-                                   exhausted=out.exhausted))
-        truncated = out.truncated
+        searches.append(SearchStat(name="joint", expanded=out.stats.expanded, truncated=out.stats.truncated,
+                                   exhausted=out.stats.exhausted))
+        truncated = out.stats.truncated
         cell_counts = [out.cell_counts]
         if out.paths is not None:
             cells = out.paths
@@ -116,9 +117,9 @@ def separate(world: World, req: SeparateRequest) -> SeparateResult:
             cells = (out.best.b1.vertices, out.best.b2.vertices)
             words = (out.best.b1.word, out.best.b2.word)
     else:
-        from topocli.separate.sequential import plan_sequential
+        from topocli.separate.sequential import DEFAULT_MAX_WORDS, plan_sequential
 
-        out = plan_sequential(problem, req.cost_order, budget)
+        out = plan_sequential(problem, req.cost_order, budget, max_words=req.max_words or DEFAULT_MAX_WORDS)
         counts = {0: 0, 1: 0}
         for robot, word, exp, real in out.searches:
             counts[robot] += exp
@@ -134,6 +135,11 @@ def separate(world: World, req: SeparateRequest) -> SeparateResult:
             cells = (r1.bookmark.vertices, r2.bookmark.vertices)  # type: ignore[union-attr]
             words = (r1.word, r2.word)
         notes.append("sequential planner: robot words with no ray twice (section 6.4.3)")
+        if out.words_budget_hit:
+            notes.append(f"the word enumeration stopped at its budget of {req.max_words or DEFAULT_MAX_WORDS:,} "
+                         "prefixes (--max-words): optimality is not proven"
+                         + ("" if out.best else " and no pair was resolved; --planner decoupled may do better"))
+            words_truncated = True
     elapsed = time.perf_counter() - t0
     stats = SeparateStats(seconds=elapsed, searches=searches, states_expanded=sum(s.expanded for s in searches),
                           pairs_checked=pairs_checked, classes_found=classes_found, pairs_tried=tried,
@@ -146,15 +152,16 @@ def separate(world: World, req: SeparateRequest) -> SeparateResult:
             "connectivity": problem.graph.connectivity, "robot_radius": problem.radius}
     base = dict(world=world.name, planner=req.planner, cost_order=req.cost_order, enclose=req.enclose, grid=grid,
                 ray_direction=world.ray_direction, reference_points=refs, initial_cable=problem.cable)
-    if truncated:
+    if truncated and not words_truncated:
         notes.append(f"a search stopped at its budget of {budget} states (--max-states)")
     if cells is None:
         notes.append("no separating configuration found within the limits")
-        res = SeparateResult(status="infeasible", stats=stats, notes=notes,
-                             verification=SeparateVerification(ok=False, problems=["no plan"]), **base)
+        # No plan: the budget ended a search (truncated), or none exists within the limits.
+        res = SeparateResult(status="truncated" if truncated else "infeasible", stats=stats, notes=notes,
+                             verification=SeparateVerification.no_plan(), **base)
         res._cell_counts = cell_counts
         res._grid_shape = (problem.graph.ny, problem.graph.nx)
-        return res
+        return res.finalize()
 
     paths = [_polyline(problem, k, cells[k]) for k in range(2)]
     costs = [_length(p) for p in paths]
@@ -189,10 +196,10 @@ def separate(world: World, req: SeparateRequest) -> SeparateResult:
                         initial_h=list(problem.cable_word), initial_H=list(problem.cable_H),
                         polyline=[(float(x), float(y)) for x, y in tight], length=_length(tight),
                         loose_length=_length(loose))
-    if not ver.ok:
+    if not ver.passed:
         notes.append("VERIFICATION FAILED: " + "; ".join(ver.problems))
     res = SeparateResult(status=status, cost=total, robots=robots, enclosed=enclosed, enclosed_colour=colour,
                          cable=cable, stats=stats, verification=ver, notes=notes, **base)
     res._cell_counts = cell_counts
     res._grid_shape = (problem.graph.ny, problem.graph.nx)
-    return res
+    return res.finalize()
