@@ -376,7 +376,7 @@ def step(mask, offs, costs, let_idx, let_ptr, let_vals, h, is_goal, tail_idx, ta
 @njit(cache=True, nogil=True)
 def grid_distances(mask, offs, costs, sources):
     """Dijkstra on the plain grid graph from ``sources``: distance of every cell (inf if
-    unreachable). Same values as ``astar.plain_distances`` (scipy), without building a matrix."""
+    unreachable). Same values as ``distances.plain_distances`` (scipy), without building a matrix."""
     N = mask.shape[0]
     dist = np.full(N, np.inf)
     heap = [(0.0, np.int64(0))]
