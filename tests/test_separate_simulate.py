@@ -12,7 +12,7 @@ from topocli.separate.models import SeparateRequest
 from topocli.separate.problem import build_problem
 from topocli.separate.sim_models import SimulateOptions
 from topocli.separate.simulate import build_scene, final_loop, simulate_plan
-from topocli.separate.solve import separate
+from topocli.separate.solve import solve
 from topocli.topology.homology import winding_numbers
 from topocli.world.load import load_world
 
@@ -22,7 +22,7 @@ MAPS = Path(__file__).resolve().parents[1] / "maps" / "separate"
 @pytest.fixture(scope="module")
 def fig6_17():
     world = load_world(MAPS / "fig6_17.yaml")
-    static = separate(world, SeparateRequest(planner="sequential"))
+    static = solve(world, SeparateRequest(planner="sequential"))
     problem = build_problem(world, "either", None)
     paths = tuple(np.array(r.path) for r in static.robots)
     sim, tr, out, setup = simulate_plan(world, problem, paths, tuple(static.cable.h), "either", None,

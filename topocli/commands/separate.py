@@ -1,9 +1,10 @@
 """`topocli separate WORLD`: two robots carry a cable into a configuration that separates the red
 objects from the blue ones (thesis chapter 6.1-6.4). Reads the world (the one place with file
-I/O), calls ``topocli.separate.solve.separate`` and writes the run folder via ``common.execute``."""
+I/O), calls ``topocli.separate.solve.solve`` and writes the run folder via ``common.execute``."""
 
 from __future__ import annotations
 
+import signal
 from pathlib import Path
 from typing import Optional
 
@@ -16,6 +17,10 @@ from topocli.errors import InputError
 PLANNERS = ("joint", "decoupled", "sequential")
 
 
+def _interrupt(signum, frame) -> None:
+    raise KeyboardInterrupt(f"signal {signum}")
+
+
 def separate(
     world_file: Path = typer.Argument(..., help="World file (YAML or GeoJSON) with red/blue objects, two robots "
                                       "and the initial cable"),
@@ -24,6 +29,8 @@ def separate(
     enclose: str = typer.Option("either", "--enclose", help="red | blue | either: the colour the cable encloses"),
     resolution: Optional[float] = typer.Option(None, "--resolution", help="grid cell size (default: the world's)"),
     max_states: Optional[int] = typer.Option(None, "--max-states", help="expansion budget per search"),
+    max_words: Optional[int] = typer.Option(None, "--max-words",
+                                            help="sequential: budget of word prefixes enumerated (default 100000)"),
     workers: str = typer.Option("processes", "--workers", help="decoupled: processes | threads | serial"),
     simulate: bool = typer.Option(False, "--simulate", help="simulate the plan: cable dynamics, floating disks, "
                                   "contacts, re-planning as the objects move (thesis 6.5.2)"),
@@ -49,10 +56,13 @@ def separate(
     sim_values = {"segments": segments, "dt": dt, "t_max": t_max, "speed": speed, "f_max": f_max,
                   "robot_mass": robot_mass, "cable_density": cable_density, "object_density": object_density,
                   "c_v": c_v, "c_s": c_s, "mu": mu}
+    # SIGTERM ends the run like Ctrl-C: the search processes are stopped and no partial run
+    # folder is left (the default action would kill this process with its clean-up undone).
+    signal.signal(signal.SIGTERM, _interrupt)
 
     def compute():
         from topocli.separate.models import SeparateRequest
-        from topocli.separate.solve import separate as solve
+        from topocli.separate.solve import solve
         from topocli.world.load import load_world
 
         for name, value, allowed in (("--planner", planner, PLANNERS), ("--cost-order", cost_order, ("sum", "max")),
@@ -62,8 +72,9 @@ def separate(
                 raise InputError(f"unknown value {value!r}", field=name, hint=" | ".join(allowed))
         if resolution is not None and resolution <= 0:
             raise InputError("resolution must be positive", field="--resolution")
-        if max_states is not None and max_states < 1:
-            raise InputError("max-states must be at least 1", field="--max-states")
+        for name, value in (("--max-states", max_states), ("--max-words", max_words)):
+            if value is not None and value < 1:
+                raise InputError(f"{name[2:]} must be at least 1", field=name, hint="give a positive budget")
         sim_opts = _simulate_options(sim_values) if simulate else None
         if animate and not simulate:
             raise InputError("--animate animates a simulation", field="--animate", hint="add --simulate")
@@ -76,7 +87,7 @@ def separate(
             except InputError as err:
                 raise err.with_file(str(world_file)) from None
         req = SeparateRequest(planner=planner, cost_order=cost_order, enclose=enclose, resolution=resolution,
-                              max_states=max_states, workers=workers)
+                              max_states=max_states, max_words=max_words, workers=workers)
         try:
             result = solve(world, req)
         except InputError as err:
@@ -101,7 +112,7 @@ def separate(
 
     execute("separate", compute, inputs=[world_file] if world_file.is_file() else [], out=out, json_out=json_out,
             options={"planner": planner, "cost_order": cost_order, "enclose": enclose, "resolution": resolution,
-                     "max_states": max_states, "workers": workers,
+                     "max_states": max_states, "max_words": max_words, "workers": workers,
                      **({"simulate": True, "animate": animate, **sim_values} if simulate else {})})
 
 
