@@ -71,7 +71,7 @@ def replan_row(world_path: Path, planner: str) -> dict:
     problem = build_problem(world, "either", None)
     paths = [np.asarray(r.path) for r in static.robots]
     rep = Replanner(world=world, enclose="either", resolution=None, sides=goal_sides(problem, *paths),
-                    max_states=200_000, shrink=0.25 * problem.graph.occupancy.resolution)
+                    max_states=200_000, margin=0.01 * problem.graph.occupancy.resolution)
     centres = np.array([ob.center for ob in world.obstacles], dtype=float)
     state = SimState(time=0.0, joints=resample_polyline(np.asarray(world.cable), 40), centres=centres,
                      cable_word=problem.cable_word, target_word=tuple(static.cable.h), trigger="benchmark")

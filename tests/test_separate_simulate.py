@@ -71,3 +71,30 @@ def test_bad_simulation_input_is_refused():
     paths = (np.array([[16.0, 6.0], [0.5, 6.0]]), np.array([[24.0, 6.0], [39.5, 6.0]]))
     with pytest.raises(InputError, match="shorter than the planned final cable"):
         simulate_plan(world, problem, paths, (), "either", None, SimulateOptions(), needed_length=80.0)
+
+
+def test_replan_from_the_initial_state_reproduces_the_static_optimum():
+    # 6.5.27 with g_c = the initial cable word and g_sc = the plan's final word, costed by the class
+    # search from the robots' starts, must find the static planner's optimal cost (the decoupled
+    # planner searches every class), and never a cheaper one.
+    from topocli.dynamics.model import resample_polyline
+    from topocli.dynamics.simulator import SimState
+    from topocli.separate.simulate import Replanner, goal_sides
+
+    world = load_world(MAPS / "fig6_17.yaml")
+    static = solve(world, SeparateRequest(planner="decoupled", workers="serial"))
+    problem = build_problem(world, "either", None)
+    paths = [np.asarray(r.path) for r in static.robots]
+    rep = Replanner(world=world, enclose="either", resolution=None, sides=goal_sides(problem, *paths),
+                    max_states=200_000, margin=0.01)
+    state = SimState(time=0.0, joints=resample_polyline(np.asarray(world.cable), 40),
+                     centres=np.array([ob.center for ob in world.obstacles], float),
+                     cable_word=problem.cable_word, target_word=tuple(static.cable.h), trigger="test")
+    plan = rep(state)
+    assert plan is not None and plan.candidates >= 1
+    assert plan.cost == pytest.approx(static.cost, abs=1e-6)
+    from topocli.separate.conditions import final_cable_word
+
+    assert final_cable_word(problem.cable_word, *plan.words) == tuple(static.cable.h)
+    for p, start in zip(plan.paths, problem.starts):
+        assert np.allclose(p[0], start)

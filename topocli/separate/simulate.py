@@ -110,17 +110,28 @@ def build_scene(world: World, problem: Problem, opts: SimulateOptions) -> SceneS
                       kinds=[ob.kind or "" for ob in world.obstacles], gains=(g, g))
 
 
-def current_world(world: World, state: SimState, shrink: float) -> World:
-    """The world as it is now: objects at their centres (radii minus ``shrink``, so that a cable
-    or robot in contact does not count as crossing them), robots at the cable's ends and the
-    simulated cable (clipped into the workspace) as the initial cable."""
+def current_world(world: World, state: SimState, margin: float) -> World:
+    """The world as it is now: objects at their centres, robots at the cable's ends and the
+    simulated cable (clipped into the workspace) as the initial cable. An object that the cable
+    or a robot touches (clearance under ``margin``, contacts allow a hair of penetration) is
+    shrunk just enough to clear it by ``margin``, so that the planner does not read the contact
+    as the cable crossing the object; every other object keeps its radius."""
+    import shapely
+
     ws = world.workspace
     cable = np.array(state.joints, dtype=float)
     cable[:, 0] = np.clip(cable[:, 0], ws.xmin, ws.xmax)
     cable[:, 1] = np.clip(cable[:, 1], ws.ymin, ws.ymax)
-    obstacles = [ob.model_copy(update={"center": (float(c[0]), float(c[1])), "radius": max(ob.radius - shrink, 1e-3),
-                                       "ref_point": None})
-                 for ob, c in zip(world.obstacles, state.centres)]
+    line = shapely.LineString(cable)
+    ends = [shapely.Point(cable[0]), shapely.Point(cable[-1])]
+    obstacles = []
+    for ob, c in zip(world.obstacles, state.centres):
+        centre = shapely.Point(float(c[0]), float(c[1]))
+        clear = min([line.distance(centre) - ob.radius]
+                    + [e.distance(centre) - ob.radius - r.radius for e, r in zip(ends, world.robots[:2])])
+        radius = ob.radius - max(0.0, margin - clear)
+        obstacles.append(ob.model_copy(update={"center": (float(c[0]), float(c[1])), "radius": max(radius, 1e-3),
+                                               "ref_point": None}))
     robots = [world.robots[0].model_copy(update={"start": (float(cable[0, 0]), float(cable[0, 1]))}),
               world.robots[1].model_copy(update={"start": (float(cable[-1, 0]), float(cable[-1, 1]))})]
     return world.model_copy(update={"obstacles": obstacles, "robots": robots,
@@ -136,12 +147,12 @@ class Replanner:
     resolution: float | None
     sides: tuple[int, int]
     max_states: int
-    shrink: float
+    margin: float
     max_searches: int = 40
     log: list[str] = field(default_factory=list)
 
     def __call__(self, state: SimState) -> NewPlan | None:
-        world = current_world(self.world, state, self.shrink)
+        world = current_world(self.world, state, self.margin)
         try:
             try:
                 problem = build_problem(world, self.enclose, self.resolution)  # type: ignore[arg-type]
@@ -272,7 +283,7 @@ def simulate_plan(world: World, problem: Problem, paths: tuple[np.ndarray, np.nd
     sides = goal_sides(problem, *paths)
     res = problem.graph.occupancy.resolution
     replanner = Replanner(world=world, enclose=enclose, resolution=resolution, sides=sides,
-                          max_states=opts.replan_states, shrink=0.25 * res, max_searches=opts.replan_searches)
+                          max_states=opts.replan_states, margin=0.01 * res, max_searches=opts.replan_searches)
     planned = sum(float(np.sum(np.hypot(*np.diff(p, axis=0).T))) for p in paths) / 2.0 / opts.speed
     t_max = opts.t_max or (3.0 * planned + 30.0)
     sim = Simulator(setup.scene, setup.q0, np.zeros_like(setup.q0), opts.dt, paths, setup.gains,
