@@ -1,3 +1,35 @@
-from topocli.cli import app
+"""Entry point of ``topocli`` and ``python -m topocli``.
 
-app(prog_name="topocli")
+SIGTERM is handled like SIGINT (both raise ``KeyboardInterrupt``), and the handlers are in place
+before the application is imported, so an interrupt at any moment ends with one line and exit
+130, no traceback, and no run folder (complete or partial) left behind.
+"""
+
+from __future__ import annotations
+
+import signal
+import sys
+
+
+def _interrupt(signum: int, frame: object) -> None:
+    raise KeyboardInterrupt(signal.Signals(signum).name)
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Run the command line with ``argv`` (default: ``sys.argv[1:]``)."""
+    signal.signal(signal.SIGTERM, _interrupt)
+    signal.signal(signal.SIGINT, _interrupt)
+    args = list(sys.argv[1:] if argv is None else argv)
+    try:
+        from topocli import runs
+        from topocli.cli import app
+
+        runs.INVOCATION[:] = ["topocli", *args]
+        app(args=args, prog_name="topocli")
+    except KeyboardInterrupt:
+        sys.stderr.write("topocli: interrupted; nothing was written\n")
+        sys.exit(130)
+
+
+if __name__ == "__main__":
+    main()

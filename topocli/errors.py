@@ -8,6 +8,8 @@ else that escapes is a bug (exit 1).
 
 from __future__ import annotations
 
+from typing import Any
+
 
 class InputError(Exception):
     """Bad input from the user: one clear message naming file, field and fix.
@@ -44,3 +46,84 @@ class InputError(Exception):
     def with_file(self, file: str) -> "InputError":
         """Return a copy of this error that names ``file`` (when it names none yet)."""
         return InputError(self.message, file=self.file or file, field=self.field, hint=self.hint)
+
+
+# Discriminated unions add their tag after a list index in an error location; these are the
+# tags of the project's unions (obstacle types), dropped from the dotted field path.
+_UNION_TAGS = frozenset({"polygon", "disk"})
+
+
+def field_of(loc: tuple[Any, ...], prefix: str = "", option: bool = False) -> str:
+    """Dotted field path of a pydantic error location, without discriminator tags.
+
+    ``option=True`` spells a one-part path as a command-line option (``max_states`` becomes
+    ``--max-states``), for request models built from options.
+
+    Examples
+    --------
+    >>> field_of(("obstacles", 2, "polygon", "points"))
+    'obstacles.2.points'
+    >>> field_of(("max_states",), option=True)
+    '--max-states'
+    """
+    parts: list[str] = []
+    for i, p in enumerate(loc):
+        if i > 0 and isinstance(loc[i - 1], int) and p in _UNION_TAGS and i + 1 < len(loc):
+            continue
+        parts.append(str(p))
+    if option and len(parts) == 1:
+        return "--" + parts[0].replace("_", "-")
+    dotted = ".".join(parts)
+    if prefix:
+        return f"{prefix}.{dotted}" if dotted else prefix
+    return dotted
+
+
+def from_validation(exc: Any, *, file: str | None = None, prefix: str = "", option: bool = False,
+                    what: str = "file") -> InputError:
+    """The one translation of a pydantic ``ValidationError`` into an ``InputError``.
+
+    Reports the first problem (field path, message and a fix) and how many more there are.
+
+    Parameters
+    ----------
+    exc
+        A ``pydantic.ValidationError`` (duck-typed: anything with ``errors()``, so this module
+        does not import pydantic).
+    file
+        The file that was validated, if any.
+    prefix
+        Dotted path prepended to the field (when a sub-mapping was validated).
+    option
+        The model was built from command-line options: name the field as ``--option``.
+    what
+        Name of the format in the generic hint ("world", "scene", ...).
+    """
+    errs = exc.errors(include_url=False)
+    if not errs:
+        return InputError(str(exc), file=file)
+    err = errs[0]
+    loc = tuple(err.get("loc", ()))
+    field = field_of(loc, prefix, option) or None
+    kind = err.get("type", "")
+    msg = str(err.get("msg", "invalid value")).removeprefix("Value error, ")
+    if kind == "extra_forbidden":
+        name = str(loc[-1]) if loc else "?"
+        msg = f"unknown field {name!r}"
+        hint = "remove it or fix its spelling; `topocli schema` lists the allowed fields"
+    elif kind == "missing":
+        hint = "add this field"
+    elif kind == "union_tag_not_found":
+        msg = "obstacle has no 'type'"
+        hint = "add `type: polygon` with points, or `type: disk` with center and radius"
+    elif kind == "union_tag_invalid":
+        hint = "type must be polygon or disk"
+    elif kind in ("greater_than", "greater_than_equal", "less_than", "less_than_equal", "finite_number"):
+        hint = f"got {err.get('input')!r}"
+    elif option:
+        hint = f"got {err.get('input')!r}; see `topocli <command> --help`"
+    else:
+        hint = f"see `topocli schema` for the {what} format"
+    if len(errs) > 1:
+        msg += f" (and {len(errs) - 1} more problem{'s' if len(errs) > 2 else ''})"
+    return InputError(msg, file=file, field=field, hint=hint)

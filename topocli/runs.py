@@ -29,7 +29,12 @@ from topocli.errors import InputError
 
 FLOAT_DIGITS = 6
 _PACKAGES = ("numpy", "scipy", "shapely", "networkx", "pydantic", "typer", "cvxpy", "clarabel",
-             "matplotlib", "pyyaml", "pyscipopt")
+             "matplotlib", "pyyaml", "pyscipopt", "numba")
+
+INVOCATION: list[str] = []
+"""The command line as the user gave it (``topocli`` and its arguments), recorded in the manifest
+as ``argv``; set by the entry point (``topocli.__main__.main``) and by ``make demo``. Empty when
+the app is called some other way, and then ``sys.argv`` is recorded."""
 
 
 def round_floats(value: Any, digits: int = FLOAT_DIGITS) -> Any:
@@ -100,10 +105,47 @@ def _package_versions() -> dict[str, str | None]:
 
 
 def check_out_dir(out: Path | None) -> None:
-    """Refuse, before any work is done, an ``--out`` folder that already holds something."""
-    if out is not None and out.exists() and (not out.is_dir() or any(out.iterdir())):
+    """Refuse an ``--out`` that is a file or a folder that already holds something."""
+    if out is None or not out.exists():
+        return
+    if not out.is_dir():
+        raise InputError(f"{out} is a file, not a folder", field="--out",
+                         hint="give the path of a new folder; existing files are never overwritten")
+    if any(out.iterdir()):
         raise InputError(f"output folder {out} already exists and is not empty", field="--out",
                          hint="choose a new folder or remove the old one; runs are never overwritten")
+
+
+def check_creatable(folder: Path, field: str = "--out") -> None:
+    """Raise ``InputError`` unless ``folder`` (or its missing parents) can be created.
+
+    The nearest existing ancestor must be a folder in which a sub-folder can actually be made
+    (a probe folder is created and removed: this also catches read-only mounts, immutable
+    folders and permission rules that ``os.access`` does not see). Nothing is left behind.
+    """
+    folder = Path(os.path.abspath(folder))
+    ancestor = folder if folder.exists() else folder.parent
+    while not ancestor.exists():
+        ancestor = ancestor.parent
+    if not ancestor.is_dir():
+        raise InputError(f"cannot create {folder}: {ancestor} is a file, not a folder", field=field,
+                         hint="choose a path whose parent folders are folders")
+    probe = ancestor / f".tmp-probe-{secrets.token_hex(4)}"
+    try:
+        probe.mkdir()
+    except OSError as exc:
+        raise InputError(f"cannot create {folder}: folder {ancestor} is not writable ({exc.strerror})",
+                         field=field, hint="choose a folder you can write to") from None
+    probe.rmdir()
+
+
+def prepare_out_dir(command: str, out: Path | None, root: Path = Path("runs")) -> Path:
+    """The run folder a command will write (``out``, or a new name under ``root``), checked
+    before any work: not a file, not a non-empty folder, and creatable. Nothing is created."""
+    final = out if out is not None else new_run_dir(command, root)
+    check_out_dir(final)
+    check_creatable(final)
+    return final
 
 
 def new_run_dir(command: str, root: Path = Path("runs")) -> Path:
@@ -175,7 +217,7 @@ def write_run(
             "platform": platform.platform(),
             "packages": _package_versions(),
             "command": command,
-            "argv": list(sys.argv),
+            "argv": list(INVOCATION) or list(sys.argv),
             "cwd": os.getcwd(),
             "options": round_floats(options or {}),
             "seed": seed,

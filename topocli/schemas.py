@@ -1,33 +1,29 @@
-"""JSON Schemas of the world format and of every result kind, generated from the models."""
+"""JSON Schemas of the world format and of every result kind, generated from the models.
+
+The models come from ``schemas()`` of every module in ``topocli.commands.COMMAND_MODULES``.
+"""
 
 from __future__ import annotations
 
-import importlib
 import json
 
 from pydantic import BaseModel
 
+from topocli.cli import command_module
+from topocli.commands import COMMAND_MODULES
 
-def _models() -> dict[str, type[BaseModel]]:
-    from topocli.search.classes import ClassesResult
-    from topocli.topology.signature import SignatureReport
-    from topocli.world.model import World
 
-    models: dict[str, type[BaseModel]] = {"world": World, "classes-result": ClassesResult,
-                                          "signature-result": SignatureReport}
-    for name in ("trajectory", "explore", "tow", "separate"):
-        try:
-            module = importlib.import_module(f"topocli.commands.{name}")
-        except ModuleNotFoundError as exc:
-            if exc.name != f"topocli.commands.{name}":
-                raise
-            continue
-        if hasattr(module, "schemas"):
-            models.update(module.schemas())
-    return models
+def models() -> dict[str, type[BaseModel]]:
+    """Schema file stem -> pydantic model, over every command module."""
+    found: dict[str, type[BaseModel]] = {}
+    for name in COMMAND_MODULES:
+        module = command_module(name)
+        if module is not None:
+            found.update(module.schemas())
+    return found
 
 
 def all_schemas() -> dict[str, str]:
     """File stem -> JSON Schema text, deterministic (sorted keys)."""
     return {name: json.dumps(model.model_json_schema(by_alias=True), indent=1, sort_keys=True) + "\n"
-            for name, model in sorted(_models().items())}
+            for name, model in sorted(models().items())}

@@ -2,18 +2,26 @@
 
 from __future__ import annotations
 
+import math
 import sys
 import time
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import typer
-from pydantic import BaseModel
 
+from topocli import result as envelope
 from topocli.errors import InputError
 
-OK_STATUSES = {"ok", "optimal", "feasible", "truncated"}
+if TYPE_CHECKING:
+    from pydantic import BaseModel
+
+# Statuses of results not yet on the envelope (``topocli.result``) and their envelope status.
+LEGACY_STATUSES = {"solver_failed": "error", "not_converged": "truncated", "collision": "infeasible"}
+
+INTERRUPTED = 130
+"""Exit code of a run ended by Ctrl-C or SIGTERM (nothing is written; 128 + SIGINT)."""
 
 
 def fail(err: InputError) -> None:
@@ -30,9 +38,12 @@ def parse_point(text: str | None, option: str) -> tuple[float, float] | None:
     try:
         if len(parts) != 2:
             raise ValueError
-        return (float(parts[0]), float(parts[1]))
+        point = (float(parts[0]), float(parts[1]))
     except ValueError:
         raise InputError(f"expected X,Y but got {text!r}", field=option, hint="e.g. 1.5,2") from None
+    if not all(math.isfinite(c) for c in point):
+        raise InputError(f"coordinates must be finite numbers, got {text!r}", field=option, hint="e.g. 1.5,2")
+    return point
 
 
 def parse_floats(text: str, option: str, count: int | None = None) -> tuple[float, ...]:
@@ -43,7 +54,19 @@ def parse_floats(text: str, option: str, count: int | None = None) -> tuple[floa
         raise InputError(f"expected comma-separated numbers but got {text!r}", field=option) from None
     if count is not None and len(values) != count:
         raise InputError(f"expected {count} comma-separated numbers but got {text!r}", field=option)
+    if not all(math.isfinite(v) for v in values):
+        raise InputError(f"numbers must be finite, got {text!r}", field=option)
     return values
+
+
+def check_positive(value: float | None, option: str, *, allow_zero: bool = False) -> None:
+    """Refuse a NaN, infinite, negative (or zero) option value; ``None`` (not given) passes."""
+    if value is None:
+        return
+    ok = math.isfinite(value) and (value >= 0 if allow_zero else value > 0)
+    if not ok:
+        need = "a finite number >= 0" if allow_zero else "a finite number > 0"
+        raise InputError(f"must be {need}, got {value!r}", field=option)
 
 
 class Progress:
@@ -85,40 +108,90 @@ class Progress:
             sys.stderr.flush()
 
 
+def _verification_passed(result: Any) -> bool | None:
+    """``verification.passed`` / ``verification.ok`` / ``verification_ok`` of a result, if any."""
+    ver = getattr(result, "verification", None)
+    for name in ("passed", "ok"):
+        value = getattr(ver, name, None)
+        if isinstance(value, bool):
+            return value
+    value = getattr(result, "verification_ok", None)
+    return value if isinstance(value, bool) else None
+
+
+def settle(result: Any) -> tuple[str, int]:
+    """The final status of a result and its exit code (``topocli.result.exit_code``).
+
+    A ``ResultBase`` is finalized (a failed verification turns success into ``unverified``).
+    Results not yet on the envelope get the same rule from their ``verification.passed`` /
+    ``verification.ok`` / ``verification_ok`` field, and their own status names are mapped onto
+    the envelope's (an unknown one counts as no answer, exit 3). The result's ``status`` (and
+    ``notes``) are updated so that plan.json says what the exit code says.
+    """
+    if isinstance(result, envelope.ResultBase):
+        result.finalize()
+        return result.status, envelope.exit_code(result.status)
+    raw = str(getattr(result, "status", "ok"))
+    status = LEGACY_STATUSES.get(raw, raw)
+    if status not in envelope.EXIT_CODES:
+        status = "infeasible"
+    if status in envelope.SUCCESS and _verification_passed(result) is False:
+        status = "unverified"
+        notes = getattr(result, "notes", None)
+        if isinstance(notes, list):
+            notes.append(f"status {raw!r} withheld: the independent verification failed")
+    if status == "unverified" and hasattr(result, "status"):
+        result.status = status
+    return status, envelope.exit_code(status)
+
+
 def execute(
     command: str,
-    compute: Callable[[], tuple[BaseModel, dict[str, Callable[[Path], None]]]],
+    compute: Callable[..., tuple["BaseModel", dict[str, Callable[[Path], None]]]],
     *,
     inputs: list[Path],
     options: dict[str, Any],
     out: Path | None,
     json_out: bool,
     seed: int | None = None,
-    status_of: Callable[[BaseModel], str] = lambda r: str(getattr(r, "status", "ok")),
+    plot: bool = True,
 ) -> None:
     """Run one subcommand's computation and write its run folder.
 
-    ``compute`` returns the result model and its plots (file name -> renderer). Bad input
-    (``InputError``) exits 2 with nothing written; a result whose status is not ok is still
-    written and exits 3.
+    ``compute`` returns the result model and its plots (file name -> renderer). The output
+    folder is checked before any work (exit 2 if it cannot be created). Bad input
+    (``InputError``) exits 2 with nothing written; otherwise the run folder is written and the
+    exit code is the status's (``settle``). ``plot=False`` (``--no-plot``) skips the renderers.
+    Ctrl-C and SIGTERM end the run with exit 130 and leave nothing behind.
     """
     from topocli import runs
 
     try:
-        runs.check_out_dir(out)
+        final = runs.prepare_out_dir(command, out)
         t0 = time.perf_counter()
         result, plots = compute()
         wall = time.perf_counter() - t0
-        status = status_of(result)
-        code = 0 if status in OK_STATUSES else 3
+        status, code = settle(result)
         folder = runs.write_run(command, result, inputs=inputs, options=options, seed=seed,
                                 wall_time_s=wall, outcome={"status": status, "exit_code": code},
-                                plots=plots, out=out)
+                                plots=plots if plot else {}, out=final)
     except InputError as err:
         fail(err)
+        return
+    except KeyboardInterrupt:
+        interrupted(command)
         return
     if json_out:
         sys.stdout.write(runs.result_json(result))
     typer.echo(f"{command}: {status} -> {folder}", err=True)
     if code:
         raise typer.Exit(code)
+
+
+def interrupted(command: str = "topocli") -> None:
+    """Report an interrupted run (Ctrl-C or SIGTERM) on stderr and exit 130."""
+    typer.echo(f"{command}: interrupted; nothing was written", err=True)
+    raise typer.Exit(INTERRUPTED)
+
+
+NO_PLOT_HELP = "do not draw the plot(s) (faster; for pipelines)"
