@@ -36,6 +36,7 @@ JOBS: list[tuple[str, list[str]]] = [
 
 
 def main() -> int:
+    from topocli import runs
     from topocli.cli import app
 
     runner = CliRunner()
@@ -45,6 +46,7 @@ def main() -> int:
         if argv[0] not in commands or not Path(argv[1 if argv[0] != "tow" else 2]).exists():
             print(f"- skipped ({argv[0]} is not available): {title}")
             continue
+        runs.INVOCATION[:] = ["topocli", *argv]  # the manifest records the job, not demo.py
         t0 = time.perf_counter()
         result = runner.invoke(app, argv)
         wall = time.perf_counter() - t0

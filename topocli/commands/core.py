@@ -329,11 +329,24 @@ def validate(
         typer.echo(f"  note       {note}")
 
 
-def schema_targets(out: Path, names: list[str], force: bool) -> None:
+def _is_our_schema(path: Path, text: str) -> bool:
+    """Whether ``path`` is a JSON Schema file this command wrote: a JSON object with the same
+    ``title`` as the schema ``text`` that would replace it (a user's own ``world.json``, a
+    world, has no such title)."""
+    try:
+        old = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return False
+    new = json.loads(text)
+    return isinstance(old, dict) and old.get("title") == new.get("title") and "properties" in old
+
+
+def schema_targets(out: Path, texts: dict[str, str], force: bool) -> None:
     """Refuse, before writing, what the run-folder rule forbids for ``schema --out``.
 
     ``out`` must be a new or empty folder; a non-empty one only with ``force`` and only when
-    every entry in it is a schema file this command writes (same name). A file: refused.
+    every entry in it is a schema file this command wrote (same name, a schema of the same
+    title). A file: refused.
     """
     from topocli.runs import check_creatable
 
@@ -346,8 +359,9 @@ def schema_targets(out: Path, names: list[str], force: bool) -> None:
     present = sorted(p.name for p in out.iterdir())
     if not present:
         return
-    ours = {f"{n}.json" for n in names}
-    foreign = [p for p in present if p not in ours or not (out / p).is_file()]
+    ours = {f"{n}.json": t for n, t in texts.items()}
+    foreign = [p for p in present if p not in ours or not (out / p).is_file()
+               or not _is_our_schema(out / p, ours[p])]
     if foreign:
         raise InputError(f"folder {out} holds {len(foreign)} file(s) this command does not write "
                          f"(e.g. {foreign[0]!r})", field="--out",
@@ -366,7 +380,7 @@ def schema(
 
     try:
         texts = all_schemas()
-        schema_targets(out, list(texts), force)
+        schema_targets(out, texts, force)
         out.mkdir(parents=True, exist_ok=True)
         for name, text in texts.items():
             # Written beside its final name and renamed: a file is either old or new, never cut.
