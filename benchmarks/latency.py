@@ -4,13 +4,14 @@ Each case runs the real command line in a fresh process (``python -m topocli ...
 times and prints the median, minimum and maximum wall time, with the target from issue 10.
 The 300x300 raster case uses a seeded random MovingAI map written to a temporary folder.
 
-Usage: python benchmarks/latency.py [--runs N] [--no-bytecode-cache | --bytecode-cache]
+Usage: python benchmarks/latency.py [--runs N] [--no-bytecode-cache | --bytecode-cache] [--tree CHECKOUT]
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import resource
 import shutil
 import statistics
 import subprocess
@@ -57,17 +58,22 @@ def cases(tmp: Path) -> list[tuple[str, list[str], float | None]]:
     ]
 
 
-def time_case(args: list[str], runs: int, tmp: Path, env: dict[str, str]) -> tuple[list[float], int, str]:
-    times, code, err = [], 0, ""
+def time_case(args: list[str], runs: int, tmp: Path,
+              env: dict[str, str]) -> tuple[list[float], list[float], int, str]:
+    """Wall and CPU (user + system) seconds of each run, the last exit code and stderr line."""
+    times, cpus, code, err = [], [], 0, ""
     for i in range(runs):
         out = tmp / f"run-{time.monotonic_ns()}-{i}"
         argv = [sys.executable, "-m", "topocli"] + [a.replace("{out}", str(out)) for a in args]
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
         t0 = time.perf_counter()
         proc = subprocess.run(argv, cwd=ROOT, env=env, capture_output=True, text=True)
         times.append(time.perf_counter() - t0)
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpus.append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
         code, err = proc.returncode, proc.stderr.strip().splitlines()[-1:] and proc.stderr.strip().splitlines()[-1]
         shutil.rmtree(out, ignore_errors=True)
-    return times, code, err
+    return times, cpus, code, err
 
 
 def main() -> int:
@@ -77,28 +83,30 @@ def main() -> int:
     mode.add_argument("--no-bytecode-cache", action="store_true", help="set PYTHONDONTWRITEBYTECODE=1")
     mode.add_argument("--bytecode-cache", action="store_true", help="unset PYTHONDONTWRITEBYTECODE")
     ap.add_argument("--only", default=None, help="run only the cases whose label contains this text")
+    ap.add_argument("--tree", type=Path, default=ROOT,
+                    help="checkout whose topocli to time (e.g. an older one, for a before/after table)")
     opts = ap.parse_args()
     env = dict(os.environ)
-    env["PYTHONPATH"] = str(ROOT) + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
+    env["PYTHONPATH"] = str(opts.tree.resolve()) + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
     if opts.no_bytecode_cache:
         env["PYTHONDONTWRITEBYTECODE"] = "1"
     elif opts.bytecode_cache:
         env.pop("PYTHONDONTWRITEBYTECODE", None)
     cache = "off" if env.get("PYTHONDONTWRITEBYTECODE") else "on"
-    print(f"whole-command wall time, {opts.runs} runs per case, bytecode cache writing {cache}, "
-          f"python {sys.version.split()[0]}, {os.cpu_count()} cores")
-    print(f"{'case':<38} {'median s':>9} {'min s':>7} {'max s':>7} {'target s':>9} {'exit':>5}  verdict")
-    failures = 0
+    print(f"whole-command wall time of {opts.tree.resolve()}, {opts.runs} runs per case, bytecode cache writing {cache}, "
+          f"python {sys.version.split()[0]}, {os.cpu_count()} cores, load average "
+          f"{os.getloadavg()[0]:.1f} at start")
+    print("(CPU s = user + system time of the process: a guide when other jobs share the machine)")
+    print(f"{'case':<38} {'median s':>9} {'min s':>7} {'max s':>7} {'CPU s':>7} {'target s':>9} {'exit':>5}  verdict")
     with tempfile.TemporaryDirectory(prefix="topocli-latency-") as tmpname:
         tmp = Path(tmpname)
         for label, args, target in cases(tmp):
             if opts.only and opts.only not in label:
                 continue
-            times, code, err = time_case(args, opts.runs, tmp, env)
+            times, cpus, code, err = time_case(args, opts.runs, tmp, env)
             med = statistics.median(times)
             verdict = "-" if target is None else ("ok" if med < target else "SLOW")
-            failures += verdict == "SLOW"
-            print(f"{label:<38} {med:9.3f} {min(times):7.3f} {max(times):7.3f} "
+            print(f"{label:<38} {med:9.3f} {min(times):7.3f} {max(times):7.3f} {statistics.median(cpus):7.3f} "
                   f"{'' if target is None else f'{target:.1f}':>9} {code:5d}  {verdict}"
                   + (f"  ({err})" if code not in (0, 3) else ""))
     return 0

@@ -9,20 +9,21 @@ from __future__ import annotations
 
 import datetime as _dt
 import hashlib
-import importlib.metadata
 import json
 import math
 import os
 import platform
+import re
 import secrets
 import shutil
 import subprocess
 import sys
 from collections.abc import Callable, Iterable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from pydantic import BaseModel
+if TYPE_CHECKING:
+    from pydantic import BaseModel
 
 from topocli import __version__
 from topocli.errors import InputError
@@ -65,7 +66,7 @@ def round_floats(value: Any, digits: int = FLOAT_DIGITS) -> Any:
     return value
 
 
-def result_json(result: BaseModel) -> str:
+def result_json(result: "BaseModel") -> str:
     """Serialize a result model deterministically (rounded floats, fixed key order)."""
     data = round_floats(result.model_dump(mode="json", by_alias=True))
     return json.dumps(data, indent=1, ensure_ascii=False) + "\n"
@@ -94,13 +95,33 @@ def _git_state() -> dict[str, Any]:
         return {"commit": None, "dirty": None}
 
 
+def _canonical(name: str) -> str:
+    return re.sub(r"[-_.]+", "_", name).lower()
+
+
 def _package_versions() -> dict[str, str | None]:
-    versions: dict[str, str | None] = {}
-    for name in _PACKAGES:
+    """Installed versions of the packages a run may use (``None``: not installed).
+
+    Read from the ``<name>-<version>.dist-info`` folder names on ``sys.path`` (the installed
+    metadata's own naming rule, first match in path order, as ``importlib.metadata`` does):
+    one directory listing per path entry instead of ``importlib.metadata.version``, which scans
+    every distribution once per package (0.1-0.3 s for this list on a loaded machine).
+    """
+    wanted = {_canonical(n): n for n in _PACKAGES}
+    versions: dict[str, str | None] = {n: None for n in _PACKAGES}
+    for entry in sys.path:
         try:
-            versions[name] = importlib.metadata.version(name)
-        except importlib.metadata.PackageNotFoundError:
-            versions[name] = None
+            names = os.listdir(entry or ".")
+        except OSError:
+            continue
+        for item in names:
+            stem, dot, kind = item.rpartition(".")
+            if kind not in ("dist-info", "egg-info") or "-" not in stem:
+                continue
+            name, _, version = stem.partition("-")
+            key = _canonical(name)
+            if key in wanted and versions[wanted[key]] is None:
+                versions[wanted[key]] = version.partition("-")[0]
     return versions
 
 
@@ -156,7 +177,7 @@ def new_run_dir(command: str, root: Path = Path("runs")) -> Path:
 
 def write_run(
     command: str,
-    result: BaseModel,
+    result: "BaseModel",
     *,
     inputs: Iterable[Path] = (),
     options: dict[str, Any] | None = None,

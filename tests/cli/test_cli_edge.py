@@ -296,3 +296,17 @@ def test_validate_checks_given_endpoints(tmp_path):
     assert "no robot" in invoke("validate", world).output
     assert_bad_input(invoke("validate", world, "--start", "4,4", "--goal", "9,9"), "inside an obstacle")
     assert_bad_input(invoke("validate", world, "--resolution", "nan"), "--resolution")
+
+
+def test_recorded_package_versions_match_importlib_metadata():
+    import importlib.metadata as md
+
+    from topocli import runs
+
+    expected = {}
+    for name in runs._PACKAGES:
+        try:
+            expected[name] = md.version(name)
+        except md.PackageNotFoundError:
+            expected[name] = None
+    assert runs._package_versions() == expected and expected["numba"]

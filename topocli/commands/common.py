@@ -11,7 +11,6 @@ from typing import TYPE_CHECKING, Any
 
 import typer
 
-from topocli import result as envelope
 from topocli.errors import InputError
 
 if TYPE_CHECKING:
@@ -128,6 +127,8 @@ def settle(result: Any) -> tuple[str, int]:
     the envelope's (an unknown one counts as no answer, exit 3). The result's ``status`` (and
     ``notes``) are updated so that plan.json says what the exit code says.
     """
+    from topocli import result as envelope  # lazy: builds pydantic models; --help needs none
+
     if isinstance(result, envelope.ResultBase):
         result.finalize()
         return result.status, envelope.exit_code(result.status)

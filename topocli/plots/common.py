@@ -40,7 +40,11 @@ def new_figure(world: World, size: float = 7.0, legend_width: float = 0.0) -> tu
 
 def draw_world(ax: Any, world: World, ref_points: np.ndarray | None = None,
                direction: tuple[float, float] | None = None, label_rays: bool = True) -> None:
-    """Draw the raster (if any), the obstacles, and each reference point with its ray."""
+    """Draw the raster (if any), the obstacles, and each reference point with its ray.
+
+    A grid map is drawn as its raster only, once, at the map's own resolution (one image; the
+    hole polygons traced from it would add nothing visible and cost one patch per hole).
+    """
     from matplotlib.patches import Circle, Polygon
 
     raster = world.raster
@@ -50,7 +54,7 @@ def draw_world(ax: Any, world: World, ref_points: np.ndarray | None = None,
         r = raster.resolution
         ax.imshow(raster.occupied, origin="lower", cmap="Greys", vmin=0, vmax=1.6,
                   extent=(x0, x0 + nx * r, y0, y0 + ny * r), interpolation="nearest")
-    for ob in world.obstacles:
+    for ob in (world.obstacles if raster is None else []):
         colour = KIND_COLOURS.get(ob.kind or "", "#7f7f7f")
         if isinstance(ob, DiskObstacle):
             patch = Circle(ob.center, ob.radius, facecolor=colour, alpha=0.55, edgecolor="black", lw=0.6)
@@ -71,12 +75,12 @@ def draw_world(ax: Any, world: World, ref_points: np.ndarray | None = None,
             ax.annotate(f"r{j + 1}", p, textcoords="offset points", xytext=(3, -9), fontsize=7)
 
 
-def save(fig: Any, path, tight: bool = True) -> None:
+def save(fig: Any, path, tight: bool = True, dpi: int = 110) -> None:
     """Save a figure at a fixed resolution and close it (``tight=False``: the caller has laid it
     out; saves one full draw)."""
     import matplotlib.pyplot as plt
 
     if tight:
         fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=dpi)
     plt.close(fig)
