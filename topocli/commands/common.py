@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import os
 import sys
 import time
 from collections.abc import Callable
@@ -162,7 +163,8 @@ def execute(
     ``compute`` returns the result model and its plots (file name -> renderer). The output
     folder is checked before any work (exit 2 if it cannot be created). Bad input
     (``InputError``) exits 2 with nothing written; otherwise the run folder is written and the
-    exit code is the status's (``settle``). ``plot=False`` (``--no-plot``) skips the renderers.
+    exit code is the status's (``settle``). ``plot=False`` (``--no-plot``) or the environment
+    variable ``TOPOCLI_NO_PLOT=1`` (for every command, in pipelines) skips the renderers.
     Ctrl-C and SIGTERM end the run with exit 130 and leave nothing behind.
     """
     from topocli import runs
@@ -175,7 +177,7 @@ def execute(
         status, code = settle(result)
         folder = runs.write_run(command, result, inputs=inputs, options=options, seed=seed,
                                 wall_time_s=wall, outcome={"status": status, "exit_code": code},
-                                plots=plots if plot else {}, out=final)
+                                plots=plots if plot and not plots_disabled() else {}, out=final)
     except InputError as err:
         fail(err)
         return
@@ -187,6 +189,11 @@ def execute(
     typer.echo(f"{command}: {status} -> {folder}", err=True)
     if code:
         raise typer.Exit(code)
+
+
+def plots_disabled() -> bool:
+    """Whether ``TOPOCLI_NO_PLOT`` asks every command to skip its plots."""
+    return os.environ.get("TOPOCLI_NO_PLOT", "") not in ("", "0")
 
 
 def interrupted(command: str = "topocli") -> None:

@@ -17,8 +17,10 @@ from typing import Any, Optional
 import typer
 
 from topocli.commands.common import (NO_PLOT_HELP, Progress, check_positive, execute, fail,
-                                     interrupted, parse_point)
+                                     interrupted, parse_point, plots_disabled)
 from topocli.errors import InputError, from_validation
+
+MAX_GRID_SIDE = 5000  # cells; search.classes.build_graph refuses finer grids the same way
 
 WORLD_ARG = typer.Argument(..., help="World file: YAML, GeoJSON, ROS map_server YAML (+PGM) or MovingAI .map")
 
@@ -85,7 +87,7 @@ def classes(
             if not hasattr(exc, "errors"):
                 raise
             raise from_validation(exc, option=True) from None
-        if not no_plot:
+        if not no_plot and not plots_disabled():
             _preload_plotting()
         world = load(world_file, min_area, p_start)
         with Progress("searching") as bar:
@@ -292,6 +294,11 @@ def validate(
         world = load(world_file, min_area, p_start)
         check_obstacles(world)
         res = resolution or world.default_resolution()
+        side = max(world.workspace.width, world.workspace.height) / res
+        if side > MAX_GRID_SIDE:  # the rule of classes' graph build, checked before allocating
+            raise InputError(f"resolution {res:g} makes a grid of more than {MAX_GRID_SIDE} cells a side",
+                             field="--resolution" if resolution else "grid.resolution",
+                             hint="choose a coarser resolution")
         radius = max((r.radius for r in world.robots), default=0.0)
         occ = occupancy_grid(world, res, radius)
         free = int((~occ.blocked).sum())
