@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test test-slow bench schemas figures clean-venv
+.PHONY: demo test test-slow bench latency schemas figures clean-venv
 
 $(STAMP): requirements.lock pyproject.toml
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
@@ -24,8 +24,13 @@ test: $(STAMP)
 test-slow: $(STAMP)
 	$(BIN)/python -m pytest -q -p no:cacheprovider -m slow
 
-bench: $(STAMP)
-	for b in benchmarks/*.py; do echo "== $$b"; $(BIN)/python $$b || exit 1; done
+# Whole-command wall times first (issue 10's targets), then every other benchmark's table.
+bench: latency
+	for b in benchmarks/*.py; do [ "$$b" = benchmarks/latency.py ] && continue; echo "== $$b"; $(BIN)/python $$b || exit 1; done
+
+latency: $(STAMP)
+	@echo "== benchmarks/latency.py"
+	$(BIN)/python benchmarks/latency.py --runs 5
 
 schemas: $(STAMP)
 	$(BIN)/topocli schema --out schemas
