@@ -82,5 +82,7 @@ def save(fig: Any, path, tight: bool = True, dpi: int = 110) -> None:
 
     if tight:
         fig.tight_layout()
-    fig.savefig(path, dpi=dpi)
+    # zlib level 1: PNG encoding was a third of a plot's time at the default level; the file
+    # grows by about a third and is still lossless.
+    fig.savefig(path, dpi=dpi, pil_kwargs={"compress_level": 1})
     plt.close(fig)
