@@ -20,6 +20,7 @@ def main(argv: list[str] | None = None) -> None:
     signal.signal(signal.SIGTERM, _interrupt)
     signal.signal(signal.SIGINT, _interrupt)
     args = list(sys.argv[1:] if argv is None else argv)
+    code: int | str | None = 0
     try:
         from topocli import runs
         from topocli.cli import app
@@ -27,9 +28,18 @@ def main(argv: list[str] | None = None) -> None:
         runs.INVOCATION[:] = ["topocli", *args]
         app(args=args, prog_name="topocli")
     except KeyboardInterrupt:
-        sys.stderr.write("topocli: interrupted; nothing was written\n")
-        sys.exit(130)
-
+        code = 130
+    except SystemExit as exc:
+        code = exc.code
+    common = sys.modules.get("topocli.commands.common")
+    if code == 130:
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)  # a second interrupt must not interrupt the exit
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        if not (hasattr(common, "interrupt_reported") and common.interrupt_reported()):
+            sys.stderr.write("topocli: interrupted; nothing was written\n")
+    if hasattr(common, "join_background"):
+        common.join_background(5.0)
+    sys.exit(code)
 
 if __name__ == "__main__":
     main()

@@ -196,10 +196,38 @@ def plots_disabled() -> bool:
     return os.environ.get("TOPOCLI_NO_PLOT", "") not in ("", "0")
 
 
+BACKGROUND: list[Any] = []
+"""Threads started to overlap slow imports with work (see ``background``); joined before exit."""
+
+_reported: list[bool] = []
+
+
+def background(target: Callable[[], None]) -> None:
+    """Run ``target`` (an import to overlap with the computation) in a daemon thread."""
+    import threading
+
+    thread = threading.Thread(target=target, daemon=True)
+    BACKGROUND.append(thread)
+    thread.start()
+
+
+def join_background(timeout: float = 10.0) -> None:
+    """Wait for the ``background`` threads: a daemon thread still importing while the
+    interpreter shuts down can make it abort (SIGABRT) instead of exiting with our code."""
+    for thread in BACKGROUND:
+        thread.join(timeout)
+
+
 def interrupted(command: str = "topocli") -> None:
     """Report an interrupted run (Ctrl-C or SIGTERM) on stderr and exit 130."""
+    _reported.append(True)
     typer.echo(f"{command}: interrupted; nothing was written", err=True)
     raise typer.Exit(INTERRUPTED)
+
+
+def interrupt_reported() -> bool:
+    """Whether ``interrupted`` has already said so (typer ends an interrupt silently)."""
+    return bool(_reported)
 
 
 NO_PLOT_HELP = "do not draw the plot(s) (faster; for pipelines)"

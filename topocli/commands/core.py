@@ -16,7 +16,7 @@ from typing import Any, Optional
 
 import typer
 
-from topocli.commands.common import (NO_PLOT_HELP, Progress, check_positive, execute, fail,
+from topocli.commands.common import (NO_PLOT_HELP, Progress, background, check_positive, execute, fail,
                                      interrupted, parse_point, plots_disabled)
 from topocli.errors import InputError, from_validation
 
@@ -104,11 +104,9 @@ def classes(
 def _preload_plotting() -> None:
     """Import matplotlib in a thread: it overlaps the world's rasterization and the compiled
     search (numpy, shapely and numba release the GIL). Lazy for start-up speed."""
-    import threading
-
     from topocli.plots.common import preload
 
-    threading.Thread(target=preload, daemon=True).start()
+    background(preload)
 
 
 def _plot_classes(result: Any, world: Any, path: Path) -> None:
