@@ -252,7 +252,7 @@ def test_signature_path_through_a_reference_point_is_refused(tmp_path, make):
     assert_bad_input(r, "reference point")
 
 
-def test_signature_notes_outside_through_obstacle_and_third_coordinate(tmp_path):
+def test_signature_notes_outside_and_through_obstacle_refuses_third_coordinate(tmp_path):
     world = ROOT / "maps/two_blocks.yaml"
     r = invoke("signature", world, "--path", write_path(tmp_path, [[1, 1], [3.8, 6], [6, 9], [9, 9]]))
     assert r.exit_code == 0 and "note:" not in r.output, r.output
@@ -264,8 +264,7 @@ def test_signature_notes_outside_through_obstacle_and_third_coordinate(tmp_path)
     assert r.exit_code == 0 and "outside the workspace" in r.output
     line3 = tmp_path / "l.geojson"
     line3.write_text(json.dumps({"type": "LineString", "coordinates": [[1, 1, 5], [3.8, 6, 5], [9, 9, 5]]}))
-    r = invoke("signature", world, "--path", line3)
-    assert r.exit_code == 0 and "ignored" in r.output and "H = [1, 1]" in r.output
+    assert_bad_input(invoke("signature", world, "--path", line3), "coordinates")  # refused by load_path
 
 
 # ---------------------------------------------------------------- validate checks what classes checks
@@ -277,24 +276,39 @@ def small_world(tmp_path, robots, obstacles="[{type: polygon, points: [[3, 3], [
     return p
 
 
-@pytest.mark.parametrize("robots,needle", [
-    ("[{id: a, start: [4, 4], goal: [9, 9]}]", "inside an obstacle"),
-    ("[{id: a, start: [1, 1], goal: [12, 9]}]", "outside the workspace"),
-    ("[{id: a, start: [1, 1], goal: [9, 9], radius: 20}]", "no free cell"),
+COVER = "[{type: polygon, points: [[0, 0], [10, 0], [10, 10], [0, 10]]}]"
+
+
+@pytest.mark.parametrize("robots,obstacles,needle", [
+    ("[{id: a, start: [4, 4], goal: [9, 9]}]", None, "inside obstacle"),
+    ("[{id: a, start: [1, 1], goal: [12, 9]}]", None, "workspace"),
+    ("[{id: a, start: [1, 1], goal: [9, 9], radius: 20}]", None, "radius"),
+    ("[]", COVER, "free"),
 ])
-def test_validate_refuses_what_classes_refuses(tmp_path, robots, needle):
-    world = small_world(tmp_path, robots)
+def test_validate_refuses_what_classes_refuses(tmp_path, robots, obstacles, needle):
+    world = small_world(tmp_path, robots, *([obstacles] if obstacles else []))
     v = invoke("validate", world)
     assert_bad_input(v, needle)
-    c = invoke("classes", world, "--no-plot", "--out", tmp_path / "run")
+    c = invoke("classes", world, "--no-plot", "--out", tmp_path / "run",
+               *(["--start", "1,1", "--goal", "9,9"] if robots == "[]" else []))
     assert c.exit_code == 2 and not (tmp_path / "run").exists()
+
+
+def test_validate_refuses_a_start_in_a_blocked_grid_cell(tmp_path):
+    # (3.2, 3.7) is 0.3 m from the square, but its 1 m cell overlaps it: classes refuses it too.
+    world = small_world(tmp_path, "[{id: a, start: [3.2, 3.7], goal: [9, 9]}]",
+                        "[{type: polygon, points: [[3.5, 3.5], [5, 3.5], [5, 5], [3.5, 5]]}]")
+    assert invoke("validate", world).exit_code == 0
+    assert_bad_input(invoke("validate", world, "--resolution", "1"), "blocked cell")
+    c = invoke("classes", world, "--resolution", "1", "--no-plot", "--out", tmp_path / "run")
+    assert c.exit_code == 2 and "start" in c.output and not (tmp_path / "run").exists()
 
 
 def test_validate_checks_given_endpoints(tmp_path):
     world = small_world(tmp_path, "[]")
     assert invoke("validate", world).exit_code == 0
     assert "no robot" in invoke("validate", world).output
-    assert_bad_input(invoke("validate", world, "--start", "4,4", "--goal", "9,9"), "inside an obstacle")
+    assert_bad_input(invoke("validate", world, "--start", "4,4", "--goal", "9,9"), "inside obstacle")
     assert_bad_input(invoke("validate", world, "--resolution", "nan"), "--resolution")
 
 

@@ -132,25 +132,6 @@ def _inputs(world_file: Path) -> list[Path]:
     return files
 
 
-def _extra_coordinates(path_file: Path) -> bool:
-    """Whether the path file gives some vertex more than two coordinates (GeoJSON allows a
-    third, an altitude; a path here is planar)."""
-    try:
-        data = json.loads(path_file.read_text(encoding="utf-8"))
-    except (OSError, ValueError):
-        return False
-    stack = [data]
-    while stack:
-        item = stack.pop()
-        if isinstance(item, dict):
-            stack.extend(item.values())
-        elif isinstance(item, list):
-            if len(item) > 2 and all(isinstance(c, (int, float)) and not isinstance(c, bool) for c in item):
-                return True
-            stack.extend(item)
-    return False
-
-
 def signature_notes(world: Any, pts: Any) -> list[str]:
     """Notes on a path whose signature is still defined but is probably not what was meant:
     outside the workspace, or through an obstacle."""
@@ -225,8 +206,6 @@ def signature(
             raise InputError("path coordinates must be finite numbers", file=str(path_file))
         sig, rays, moved = path_signature_in_world(world, pts)
         notes = signature_notes(world, pts)
-        if _extra_coordinates(path_file):
-            notes.append("coordinates beyond x, y (e.g. an altitude) were ignored: a path is planar")
         notes += [f"reference point of {m} moved off a path vertex" for m in moved]
     except InputError as err:
         fail(err)
@@ -249,27 +228,18 @@ def signature(
         typer.echo(f"note: {note}", err=True)
 
 
-def endpoint_problems(world: Any, occ: Any, start: tuple[float, float] | None,
-                      goal: tuple[float, float] | None) -> None:
-    """What ``classes`` would refuse about the endpoints, as an InputError: outside the
-    workspace, or in a blocked cell (obstacle, or within the robot's radius of one)."""
-    robot = world.robots[0] if world.robots else None
-    for name, given, default in (("start", start, robot.start if robot else None),
-                                 ("goal", goal, robot.goal if robot else None)):
-        p = given if given is not None else default
-        field = f"--{name}" if given is not None else f"robots.0.{name}"
+def grid_endpoint_problems(occ: Any, points: tuple[tuple[float, float] | None, ...],
+                           fields: tuple[str, ...]) -> None:
+    """What ``classes`` refuses beyond the geometry (``world.endpoints.check_start_goal``): an
+    endpoint in a blocked cell of the grid it searches (resolution, robot radius, boundary)."""
+    for p, field in zip(points, fields):
         if p is None:
             continue
-        p = (float(p[0]), float(p[1]))
-        if not all(math.isfinite(c) for c in p):
-            raise InputError(f"{name} {p} is not a finite point", field=field)
-        if not world.workspace.contains(p):
-            raise InputError(f"{name} {p} is outside the workspace", field=field,
-                             hint="move it inside the workspace")
         cell = occ.cell_of(p)
         if cell is None or occ.blocked[cell]:
-            raise InputError(f"{name} {p} is inside an obstacle (or within the robot's radius of one, "
-                             "or of the boundary, at this grid resolution)", field=field,
+            name = field.rsplit(".", 1)[-1].lstrip("-")
+            raise InputError(f"{name} {p} is in a blocked cell of the grid (within the robot's radius of "
+                             "an obstacle or of the boundary, at this grid resolution)", field=field,
                              hint="move it into free space or use a finer --resolution")
 
 
@@ -283,6 +253,7 @@ def validate(
     """Check a world file as `classes` would (format, geometry, free space, start and goal) and
     print a short summary."""
     try:
+        from topocli.world.endpoints import check_start_goal
         from topocli.world.geometry import check_obstacles, reference_points
         from topocli.world.grid import occupancy_grid
 
@@ -291,6 +262,7 @@ def validate(
         p_start, p_goal = parse_point(start, "--start"), parse_point(goal, "--goal")
         world = load(world_file, min_area, p_start)
         check_obstacles(world)
+        p_start, p_goal = check_start_goal(world, p_start, p_goal, file=str(world_file), optional=True)
         res = resolution or world.default_resolution()
         side = max(world.workspace.width, world.workspace.height) / res
         if side > MAX_GRID_SIDE:  # the rule of classes' graph build, checked before allocating
@@ -303,7 +275,8 @@ def validate(
         if free == 0:
             raise InputError("the world has no free cell at this resolution and robot radius",
                              file=str(world_file), hint="check the obstacles, the robot radius and --resolution")
-        endpoint_problems(world, occ, p_start, p_goal)
+        grid_endpoint_problems(occ, (p_start, p_goal), (
+            "--start" if start is not None else "robots.0.start", "--goal" if goal is not None else "robots.0.goal"))
     except InputError as err:
         fail(err.with_file(str(world_file)) if err.field and err.field.startswith("robots") else err)
         return
