@@ -37,14 +37,23 @@ def verified(plan):
     return ver.get("passed", ver.get("ok"))
 
 
-def defined_part(plan):
-    """What a classes plan defines: the class set with costs, signatures and verdicts, and each
-    path's endpoints. Not incidental figures (expanded/pushed counts, the order or the paths of
-    classes tied in cost), which a correct change of tie-breaking may change."""
-    keep = {k: v for k, v in plan.items() if k not in ("stats", "classes", "verification", "notes")}
-    classes = sorted(((round(c["cost"], 5), c["h"], c["H"], c["path"][0], c["path"][-1],
-                       c["verification"]["ok"]) for c in plan["classes"]), key=lambda t: (t[0], t[1]))
-    return keep, classes
+def assert_same_classes(plan, expected, tol=1e-6):
+    """What a class search defines: the set of classes with their costs (within ``tol``), the
+    verification of each, and everything else of the plan but the search's incidental counters,
+    the order of classes tied in cost and the paths chosen among equal-cost ones."""
+    def key(c):
+        return (round(c["cost"] / tol), c["h_text"], tuple(c["H"]))
+
+    got, want = sorted(plan["classes"], key=key), sorted(expected["classes"], key=key)
+    assert [c["cost"] for c in plan["classes"]] == sorted(c["cost"] for c in plan["classes"])
+    assert len(got) == len(want)
+    for a, b in zip(got, want):
+        assert a["cost"] == pytest.approx(b["cost"], abs=tol)
+        assert (a["h_text"], a["H"], a["h"]) == (b["h_text"], b["H"], b["h"])
+        assert a["verification"]["ok"] and b["verification"]["ok"]
+    rest = {k: v for k, v in plan.items() if k not in ("classes", "stats", "verification")}
+    close(rest, {k: v for k, v in expected.items() if k not in ("classes", "stats", "verification")}, tol)
+    assert plan["verification"]["checked"] == len(want)
 
 
 @pytest.mark.parametrize("world,args,golden", [
@@ -59,7 +68,7 @@ def test_classes_golden(tmp_path, world, args, golden):
     plan = json.loads((out / "plan.json").read_text())
     assert plan["schema"] == "topocli.classes/1" and verified(plan)
     expected = json.loads((GOLDEN / golden).read_text())
-    close(defined_part(plan), defined_part(expected))
+    assert_same_classes(plan, expected)
     manifest = json.loads((out / "manifest.json").read_text())
     assert manifest["outcome"] == {"status": "ok", "exit_code": 0}
     assert manifest["inputs"][0]["sha256"] and manifest["packages"]["shapely"]

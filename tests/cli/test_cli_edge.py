@@ -84,7 +84,11 @@ def test_a_failed_verification_exits_4_and_says_so_in_the_run(tmp_path, monkeypa
 
     def broken(world, req, progress=None):
         result = real(world, req, progress)
-        result.verification.ok = False
+        if hasattr(result.verification, "passed"):  # on the envelope (topocli.result)
+            result.verification.checks.append(Check(name="forced failure", passed=False))
+            result.verification.passed = False
+        else:
+            result.verification.ok = False
         return result
 
     monkeypatch.setattr(classes_mod, "find_classes", broken)
