@@ -63,6 +63,8 @@ def classes(
     """The optimal path of each of the K cheapest homotopy (or homology) classes."""
 
     def compute():
+        from pydantic import ValidationError
+
         from topocli.search.classes import ClassesRequest, find_classes
 
         if invariant not in ("homotopy", "homology"):
@@ -83,12 +85,9 @@ def classes(
                                  max_cost=None if max_cost == math.inf else max_cost, no_repeat=no_repeat,
                                  max_states=max_states, target=target, exclude=list(exclude),
                                  resolution=resolution, connectivity=connectivity)
-        except Exception as exc:  # pydantic.ValidationError; pydantic is not imported at start-up
-            if not hasattr(exc, "errors"):
-                raise
+        except ValidationError as exc:
             raise from_validation(exc, option=True) from None
-        if not no_plot and not plots_disabled():
-            _preload_plotting()
+        _preload(plot=not no_plot and not plots_disabled())
         world = load(world_file, min_area, p_start)
         with Progress("searching") as bar:
             result = find_classes(world, req, progress=bar.update if bar.active else None)
@@ -101,12 +100,22 @@ def classes(
                      "min_obstacle_area": min_area, "plot": not no_plot})
 
 
-def _preload_plotting() -> None:
-    """Import matplotlib in a thread: it overlaps the world's rasterization and the compiled
-    search (numpy, shapely and numba release the GIL). Lazy for start-up speed."""
-    from topocli.plots.common import preload
+def _preload(plot: bool) -> None:
+    """Import the compiled search kernel (numba) and, when a plot will be drawn, matplotlib, in
+    a background thread: they overlap the world's loading and rasterization (numpy and shapely
+    release the GIL). Lazy imports, for start-up speed."""
 
-    background(preload)
+    def work() -> None:
+        try:
+            import topocli.search.fast  # noqa: F401
+        except ImportError:  # numba missing: the search runs the Python engine
+            pass
+        if plot:
+            from topocli.plots.common import preload
+
+            preload()
+
+    background(work)
 
 
 def _plot_classes(result: Any, world: Any, path: Path) -> None:
