@@ -38,7 +38,9 @@ def main(argv: list[str] | None = None) -> None:
         if not (hasattr(common, "interrupt_reported") and common.interrupt_reported()):
             sys.stderr.write("topocli: interrupted; nothing was written\n")
     if hasattr(common, "join_background"):
-        common.join_background(5.0)
+        # Until the background imports finish: a daemon thread holding an import lock while the
+        # interpreter shuts down can deadlock (or abort) the exit. They take seconds at most.
+        common.join_background(60.0)
     sys.exit(code)
 
 if __name__ == "__main__":
