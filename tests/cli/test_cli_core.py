@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 GOLDEN = ROOT / "tests" / "golden"
 
 
@@ -29,6 +29,12 @@ def close(a, b, tol=1e-6, where="$"):
             close(x, y, tol, f"{where}[{i}]")
     else:
         assert a == b, where
+
+
+def verified(plan):
+    """The verification verdict, in the envelope's spelling (``passed``) or the older ``ok``."""
+    ver = plan["verification"]
+    return ver.get("passed", ver.get("ok"))
 
 
 def assert_same_classes(plan, expected, tol=1e-6):
