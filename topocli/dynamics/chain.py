@@ -63,7 +63,10 @@ def _tail(m: np.ndarray, m_right: float) -> np.ndarray:
 @njit(cache=True, fastmath=True)
 def chain_mass(theta: np.ndarray, L: np.ndarray, m: np.ndarray, m_left: float, m_right: float,
                out: np.ndarray) -> None:
-    """Fill ``out`` ((n+2) x (n+2)) with the chain's mass matrix M(q) (see the module docstring)."""
+    """Fill ``out`` ((n+2) x (n+2)) with the chain's mass matrix M(q) (see the module docstring).
+
+    The dense form, for the energy and tests; the time step uses ``chain_solve`` (O(n)).
+    """
     n = L.shape[0]
     T = _tail(m, m_right)
     total = m_left + m_right

@@ -32,7 +32,11 @@ SEAWATER_MU = 1.07e-3
 
 @njit(cache=True, fastmath=True)
 def chain_drag(theta: np.ndarray, L: np.ndarray, c_v: float, c_s: float, out: np.ndarray) -> None:
-    """Fill ``out`` ((n+2) x (n+2)) with the drag matrix D(q) of the chain (see module docstring)."""
+    """Fill ``out`` ((n+2) x (n+2)) with the drag matrix D(q) of the chain (see module docstring).
+
+    The dense form, for tests and analysis; the time step never forms it (``chain_solve`` adds the
+    same drag per rod and solves in O(n)).
+    """
     n = L.shape[0]
     cs = np.cos(theta)
     sn = np.sin(theta)
