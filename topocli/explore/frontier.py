@@ -1,0 +1,140 @@
+"""The frontier baseline (reference [100] of chapter 4): coordinated multi-robot frontier
+exploration in the manner of Burgard et al., with explore_lite's cost terms.
+
+Frontier cells are free cells next to the unknown (the same goal cells the topological
+planner aims at); their 8-connected components of at least ``min_frontier_size`` metres
+(cells times resolution, as explore_lite measures them) are the frontiers. Robots are
+assigned one at a time, each time the (robot, frontier) pair of least
+``potential_scale * path length - gain_scale * utility``; a frontier's utility starts as its
+size and is lowered, for every frontier within laser range of a chosen target, by the
+factor distance / range, so that the next robot prefers another part of the map.
+When no frontier reaches the minimum size the smaller ones are used (explore_lite would
+stop there with unknown left).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import ndimage
+
+from topocli.explore.routes import Route, descend, distances_from, route_along
+from topocli.explore.space import EIGHT, View
+from topocli.explore.topological import PlanOutcome
+from topocli.search.graph import build_grid_graph
+from topocli.world.grid import Occupancy
+from topocli.world.model import World, Workspace
+
+
+@dataclass(frozen=True)
+class FrontierParams:
+    """explore_lite's parameters (same names and meaning), and the laser range for the
+    utility reduction."""
+
+    min_frontier_size: float = 0.75
+    potential_scale: float = 3.0
+    gain_scale: float = 1.0
+    sensor_range: float = 12.0
+
+
+def frontiers(view: View, min_size: float) -> tuple[np.ndarray, int, np.ndarray]:
+    """Labels of the frontier components (8-connected goal cells), their count and sizes in
+    metres; components below ``min_size`` are dropped unless none reaches it."""
+    labels, n = ndimage.label(view.goals, structure=EIGHT)
+    if n == 0:
+        return labels, 0, np.zeros(1)
+    sizes = np.bincount(labels.ravel(), minlength=n + 1).astype(float) * view.resolution
+    sizes[0] = 0.0
+    big = sizes >= min_size
+    big[0] = False
+    if big.any():
+        keep = np.flatnonzero(big)
+        remap = np.zeros(n + 1, dtype=np.int64)
+        remap[keep] = np.arange(1, len(keep) + 1)
+        labels = remap[labels]
+        sizes = np.concatenate([[0.0], sizes[keep]])
+        n = len(keep)
+    return labels, n, sizes
+
+
+class FrontierExplorer:
+    """Frontier exploration: each robot on its own."""
+
+    name = "frontier"
+
+    def __init__(self, workspace: Workspace, params: FrontierParams) -> None:
+        self.params = params
+        self.world = World(name="frontier", workspace=workspace)
+        self.arrived: list[int] = []
+        self.routes: dict[int, Route] = {}
+
+    def advance(self, distance: float) -> None:  # robots move on their own routes
+        return None
+
+    def reached(self) -> bool:
+        return False
+
+    def take_arrivals(self) -> list[int]:
+        return []
+
+    def plan(self, view: View, positions: np.ndarray, iteration: int) -> PlanOutcome:
+        p = self.params
+        free = view.free.copy()
+        cells = [view.cell(pos) for pos in positions]
+        for c in cells:
+            free[c] = True
+        graph = build_grid_graph(self.world, Occupancy(blocked=~free, origin=view.origin,
+                                                       resolution=view.resolution), 8)
+        labels, n, sizes = frontiers(view, p.min_frontier_size)
+        flat = labels.ravel()
+        fr_cells = np.flatnonzero(flat > 0)
+        fr_lab = flat[fr_cells]
+        n_robots = len(positions)
+        best_cost = np.full((n_robots, n + 1), np.inf)
+        best_cell = np.full((n_robots, n + 1), -1, dtype=np.int64)
+        dists = []
+        for r, (row, col) in enumerate(cells):
+            d = distances_from(graph, row * view.nx + col)
+            dists.append(d)
+            dc = d[fr_cells]
+            order = np.lexsort((fr_cells, dc))
+            # First occurrence per label in cost order = nearest cell of each frontier.
+            lab_sorted = fr_lab[order]
+            _, first = np.unique(lab_sorted, return_index=True)
+            pick = order[first]
+            best_cost[r, fr_lab[pick]] = dc[pick]
+            best_cell[r, fr_lab[pick]] = fr_cells[pick]
+        utility = sizes.copy()
+        routes: dict[int, Route] = {}
+        idle: list[int] = []
+        todo = set(range(n_robots))
+        while todo:
+            best = None
+            for r in sorted(todo):
+                for f in range(1, n + 1):
+                    if not np.isfinite(best_cost[r, f]):
+                        continue
+                    cost = p.potential_scale * best_cost[r, f] - p.gain_scale * utility[f]
+                    if best is None or cost < best[0]:
+                        best = (cost, r, f)
+            if best is None:
+                idle.extend(sorted(todo))
+                break
+            _, r, f = best
+            todo.discard(r)
+            target = int(best_cell[r, f])
+            path = descend(graph, dists[r], target)
+            routes[r] = route_along(graph, tuple(map(float, positions[r])), path, goal=target)
+            tx, ty = view.xy(target)
+            for f2 in range(1, n + 1):
+                c2 = best_cell[r, f2]
+                if c2 < 0:
+                    continue
+                x2, y2 = view.xy(int(c2))
+                d = math.hypot(x2 - tx, y2 - ty)
+                if d < p.sensor_range:
+                    utility[f2] *= d / p.sensor_range
+        planned = [list(rt.points) for _, rt in sorted(routes.items())]
+        return PlanOutcome(routes=routes, planned=planned, expanded=0, classes=n, events=[], idle=idle)

@@ -1,0 +1,90 @@
+"""Shortest routes on the planning grid and robots moving along them at a fixed speed."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from topocli.search.fast import grid_distances
+from topocli.search.graph import GridGraph
+
+
+def distances_from(graph: GridGraph, source: int) -> np.ndarray:
+    """Grid distance (m) from ``source`` to every cell (inf where unreachable)."""
+    mask, offs, costs = graph.kernel_arrays()[:3]
+    return grid_distances(mask, offs, costs, np.asarray([source], dtype=np.int64))
+
+
+def descend(graph: GridGraph, dist: np.ndarray, target: int) -> list[int]:
+    """The shortest path from the distances' source to ``target`` (vertices, source first),
+    following decreasing distance back from the target (lowest direction index on ties)."""
+    mask, offs, costs = (a.tolist() for a in graph.kernel_arrays()[:3])
+    path = [target]
+    v = target
+    eps = 1e-9 * graph.occupancy.resolution
+    while dist[v] > 0:
+        m = mask[v]
+        for d in range(8):
+            if m >> d & 1:
+                u = v + offs[d]
+                if abs(dist[u] + costs[d] - dist[v]) <= eps * (1 + dist[v]):
+                    v = u
+                    break
+        else:  # pragma: no cover - distances from grid_distances always have a predecessor
+            raise RuntimeError("no predecessor on a shortest path")
+        path.append(v)
+    path.reverse()
+    return path
+
+
+@dataclass
+class Route:
+    """A polyline followed at a fixed speed: ``points`` from the current position onwards."""
+
+    points: list[tuple[float, float]] = field(default_factory=list)
+    cells: list[int] = field(default_factory=list)   # vertex of each point after the first
+    goal: int | None = None                          # the goal cell at the end, if any
+
+    @property
+    def done(self) -> bool:
+        return len(self.points) <= 1
+
+    def advance(self, distance: float) -> list[tuple[float, float]]:
+        """Move ``distance`` along the route (its first point becomes the new position);
+        returns the route points passed on the way."""
+        pts = self.points
+        x, y = pts[0]
+        left = distance
+        passed: list[tuple[float, float]] = []
+        while len(pts) > 1 and left > 0:
+            nx_, ny_ = pts[1]
+            seg = math.hypot(nx_ - x, ny_ - y)
+            if seg <= left + 1e-12:
+                left -= seg
+                x, y = nx_, ny_
+                pts.pop(0)
+                self.cells.pop(0)
+                pts[0] = (x, y)
+                passed.append((x, y))
+            else:
+                f = left / seg
+                x, y = x + f * (nx_ - x), y + f * (ny_ - y)
+                pts[0] = (x, y)
+                left = 0.0
+        return passed
+
+
+def route_along(graph: GridGraph, start_xy: tuple[float, float], vertices: list[int],
+                goal: int | None = None) -> Route:
+    """A route from ``start_xy`` through the centres of ``vertices`` (the first may be the
+    start's own cell)."""
+    xy = graph.coords(np.asarray(vertices, dtype=np.int64)) if vertices else np.zeros((0, 2))
+    pts = [tuple(map(float, start_xy))] + [(float(a), float(b)) for a, b in xy]
+    cells = list(vertices)
+    # Drop a first point equal to the start.
+    if len(pts) > 1 and pts[1] == pts[0]:
+        pts.pop(1)
+        cells.pop(0)
+    return Route(points=pts, cells=cells, goal=goal)

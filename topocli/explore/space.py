@@ -1,0 +1,109 @@
+"""What the planners see at a planning cycle: the free space a robot fits in, the goal cells
+next to the unknown region, and the unknown region's components with their candidate points.
+
+A robot centre may stand on a cell only when no known obstacle *and no unknown cell* is
+within the planning radius of it (unknown cells may hide obstacles), so a path through
+such cells never touches a true obstacle. The planning radius is the robot's radius plus
+0.75 of a cell: a point on a move between two cell centres is within 0.71 cells of one of
+them, so the whole move keeps the robot's radius of clearance.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import ndimage
+
+from topocli.explore.occupancy import OBSTACLE, UNKNOWN
+from topocli.world.grid import inflate
+
+EIGHT = np.ones((3, 3), dtype=bool)
+
+
+def planning_radius(robot_radius: float, resolution: float) -> float:
+    """Inflation radius (m) that keeps ``robot_radius`` of clearance on moves between centres."""
+    return robot_radius + 0.75 * resolution
+
+
+def clear_of(blocked: np.ndarray, radius_cells: float) -> np.ndarray:
+    """Cells farther than ``radius_cells`` from every blocked cell and from the outside of the
+    grid (the workspace's edge is a wall)."""
+    k = int(np.ceil(radius_cells)) + 1
+    padded = np.pad(blocked, k, constant_values=True)
+    return ~inflate(padded, radius_cells)[k:-k, k:-k]
+
+
+def traversable(state: np.ndarray, radius_cells: float) -> np.ndarray:
+    """Cells a robot centre may occupy: known, and farther than the radius from anything
+    obstacle or unknown."""
+    return clear_of((state == OBSTACLE) | (state == UNKNOWN), radius_cells)
+
+
+@dataclass
+class View:
+    """The planners' picture of one planning cycle (arrays are ``[row, col]``, row 0 at the
+    bottom; vertex index ``row * nx + col``)."""
+
+    state: np.ndarray
+    free: np.ndarray               # traversable cells
+    goal_comp: np.ndarray          # unknown component id of each goal cell, -1 elsewhere
+    nearest_unknown: np.ndarray    # (2, ny, nx) row/col of the nearest target unknown cell
+    comp_labels: np.ndarray        # unknown components (0 = not a target unknown cell)
+    n_comps: int
+    touches_border: np.ndarray     # per component id (index 0 unused)
+    candidate: np.ndarray          # per component id: (row, col) of its candidate point
+    origin: tuple[float, float]
+    resolution: float
+
+    @property
+    def nx(self) -> int:
+        return self.state.shape[1]
+
+    @property
+    def goals(self) -> np.ndarray:
+        return self.goal_comp >= 0
+
+    def xy(self, v: np.ndarray | int) -> np.ndarray:
+        """Centre of vertex/vertices v."""
+        v = np.asarray(v)
+        col, row = v % self.nx, v // self.nx
+        return np.stack([self.origin[0] + (col + 0.5) * self.resolution,
+                         self.origin[1] + (row + 0.5) * self.resolution], axis=-1)
+
+    def cell(self, p) -> tuple[int, int]:
+        return (int(np.floor((p[1] - self.origin[1]) / self.resolution)),
+                int(np.floor((p[0] - self.origin[0]) / self.resolution)))
+
+
+def build_view(state: np.ndarray, dropped: np.ndarray, radius_cells: float, origin, resolution: float
+               ) -> View:
+    """The planning picture of ``state``; ``dropped`` unknown cells are no goals (they are kept
+    out of the free space all the same).
+
+    Goal cells are free cells within ``radius_cells + 1.5`` cells of a target unknown cell:
+    the robot there sees into the unknown next to it.
+    """
+    free = traversable(state, radius_cells)
+    target = (state == UNKNOWN) & ~dropped
+    labels, n = ndimage.label(target, structure=EIGHT)
+    ny, nx = state.shape
+    border = np.zeros(n + 1, dtype=bool)
+    for edge in (labels[0], labels[-1], labels[:, 0], labels[:, -1]):
+        border[edge] = True
+    border[0] = False
+    goal_comp = np.full(state.shape, -1, dtype=np.int64)
+    nearest = np.zeros((2, ny, nx), dtype=np.int64)
+    candidate = np.zeros((n + 1, 2), dtype=np.int64)
+    if n:
+        dist, idx = ndimage.distance_transform_edt(~target, return_indices=True)
+        nearest = idx
+        near = free & (dist <= radius_cells + 1.5)
+        goal_comp[near] = labels[idx[0][near], idx[1][near]]
+        # Candidate point: the cell of each component deepest inside it (padded from its edge).
+        depth = ndimage.distance_transform_edt(np.pad(target, 1, constant_values=False))[1:-1, 1:-1]
+        best = ndimage.maximum_position(depth, labels, index=np.arange(1, n + 1))
+        candidate[1:] = np.asarray(best, dtype=np.int64).reshape(-1, 2)
+    return View(state=state, free=free, goal_comp=goal_comp, nearest_unknown=nearest,
+                comp_labels=labels, n_comps=n, touches_border=border, candidate=candidate,
+                origin=tuple(origin), resolution=resolution)

@@ -1,0 +1,234 @@
+"""TopologicalExplore (Algorithm 1, 4.3.2): groups of robots split along the homology classes
+of paths into the unknown region.
+
+At every planning cycle each group runs FindPaths: the H-augmented search of the core,
+started at the group's position with the H-signature of the group's whole traversed path
+(p0 is the base point of every group at every cycle), which keeps a path each time a goal
+cell next to an unknown component is reached in a new class of the quotient space
+(``topocli.explore.quotient``). The group subroutines (``topocli.explore.groups``) then
+assign the classes, move robots between nearby groups, rejoin idle groups and split groups
+with several classes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from topocli.explore.groups import (ClassKey, Offer, assign_classes, redistribute, rejoin_target,
+                                    split_members)
+from topocli.explore.obstacles import ObstacleTracker
+from topocli.explore.quotient import goal_tails
+from topocli.explore.routes import Route, descend, distances_from, route_along
+from topocli.explore.space import View
+from topocli.search.engine import AugmentedSearch, FoundClass, vector_letters
+from topocli.search.graph import GridGraph, build_grid_graph
+from topocli.world.grid import Occupancy
+from topocli.world.model import Workspace
+
+
+@dataclass(frozen=True)
+class TopoParams:
+    """Parameters of Algorithm 1 (c, R of CheckNearbyGroupsForRedistribution, D of
+    RejoinWithClosestGroup, the speck threshold and the search's budgets)."""
+
+    c: float = 1.5
+    R: float = 5.0
+    D: int = 2
+    min_obstacle_cells: float = 4.0
+    max_classes: int | None = None   # per group search; None: robots in the group + 1
+    max_states: int = 2_000_000
+
+
+@dataclass
+class Group:
+    ident: int
+    members: list[int]
+    parent: int | None
+    route: Route
+    trail: list[tuple[float, float]]
+    H: dict[int, int] | None = None
+    modulo_ones: bool = False
+    key: ClassKey | None = None
+
+
+@dataclass
+class PlanOutcome:
+    """What a planning cycle decided."""
+
+    routes: dict[int, Route]
+    planned: list[list[tuple[float, float]]]
+    expanded: int
+    classes: int
+    events: list[dict]
+    idle: list[int] = field(default_factory=list)
+
+
+class TopologicalExplorer:
+    """The state of Algorithm 1 between planning cycles (groups, family tree, last classes)."""
+
+    name = "topological"
+
+    def __init__(self, n_robots: int, p0: tuple[float, float], workspace: Workspace,
+                 ray_direction: tuple[float, float], origin: tuple[float, float], resolution: float,
+                 params: TopoParams) -> None:
+        self.params = params
+        self.workspace = workspace
+        self.ray_direction = ray_direction
+        self.tracker = ObstacleTracker(origin=origin, resolution=resolution,
+                                       min_cells=params.min_obstacle_cells)
+        self.groups: list[Group] = [Group(ident=1, members=list(range(n_robots)), parent=None,
+                                          route=Route(points=[p0]), trail=[p0])]
+        self.parent: dict[int, int | None] = {1: None}
+        self.next_id = 2
+        self.arrived: list[int] = []
+
+    # -- between cycles ------------------------------------------------------------------------
+    def advance(self, distance: float) -> None:
+        """Move every group's point along its path (Algorithm 1's P_{t+1}^g)."""
+        for g in self.groups:
+            was_done = g.route.done
+            g.trail.extend(g.route.advance(distance))
+            if g.route.done and not was_done and g.route.goal is not None:
+                self.arrived.append(g.route.goal)
+
+    def reached(self) -> bool:
+        return any(g.route.done for g in self.groups)
+
+    def take_arrivals(self) -> list[int]:
+        out, self.arrived = self.arrived, []
+        return out
+
+    # -- a planning cycle ----------------------------------------------------------------------
+    def plan(self, view: View, positions: np.ndarray, iteration: int) -> PlanOutcome:
+        tracked = self.tracker.update(view.state)
+        world = self.tracker.planning_world(tracked, self.workspace, self.ray_direction)
+        ids = [ob.ident for ob in tracked]
+        self._ids = ids
+        free = view.free.copy()
+        for g in self.groups:
+            free[view.cell(g.route.points[0])] = True
+        graph = build_grid_graph(world, Occupancy(blocked=~free, origin=view.origin,
+                                                  resolution=view.resolution), 8)
+        goal_v = np.flatnonzero(view.goal_comp.ravel() >= 0)
+        comps = view.goal_comp.ravel()[goal_v] - 1
+        modulo = view.touches_border[1:view.n_comps + 1]
+        tails = goal_tails(view, graph.rays, goal_v)
+        goal_letters = {int(v): vector_letters(t) for v, t in zip(goal_v.tolist(), tails) if t.any()}
+        offers: dict[int, list[Offer]] = {}
+        found_of: dict[int, dict[ClassKey, FoundClass]] = {}
+        expanded = 0
+        for g in self.groups:
+            start = graph.vertex_at(g.route.points[0])
+            here = g.route.points[0]
+            centre = tuple(graph.coords(start))
+            letters = graph.rays.polyline_letters(np.asarray(g.trail + [here, centre]))
+            k = self.params.max_classes or (len(g.members) + 1)
+            found: list[FoundClass] = []
+            for no_repeat in (True, False):
+                s = AugmentedSearch(graph, start, goal_v.tolist(), invariant="homology", k=k,
+                                    start_letters=letters, goal_letters=goal_letters, class_key="group",
+                                    goal_groups=comps.tolist(), group_modulo_ones=modulo.tolist(),
+                                    no_repeat=no_repeat, max_states=self.params.max_states)
+                found = [f for f in s if f is not None]
+                expanded += s.stats.expanded
+                if found or len(goal_v) == 0:
+                    break
+            offers[g.ident] = []
+            found_of[g.ident] = {}
+            for f in found:
+                key = (int(f.group), tuple(int(x) for x in f.signature))
+                if key in found_of[g.ident]:
+                    continue
+                found_of[g.ident][key] = f
+                offers[g.ident].append(Offer(key=key, cost=f.cost, H=dict(zip(ids, key[1])),
+                                             modulo_ones=bool(modulo[f.group])))
+        events: list[dict] = []
+        if not any(offers.values()):
+            return PlanOutcome(routes={}, planned=[], expanded=expanded, classes=0, events=events,
+                               idle=[r for g in self.groups for r in g.members])
+        last = {g.ident: ((g.H, g.modulo_ones) if g.H is not None else None) for g in self.groups}
+        assigned = assign_classes(offers, last)
+        by_id = {g.ident: g for g in self.groups}
+        pos = {g.ident: g.route.points[0] for g in self.groups}
+        p = self.params
+        for src, dst, robots in redistribute({g.ident: g.members for g in self.groups}, assigned, pos, p.c, p.R):
+            by_id[src].members = [r for r in by_id[src].members if r not in robots]
+            by_id[dst].members = by_id[dst].members + robots
+            events.append({"event": "redistribute", "iteration": iteration, "from": src, "to": dst,
+                           "robots": robots})
+        # Rejoin idle groups (no class) with their closest cousin, else the closest group.
+        for g in list(self.groups):
+            if assigned.get(g.ident) or not g.members:
+                continue
+            cands = [h.ident for h in self.groups if h.ident != g.ident and assigned.get(h.ident)]
+            target = rejoin_target(g.ident, cands, self.parent, pos, p.D)
+            if target is None:
+                continue
+            by_id[target].members = by_id[target].members + g.members
+            events.append({"event": "rejoin", "iteration": iteration, "group": g.ident, "into": target,
+                           "robots": list(g.members)})
+            g.members = []
+        # Split groups with several classes; each new group keeps its parent's position and trail.
+        new_groups: list[Group] = []
+        for g in self.groups:
+            if not g.members:
+                continue
+            keys = assigned.get(g.ident, [])
+            if not keys:
+                new_groups.append(g)
+                continue
+            parts = split_members(g.members, keys)
+            if len(parts) == 1:
+                self._follow(g, parts[0][1], found_of[g.ident][parts[0][1]], graph, modulo)
+                new_groups.append(g)
+                continue
+            children = []
+            for members, key in parts:
+                child = Group(ident=self.next_id, members=members, parent=g.ident,
+                              route=Route(points=[g.route.points[0]]), trail=list(g.trail))
+                self.parent[child.ident] = g.ident
+                self.next_id += 1
+                self._follow(child, key, found_of[g.ident][key], graph, modulo)
+                children.append(child)
+                new_groups.append(child)
+            events.append({"event": "split", "iteration": iteration, "group": g.ident,
+                           "into": [{"group": c.ident, "robots": c.members,
+                                     "H": {f"K{i}": n for i, n in (c.H or {}).items()},
+                                     "modulo_ones": c.modulo_ones} for c in children]})
+        self.groups = new_groups
+        routes = self._robot_routes(graph, positions)
+        planned = [list(g.route.points) for g in self.groups]
+        n_classes = len({o.key for offs in offers.values() for o in offs})
+        return PlanOutcome(routes=routes, planned=planned, expanded=expanded, classes=n_classes, events=events)
+
+    def _follow(self, g: Group, key: ClassKey, found: FoundClass, graph: GridGraph, modulo) -> None:
+        """Group g takes class ``key`` and follows its path."""
+        g.key = key
+        g.H = dict(zip(self._ids, key[1]))
+        g.modulo_ones = bool(modulo[key[0]])
+        g.route = route_along(graph, g.route.points[0], found.vertices, goal=found.goal)
+
+    def _robot_routes(self, graph: GridGraph, positions: np.ndarray) -> dict[int, Route]:
+        """Each robot follows its group: straight onto the group's path when it stands in the
+        group's cell, else along the shortest path to the group's position first."""
+        routes: dict[int, Route] = {}
+        for g in self.groups:
+            start = graph.vertex_at(g.route.points[0])
+            dist = None
+            for r in g.members:
+                here = (float(positions[r][0]), float(positions[r][1]))
+                cell = graph.vertex_at(here)
+                tail = list(g.route.cells)
+                if cell == start or cell is None:
+                    routes[r] = route_along(graph, here, tail, goal=g.route.goal)
+                    continue
+                if dist is None:
+                    dist = distances_from(graph, start)
+                if not np.isfinite(dist[cell]):
+                    routes[r] = Route(points=[here])
+                    continue
+                back = descend(graph, dist, cell)[::-1]
+                routes[r] = route_along(graph, here, back + tail, goal=g.route.goal)
+        return routes
