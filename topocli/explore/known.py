@@ -23,6 +23,25 @@ from topocli.world.model import World
 Point = tuple[float, float]
 
 
+Region = tuple[list[Point], list[list[Point]]]
+
+
+def _region(raw: Any, file: str, field: str) -> Region:
+    """A polygon ``[[x, y], ...]``, or rings ``[[[x, y], ...], [[x, y], ...], ...]``: the outer
+    ring then holes (unknown islands inside the known region), as GeoJSON writes them."""
+    import shapely
+
+    if isinstance(raw, list) and raw and isinstance(raw[0], list) and raw[0] and isinstance(raw[0][0], list):
+        rings = [_points(r, file, f"{field}.{i}") for i, r in enumerate(raw)]
+    else:
+        rings = [_points(raw, file, field)]
+    poly = shapely.Polygon(rings[0], rings[1:])
+    if not poly.is_valid:
+        raise InputError(f"the known region is not a valid polygon ({shapely.is_valid_reason(poly)})",
+                         file=file, field=field, hint="holes must lie inside the outer ring and not touch")
+    return rings[0], rings[1:]
+
+
 def _points(raw: Any, file: str, field: str) -> list[Point]:
     if not isinstance(raw, list) or len(raw) < 3:
         raise InputError("expected a polygon: a list of at least three [x, y] points", file=file, field=field,
@@ -44,8 +63,9 @@ def _points(raw: Any, file: str, field: str) -> list[Point]:
     return pts
 
 
-def load_explore_world(path: Path, min_obstacle_area: float | None = None) -> tuple[World, list[Point] | None]:
-    """The world and its initially known polygon (None when the file gives none).
+def load_explore_world(path: Path, min_obstacle_area: float | None = None) -> tuple[World, Region | None]:
+    """The world and its initially known region (outer ring and holes; None when the file
+    gives none).
 
     Raises
     ------
@@ -69,7 +89,7 @@ def load_explore_world(path: Path, min_obstacle_area: float | None = None) -> tu
         return load_world(path, min_obstacle_area=min_obstacle_area), None
     if not isinstance(data, dict):
         return load_world(path, min_obstacle_area=min_obstacle_area), None
-    known: list[Point] | None = None
+    known: Region | None = None
     if data.get("type") == "FeatureCollection" and isinstance(data.get("features"), list):
         keep = []
         for i, feat in enumerate(data["features"]):
@@ -83,7 +103,7 @@ def load_explore_world(path: Path, min_obstacle_area: float | None = None) -> tu
                 if known is not None:
                     raise InputError("a second known region", file=file, field=f"features.{i}",
                                      hint="give one Polygon with role known")
-                known = _points(geom["coordinates"][0], file, f"{field}.coordinates.0")
+                known = _region(geom["coordinates"], file, f"{field}.coordinates")
             else:
                 keep.append(feat)
         if known is None:
@@ -101,7 +121,7 @@ def load_explore_world(path: Path, min_obstacle_area: float | None = None) -> tu
             raise InputError(f"unknown field {unknown[0]!r}", file=file, field=f"explore.{unknown[0]}",
                              hint="explore has one field: known")
         if "known" in section:
-            known = _points(section["known"], file, "explore.known")
+            known = _region(section["known"], file, "explore.known")
         import yaml
 
         stripped = json.dumps(data) if suffix == ".json" else yaml.safe_dump(data, sort_keys=False)

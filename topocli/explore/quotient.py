@@ -86,7 +86,8 @@ def goal_tails(view: View, rays: RaySet, goal_vertices: np.ndarray) -> np.ndarra
         return tails
     nx = view.nx
     cells, order, pred = _unknown_forest(view)
-    node = {int(c): k for k, c in enumerate(cells)}
+    node = np.full(view.state.size, -1, np.int64)
+    node[cells] = np.arange(len(cells))
     child = np.arange(len(cells))
     has_parent = pred[:len(cells)] >= 0
     crosses = np.zeros(len(cells) + 1, np.bool_)
@@ -107,28 +108,12 @@ def goal_tails(view: View, rays: RaySet, goal_vertices: np.ndarray) -> np.ndarra
     for i, word in near.items():
         for x in word:
             tails[i, abs(x) - 1] += 1 if x > 0 else -1
-    for i, uc_id in enumerate(u_cells.tolist()):
-        w = int(anc[node[uc_id]])
+    u_nodes = node[u_cells]
+    for i in np.flatnonzero(anc[u_nodes] >= 0).tolist():
+        w = int(anc[u_nodes[i]])
         while w >= 0:
             # The tree path runs root -> u; the piece we need runs u -> root: subtract.
             for x in edge_letters[w]:
                 tails[i, abs(x) - 1] -= 1 if x > 0 else -1
             w = int(anc[pred[w]]) if pred[w] >= 0 else -1
     return tails
-
-
-def tail_letters(row: np.ndarray) -> tuple[int, ...]:
-    """Letters whose H is ``row`` (homology ignores their order)."""
-    out: list[int] = []
-    for j, c in enumerate(row.tolist()):
-        out.extend([(j + 1) if c > 0 else -(j + 1)] * abs(c))
-    return tuple(out)
-
-
-def canonical(H: np.ndarray | tuple, modulo_ones: bool) -> tuple[int, ...]:
-    """A representative of H's class in the quotient: H itself, or H minus H[0] times all-ones
-    for a component touching the boundary (Prop. 4.2.1)."""
-    h = np.asarray(H, dtype=np.int64)
-    if modulo_ones and len(h):
-        h = h - h[0]
-    return tuple(int(x) for x in h)

@@ -111,7 +111,8 @@ def _cluster(start, n: int, blocked, origin, res, radius) -> np.ndarray:
 
 
 def known_mask(shape, origin, res, polygon, radius: float | None, centre) -> np.ndarray:
-    """Cells whose centre lies in the known polygon, or within ``radius`` of ``centre``."""
+    """Cells whose centre lies in the known region (outer ring, holes), or within ``radius``
+    of ``centre``."""
     ny, nx = shape
     xs = origin[0] + (np.arange(nx) + 0.5) * res
     ys = origin[1] + (np.arange(ny) + 0.5) * res
@@ -120,7 +121,8 @@ def known_mask(shape, origin, res, polygon, radius: float | None, centre) -> np.
     if polygon is not None:
         import shapely
 
-        mask |= shapely.contains_xy(shapely.Polygon(polygon), X, Y)
+        shell, holes = polygon
+        mask |= shapely.contains_xy(shapely.Polygon(shell, holes), X, Y)
     if radius is not None:
         mask |= np.hypot(X - centre[0], Y - centre[1]) <= radius
     return mask

@@ -18,13 +18,12 @@ import numpy as np
 
 from topocli.explore.groups import (ClassKey, Offer, assign_classes, redistribute, rejoin_target,
                                     split_members)
+from topocli.explore.findpaths import find_paths, planning_graph, start_letters
 from topocli.explore.obstacles import ObstacleTracker
-from topocli.explore.quotient import goal_tails
 from topocli.explore.routes import Route, descend, distances_from, route_along
 from topocli.explore.space import View
-from topocli.search.engine import AugmentedSearch, FoundClass, vector_letters
-from topocli.search.graph import GridGraph, build_grid_graph
-from topocli.world.grid import Occupancy
+from topocli.search.engine import FoundClass
+from topocli.search.graph import GridGraph
 from topocli.world.model import Workspace
 
 
@@ -39,6 +38,8 @@ class TopoParams:
     min_obstacle_cells: float = 4.0
     max_classes: int | None = None   # per group search; None: robots in the group + 1
     max_states: int = 2_000_000
+    class_cost_ratio: float = 2.0    # classes dearer than this times the cheapest (+ class_cost_slack) are left
+    class_cost_slack: float = 2.0
 
 
 @dataclass
@@ -102,39 +103,28 @@ class TopologicalExplorer:
 
     # -- a planning cycle ----------------------------------------------------------------------
     def plan(self, view: View, positions: np.ndarray, iteration: int) -> PlanOutcome:
-        tracked = self.tracker.update(view.state)
-        world = self.tracker.planning_world(tracked, self.workspace, self.ray_direction)
-        ids = [ob.ident for ob in tracked]
+        p = self.params
+        cg = planning_graph(view, self.tracker, self.workspace, self.ray_direction,
+                            [view.cell(g.route.points[0]) for g in self.groups])
+        graph, ids, modulo = cg.graph, cg.ids, cg.modulo
         self._ids = ids
-        free = view.free.copy()
-        for g in self.groups:
-            free[view.cell(g.route.points[0])] = True
-        graph = build_grid_graph(world, Occupancy(blocked=~free, origin=view.origin,
-                                                  resolution=view.resolution), 8)
-        goal_v = np.flatnonzero(view.goal_comp.ravel() >= 0)
-        comps = view.goal_comp.ravel()[goal_v] - 1
-        modulo = view.touches_border[1:view.n_comps + 1]
-        tails = goal_tails(view, graph.rays, goal_v)
-        goal_letters = {int(v): vector_letters(t) for v, t in zip(goal_v.tolist(), tails) if t.any()}
         offers: dict[int, list[Offer]] = {}
         found_of: dict[int, dict[ClassKey, FoundClass]] = {}
         expanded = 0
+        memo: dict[tuple, list[FoundClass]] = {}
         for g in self.groups:
-            start = graph.vertex_at(g.route.points[0])
-            here = g.route.points[0]
-            centre = tuple(graph.coords(start))
-            letters = graph.rays.polyline_letters(np.asarray(g.trail + [here, centre]))
-            k = self.params.max_classes or (len(g.members) + 1)
-            found: list[FoundClass] = []
-            for no_repeat in (True, False):
-                s = AugmentedSearch(graph, start, goal_v.tolist(), invariant="homology", k=k,
-                                    start_letters=letters, goal_letters=goal_letters, class_key="group",
-                                    goal_groups=comps.tolist(), group_modulo_ones=modulo.tolist(),
-                                    no_repeat=no_repeat, max_states=self.params.max_states)
-                found = [f for f in s if f is not None]
-                expanded += s.stats.expanded
-                if found or len(goal_v) == 0:
-                    break
+            start, letters = start_letters(cg, g.trail, g.route.points[0])
+            k = p.max_classes or (len(g.members) + 1)
+            # Groups that stand together with the same H(traversed path) (just split) search alike.
+            h_start = np.zeros(graph.rays.n, np.int64)
+            for x in letters:
+                h_start[abs(x) - 1] += 1 if x > 0 else -1
+            memo_key = (start, tuple(h_start.tolist()), k)
+            if memo_key not in memo:
+                memo[memo_key], n_exp = find_paths(cg, start, letters, k, ratio=p.class_cost_ratio,
+                                                   slack=p.class_cost_slack, max_states=p.max_states)
+                expanded += n_exp
+            found = memo[memo_key]
             offers[g.ident] = []
             found_of[g.ident] = {}
             for f in found:
@@ -152,7 +142,6 @@ class TopologicalExplorer:
         assigned = assign_classes(offers, last)
         by_id = {g.ident: g for g in self.groups}
         pos = {g.ident: g.route.points[0] for g in self.groups}
-        p = self.params
         for src, dst, robots in redistribute({g.ident: g.members for g in self.groups}, assigned, pos, p.c, p.R):
             by_id[src].members = [r for r in by_id[src].members if r not in robots]
             by_id[dst].members = by_id[dst].members + robots
