@@ -3,8 +3,9 @@ candidate point, through that component.
 
 A path found by the search ends at a goal cell v next to unknown component L; in the
 quotient space (R^2 - O)/L it continues to the point q(L). Its class is that of
-H(search path) + H(v -> u -> c), u the unknown cell nearest v and c the candidate point,
-the second piece running inside L along a breadth-first tree rooted at c. Two pieces into
+H(search path) + H(v -> f -> u -> c): f the frontier cell nearest v, u an unknown cell of L
+beside f, c the candidate point, the last piece running inside L along a breadth-first
+tree rooted at c. Two pieces into
 the same L differ by a loop in L, whose H is in Q (Prop. 4.2.1): all zero for a component
 that does not touch the workspace boundary, a multiple of all-ones for one that does
 (outside the workspace counts as unknown, so a loop around everything lies in L).
@@ -69,12 +70,12 @@ def _unknown_forest(view: View) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def goal_tails(view: View, rays: RaySet, goal_vertices: np.ndarray) -> np.ndarray:
-    """H (one row of ``rays.n`` counts per goal vertex) of the piece v -> u -> c.
+    """H (one row of ``rays.n`` counts per goal vertex) of the piece v -> f -> u -> c.
 
     Parameters
     ----------
     view
-        The planning picture (unknown components, candidate points, nearest unknown cells).
+        The planning picture (unknown components, candidate points, nearest frontier cells).
     rays
         The cycle's reference rays.
     goal_vertices
@@ -100,14 +101,24 @@ def goal_tails(view: View, rays: RaySet, goal_vertices: np.ndarray) -> np.ndarra
             crosses[kids[i]] = True
     anc = _crossing_ancestor(order, pred, crosses)
     gr, gc = goal_vertices // nx, goal_vertices % nx
-    ur = view.nearest_unknown[0][gr, gc]
-    uc = view.nearest_unknown[1][gr, gc]
-    u_cells = ur * nx + uc
-    # v -> u: a short straight segment (u is the nearest unknown cell; all nearer cells are known).
-    near = rays.edge_letters(view.xy(goal_vertices), view.xy(u_cells))
-    for i, word in near.items():
-        for x in word:
-            tails[i, abs(x) - 1] += 1 if x > 0 else -1
+    fr = view.nearest_frontier[0][gr, gc]
+    fc = view.nearest_frontier[1][gr, gc]
+    f_cells = fr * nx + fc
+    # u: an unknown cell of the goal's component beside its frontier cell f.
+    comp = view.goal_comp[gr, gc]
+    ny = view.state.shape[0]
+    u_cells = np.full(len(goal_vertices), -1, np.int64)
+    for dr, dc in ((0, 1), (1, 0), (0, -1), (-1, 0), (1, 1), (1, -1), (-1, 1), (-1, -1)):
+        r2, c2 = np.clip(fr + dr, 0, ny - 1), np.clip(fc + dc, 0, nx - 1)
+        ok = (u_cells < 0) & (view.comp_labels[r2, c2] == comp)
+        u_cells[ok] = r2[ok] * nx + c2[ok]
+    # v -> f -> u: short straight segments through known free cells (f is the nearest frontier
+    # cell, u beside it).
+    for a, b in ((goal_vertices, f_cells), (f_cells, u_cells)):
+        hops = rays.edge_letters(view.xy(a), view.xy(b))
+        for i, word in hops.items():
+            for x in word:
+                tails[i, abs(x) - 1] += 1 if x > 0 else -1
     u_nodes = node[u_cells]
     for i in np.flatnonzero(anc[u_nodes] >= 0).tolist():
         w = int(anc[u_nodes[i]])

@@ -79,12 +79,13 @@ class Route:
 def route_along(graph: GridGraph, start_xy: tuple[float, float], vertices: list[int],
                 goal: int | None = None) -> Route:
     """A route from ``start_xy`` through the centres of ``vertices`` (the first may be the
-    start's own cell)."""
-    xy = graph.coords(np.asarray(vertices, dtype=np.int64)) if vertices else np.zeros((0, 2))
-    pts = [tuple(map(float, start_xy))] + [(float(a), float(b)) for a, b in xy]
+    start's own cell, whose centre is then skipped)."""
     cells = list(vertices)
-    # Drop a first point equal to the start.
-    if len(pts) > 1 and pts[1] == pts[0]:
-        pts.pop(1)
+    here = graph.occupancy.cell_of(tuple(start_xy))
+    if cells and here is not None and cells[0] == here[0] * graph.nx + here[1]:
+        # Already in the first cell: head for the next centre straight away (no step back to
+        # this cell's centre; every point of a free cell keeps the robot's clearance).
         cells.pop(0)
+    xy = graph.coords(np.asarray(cells, dtype=np.int64)) if cells else np.zeros((0, 2))
+    pts = [tuple(map(float, start_xy))] + [(float(a), float(b)) for a, b in xy]
     return Route(points=pts, cells=cells, goal=goal)

@@ -196,6 +196,8 @@ def simulate(explorer: Explorer, truth: Truth, starts: np.ndarray, known: np.nda
                 break
             for r in range(n):
                 routes[r] = outcome.routes.get(r, Route(points=[(pos[r, 0], pos[r, 1])]))
+                if explorer.name == "frontier" and routes[r].done and routes[r].goal is not None:
+                    robot_arrivals.append(routes[r].goal)
             planned = outcome.planned
             events.extend(outcome.events)
             cycles.append({"iteration": t, "classes": outcome.classes, "expanded": outcome.expanded,
@@ -261,6 +263,7 @@ def _drop_failed(view: View, arrivals: list[int], radius_cells: float):
         if v < 0 or view.goal_comp.ravel()[v] < 0:
             continue
         r0, c0 = divmod(int(v), nx)
-        near = ((rr - r0) ** 2 + (cc - c0) ** 2 <= (reach + 1) ** 2) & (view.state == UNKNOWN)
+        # Every unknown cell that makes v a goal: beside a frontier cell within ``reach`` of v.
+        near = ((rr - r0) ** 2 + (cc - c0) ** 2 <= (reach + 1.5) ** 2) & (view.state == UNKNOWN)
         out.append((int(v), near))
     return out or None

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import ndimage
 
-from topocli.explore.occupancy import OBSTACLE, UNKNOWN
+from topocli.explore.occupancy import FREE, OBSTACLE, UNKNOWN
 from topocli.world.grid import inflate
 
 EIGHT = np.ones((3, 3), dtype=bool)
@@ -48,7 +48,7 @@ class View:
     state: np.ndarray
     free: np.ndarray               # traversable cells
     goal_comp: np.ndarray          # unknown component id of each goal cell, -1 elsewhere
-    nearest_unknown: np.ndarray    # (2, ny, nx) row/col of the nearest target unknown cell
+    nearest_frontier: np.ndarray   # (2, ny, nx) row/col of the nearest frontier cell
     comp_labels: np.ndarray        # unknown components (0 = not a target unknown cell)
     n_comps: int
     touches_border: np.ndarray     # per component id (index 0 unused)
@@ -81,8 +81,10 @@ def build_view(state: np.ndarray, dropped: np.ndarray, radius_cells: float, orig
     """The planning picture of ``state``; ``dropped`` unknown cells are no goals (they are kept
     out of the free space all the same).
 
-    Goal cells are free cells within ``radius_cells + 1.5`` cells of a target unknown cell:
-    the robot there sees into the unknown next to it.
+    Goal cells are free cells within ``radius_cells + 1.5`` cells of a frontier cell (a known
+    free cell next to a target unknown cell): the robot there sees into the unknown beside it.
+    A goal belongs to the component beside its nearest frontier cell (the highest label when
+    several meet there).
     """
     free = traversable(state, radius_cells)
     target = (state == UNKNOWN) & ~dropped
@@ -96,14 +98,19 @@ def build_view(state: np.ndarray, dropped: np.ndarray, radius_cells: float, orig
     nearest = np.zeros((2, ny, nx), dtype=np.int64)
     candidate = np.zeros((n + 1, 2), dtype=np.int64)
     if n:
-        dist, idx = ndimage.distance_transform_edt(~target, return_indices=True)
-        nearest = idx
-        near = free & (dist <= radius_cells + 1.5)
-        goal_comp[near] = labels[idx[0][near], idx[1][near]]
+        # Frontier cells: known free cells next to a target unknown cell (so the unknown inside
+        # a solid obstacle, walled in by obstacle cells, is never a goal).
+        beside = ndimage.maximum_filter(labels, size=3, mode="constant", cval=0)
+        frontier = (state == FREE) & (beside > 0)
+        if frontier.any():
+            dist, idx = ndimage.distance_transform_edt(~frontier, return_indices=True)
+            nearest = idx
+            near = free & (dist <= radius_cells + 1.5)
+            goal_comp[near] = beside[idx[0][near], idx[1][near]]
         # Candidate point: the cell of each component deepest inside it (padded from its edge).
         depth = ndimage.distance_transform_edt(np.pad(target, 1, constant_values=False))[1:-1, 1:-1]
         best = ndimage.maximum_position(depth, labels, index=np.arange(1, n + 1))
         candidate[1:] = np.asarray(best, dtype=np.int64).reshape(-1, 2)
-    return View(state=state, free=free, goal_comp=goal_comp, nearest_unknown=nearest,
+    return View(state=state, free=free, goal_comp=goal_comp, nearest_frontier=nearest,
                 comp_labels=labels, n_comps=n, touches_border=border, candidate=candidate,
                 origin=tuple(origin), resolution=resolution)

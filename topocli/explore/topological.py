@@ -187,6 +187,11 @@ class TopologicalExplorer:
                                      "H": {f"K{i}": n for i, n in (c.H or {}).items()},
                                      "modulo_ones": c.modulo_ones} for c in children]})
         self.groups = new_groups
+        for g in self.groups:
+            if g.route.done and g.route.goal is not None:
+                # Standing on the goal already: that is an arrival (and, if the unknown beside it
+                # stays unknown, a failed approach), not a reason to plan the same path again.
+                self.arrived.append(g.route.goal)
         routes = self._robot_routes(graph, positions)
         planned = [list(g.route.points) for g in self.groups]
         n_classes = len({o.key for offs in offers.values() for o in offs})
