@@ -36,7 +36,7 @@ class FrontierParams:
     min_frontier_size: float = 0.75
     potential_scale: float = 3.0
     gain_scale: float = 1.0
-    sensor_range: float = 12.0
+    sensor_range: float = 5.6
 
 
 def frontiers(view: View, min_size: float) -> tuple[np.ndarray, int, np.ndarray]:

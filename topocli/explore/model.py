@@ -19,9 +19,9 @@ class ExploreRequest(BaseModel):
     start: tuple[float, float] | None = None
     radius: float = Field(0.2, ge=0, description="robot radius when the world gives none (m)")
     known_radius: float | None = Field(None, gt=0)
-    range: float = Field(12.0, gt=0)
-    fov: float = Field(360.0, gt=0, le=360)
-    beams: int = Field(720, ge=1)
+    range: float = Field(5.6, gt=0)
+    fov: float = Field(240.0, gt=0, le=360)
+    beams: int = Field(682, ge=1)
     range_noise: float = Field(0.0, ge=0)
     miss_rate: float = Field(0.0, ge=0, le=1)
     speed: float = Field(0.1, gt=0)

@@ -12,7 +12,7 @@ from topocli.explore.raycast import HIT, cast_beams
 
 @dataclass(frozen=True)
 class Laser:
-    """A 2-D lidar. Defaults are those of a common 360-degree scanner (12 m, 0.5 degree steps).
+    """A 2-D lidar. Defaults are those of a Hokuyo URG-04LX (5.6 m, 240 degrees, 682 beams).
 
     Parameters
     ----------
@@ -28,9 +28,9 @@ class Laser:
         Probability that a beam returns nothing (the scan then has no reading for it).
     """
 
-    range: float = 12.0
-    fov: float = 360.0
-    beams: int = 720
+    range: float = 5.6
+    fov: float = 240.0
+    beams: int = 682
     range_noise: float = 0.0
     miss_rate: float = 0.0
 
