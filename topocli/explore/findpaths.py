@@ -22,6 +22,7 @@ from topocli.explore.obstacles import ObstacleTracker
 from topocli.explore.quotient import goal_tails
 from topocli.explore.space import View
 from topocli.search.engine import AugmentedSearch, Bound, FoundClass, vector_letters
+from topocli.search.fast import grid_distances
 from topocli.search.graph import GridGraph, build_grid_graph
 from topocli.world.grid import Occupancy
 from topocli.world.model import Workspace
@@ -37,6 +38,7 @@ class CycleGraph:
     comps: np.ndarray              # unknown component (0-based) of each goal
     modulo: np.ndarray             # per component: compare modulo all-ones
     goal_letters: dict[int, tuple[int, ...]]
+    heuristic: np.ndarray          # grid distance to the nearest goal (every group's search shares it)
 
 
 def planning_graph(view: View, tracker: ObstacleTracker, workspace: Workspace,
@@ -53,8 +55,11 @@ def planning_graph(view: View, tracker: ObstacleTracker, workspace: Workspace,
     comps = view.goal_comp.ravel()[goal_v] - 1
     tails = goal_tails(view, graph.rays, goal_v)
     letters = {int(v): vector_letters(t) for v, t in zip(goal_v.tolist(), tails) if t.any()}
+    mask, offs, costs = graph.kernel_arrays()[:3]
+    h = grid_distances(mask, offs, costs, goal_v.astype(np.int64)) if len(goal_v) else np.zeros(graph.n_cells)
     return CycleGraph(graph=graph, ids=[ob.ident for ob in tracked], goals=goal_v, comps=comps,
-                      modulo=view.touches_border[1:view.n_comps + 1].copy(), goal_letters=letters)
+                      modulo=view.touches_border[1:view.n_comps + 1].copy(), goal_letters=letters,
+                      heuristic=h)
 
 
 def start_letters(cg: CycleGraph, trail: list[tuple[float, float]], here: tuple[float, float]) -> tuple[int, list[int]]:
@@ -77,7 +82,8 @@ def find_paths(cg: CycleGraph, start: int, letters: list[int], k: int, *, ratio:
         s = AugmentedSearch(cg.graph, start, cg.goals.tolist(), invariant="homology", k=k,
                             start_letters=letters, goal_letters=cg.goal_letters, class_key="group",
                             goal_groups=cg.comps.tolist(), group_modulo_ones=cg.modulo.tolist(),
-                            no_repeat=no_repeat, max_states=max_states, bound=bound)
+                            no_repeat=no_repeat, max_states=max_states, bound=bound,
+                            heuristic=cg.heuristic)
         found = []
         for f in s:
             if f is None:

@@ -15,8 +15,6 @@ from __future__ import annotations
 
 import numpy as np
 from numba import njit
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import breadth_first_order
 
 from topocli.explore.space import View
 from topocli.topology.rays import RaySet
@@ -35,38 +33,41 @@ def _crossing_ancestor(order, pred, crosses):
     return anc
 
 
-def _unknown_forest(view: View) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """A breadth-first forest over the target unknown cells, one tree per component rooted at
-    its candidate point. Returns (cell ids of the nodes, order, predecessor) with node k the
-    k-th target cell and a virtual root at index len(cells)."""
-    labels = view.comp_labels
+@njit(cache=True)
+def _bfs_forest(labels, roots):
+    """Breadth-first forest over the cells with ``labels > 0`` (8-connected), one tree per root
+    cell (row-major index). Returns (order, pred) over cell indices; pred -1 at roots and
+    outside the forest."""
     ny, nx = labels.shape
-    cells = np.flatnonzero(labels.ravel() > 0)
-    node = np.full(ny * nx, -1, np.int64)
-    node[cells] = np.arange(len(cells))
-    rows, cols = cells // nx, cells % nx
-    src, dst = [], []
-    for dr, dc in ((0, 1), (1, 0), (1, 1), (1, -1)):
-        r2, c2 = rows + dr, cols + dc
-        ok = (r2 < ny) & (c2 >= 0) & (c2 < nx)
-        other = np.full(len(cells), -1, np.int64)
-        other[ok] = node[r2[ok] * nx + c2[ok]]
-        ok = other >= 0
-        src.append(np.arange(len(cells))[ok])
-        dst.append(other[ok])
-    root = len(cells)
-    cand = view.candidate[1:view.n_comps + 1]
-    cand_nodes = node[cand[:, 0] * nx + cand[:, 1]]
-    src.append(np.full(len(cand_nodes), root))
-    dst.append(cand_nodes)
-    s, d = np.concatenate(src), np.concatenate(dst)
-    graph = coo_matrix((np.ones(2 * len(s)), (np.concatenate([s, d]), np.concatenate([d, s]))),
-                       shape=(root + 1, root + 1)).tocsr()
-    order, pred = breadth_first_order(graph, root, directed=False, return_predecessors=True)
-    pred = pred.astype(np.int64)
-    pred[pred == root] = -1  # tree edges from the virtual root are not part of any path
-    pred[root] = -1
-    return cells, order[1:].astype(np.int64), pred
+    pred = np.full(ny * nx, -1, np.int64)
+    seen = np.zeros(ny * nx, np.bool_)
+    order = np.empty(ny * nx, np.int64)
+    head = 0
+    tail = 0
+    for r in roots:
+        if not seen[r]:
+            seen[r] = True
+            order[tail] = r
+            tail += 1
+    while head < tail:
+        v = order[head]
+        head += 1
+        row, col = v // nx, v % nx
+        for dr in (-1, 0, 1):
+            for dc in (-1, 0, 1):
+                if dr == 0 and dc == 0:
+                    continue
+                r2, c2 = row + dr, col + dc
+                if r2 < 0 or r2 >= ny or c2 < 0 or c2 >= nx:
+                    continue
+                u = r2 * nx + c2
+                if seen[u] or labels[r2, c2] == 0:
+                    continue
+                seen[u] = True
+                pred[u] = v
+                order[tail] = u
+                tail += 1
+    return order[:tail], pred
 
 
 def goal_tails(view: View, rays: RaySet, goal_vertices: np.ndarray) -> np.ndarray:
@@ -86,16 +87,13 @@ def goal_tails(view: View, rays: RaySet, goal_vertices: np.ndarray) -> np.ndarra
     if n == 0 or len(goal_vertices) == 0:
         return tails
     nx = view.nx
-    cells, order, pred = _unknown_forest(view)
-    node = np.full(view.state.size, -1, np.int64)
-    node[cells] = np.arange(len(cells))
-    child = np.arange(len(cells))
-    has_parent = pred[:len(cells)] >= 0
-    crosses = np.zeros(len(cells) + 1, np.bool_)
+    cand = view.candidate[1:view.n_comps + 1]
+    order, pred = _bfs_forest(view.comp_labels, cand[:, 0] * nx + cand[:, 1])
+    crosses = np.zeros(pred.shape[0], np.bool_)
     edge_letters: dict[int, tuple[int, ...]] = {}
-    if has_parent.any():
-        kids = child[has_parent]
-        found = rays.edge_letters(view.xy(cells[pred[kids]]), view.xy(cells[kids]))
+    kids = order[pred[order] >= 0]
+    if len(kids):
+        found = rays.edge_letters(view.xy(pred[kids]), view.xy(kids))
         for i, word in found.items():
             edge_letters[int(kids[i])] = word
             crosses[kids[i]] = True
@@ -119,9 +117,8 @@ def goal_tails(view: View, rays: RaySet, goal_vertices: np.ndarray) -> np.ndarra
         for i, word in hops.items():
             for x in word:
                 tails[i, abs(x) - 1] += 1 if x > 0 else -1
-    u_nodes = node[u_cells]
-    for i in np.flatnonzero(anc[u_nodes] >= 0).tolist():
-        w = int(anc[u_nodes[i]])
+    for i in np.flatnonzero(anc[u_cells] >= 0).tolist():
+        w = int(anc[u_cells[i]])
         while w >= 0:
             # The tree path runs root -> u; the piece we need runs u -> root: subtract.
             for x in edge_letters[w]:
