@@ -75,7 +75,7 @@ def test_ranges_match_brute_force(scene):
         tr = np.empty(64)
         to = np.empty(64, np.int8)
         replay_scan(blocked, logodds, state, x0, y0, res, px, py, angles, max_range, ranges,
-                    outcome, tr, to, -0.7, 0.85, -4.0, 4.0, -0.6, 0.6)
+                    outcome, tr, to, -0.7, 0.85, -4.0, 4.0, -0.6, 0.6, False)
         for b, a in enumerate(angles):
             want_r, want_o = brute_range(blocked, x0, y0, res, px, py, a, max_range)
             assert outcome[b] == want_o and to[b] == want_o
@@ -105,7 +105,7 @@ def test_map_update_matches_brute_force_cells(scene):
         tr = np.empty(40)
         to = np.empty(40, np.int8)
         replay_scan(blocked, lo_s, st_s, x0, y0, res, px, py, angles, 4.0, ranges, outcome, tr, to,
-                    -0.7, 0.85, -100.0, 100.0, -0.6, 0.6)
+                    -0.7, 0.85, -100.0, 100.0, -0.6, 0.6, False)
         for b, a in enumerate(angles):
             if ranges[b] < 0:
                 continue

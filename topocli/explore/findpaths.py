@@ -54,7 +54,7 @@ def planning_graph(view: View, tracker: ObstacleTracker, workspace: Workspace,
     goal_v = np.flatnonzero(view.goal_comp.ravel() >= 0)
     comps = view.goal_comp.ravel()[goal_v] - 1
     tails = goal_tails(view, graph.rays, goal_v)
-    letters = {int(v): vector_letters(t) for v, t in zip(goal_v.tolist(), tails) if t.any()}
+    letters = {int(goal_v[i]): vector_letters(tails[i].tolist()) for i in np.flatnonzero(tails.any(axis=1))}
     mask, offs, costs = graph.kernel_arrays()[:3]
     h = grid_distances(mask, offs, costs, goal_v.astype(np.int64)) if len(goal_v) else np.zeros(graph.n_cells)
     return CycleGraph(graph=graph, ids=[ob.ident for ob in tracked], goals=goal_v, comps=comps,
@@ -72,9 +72,11 @@ def start_letters(cg: CycleGraph, trail: list[tuple[float, float]], here: tuple[
 
 
 def find_paths(cg: CycleGraph, start: int, letters: list[int], k: int, *, ratio: float = 2.0,
-               slack: float = 2.0, max_states: int | None = None) -> tuple[list[FoundClass], int]:
+               slack: float = 2.0, horizon: float = 5.0, max_states: int | None = None
+               ) -> tuple[list[FoundClass], int]:
     """The classes from ``start`` (with ``letters`` before it), cheapest first, and the
-    number of states expanded."""
+    number of states expanded. The search stops at ``ratio`` times the cheapest class plus
+    ``slack + horizon`` metres: farther components wait for a later cycle."""
     expanded = 0
     found: list[FoundClass] = []
     for no_repeat in (True, False):
@@ -89,8 +91,7 @@ def find_paths(cg: CycleGraph, start: int, letters: list[int], k: int, *, ratio:
             if f is None:
                 continue
             if not found:
-                # A speed guard only; the per-component rule below decides.
-                bound.value = 2 * ratio * f.cost + 5 * slack
+                bound.value = ratio * f.cost + slack + horizon
             found.append(f)
         expanded += s.stats.expanded
         if found or len(cg.goals) == 0:

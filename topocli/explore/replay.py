@@ -74,9 +74,11 @@ def _beam_cells(x0, y0, res, px, py, dx, dy, stop, nx, ny, out_cols, out_rows, o
 
 @njit(cache=True)
 def replay_scan(blocked, logodds, state, x0, y0, res, px, py, angles, max_range, ranges,
-                outcome, true_ranges, true_outcome, l_free, l_occ, l_min, l_max, th_free, th_obs):
+                outcome, true_ranges, true_outcome, l_free, l_occ, l_min, l_max, th_free, th_obs,
+                use_truth):
     """Recompute the true range of every beam (into ``true_ranges``/``true_outcome``) and apply
-    the recorded ``ranges``/``outcome`` to the map. Returns the number of state changes."""
+    the recorded ``ranges``/``outcome`` to the map, or the true ones when ``use_truth`` (a
+    noise-free scan). Returns the number of state changes."""
     ny, nx = blocked.shape
     cap = 2 * (int(max_range / res) + 4) + 4
     cols = np.empty(cap, np.int64)
@@ -101,10 +103,14 @@ def replay_scan(blocked, logodds, state, x0, y0, res, px, py, angles, max_range,
             to = EDGE
         true_ranges[b] = tr
         true_outcome[b] = to
-        rng = ranges[b]
+        if use_truth:
+            rng = tr
+            hit = to == HIT
+        else:
+            rng = ranges[b]
+            hit = outcome[b] == HIT
         if rng < 0:
             continue
-        hit = outcome[b] == HIT
         stop = rng + eps if hit else rng
         m = _beam_cells(x0, y0, res, px, py, dx, dy, stop, nx, ny, cols, rows, touts)
         for i in range(m):

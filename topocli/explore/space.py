@@ -109,8 +109,12 @@ def build_view(state: np.ndarray, dropped: np.ndarray, radius_cells: float, orig
             goal_comp[near] = beside[idx[0][near], idx[1][near]]
         # Candidate point: the cell of each component deepest inside it (padded from its edge).
         depth = ndimage.distance_transform_edt(np.pad(target, 1, constant_values=False))[1:-1, 1:-1]
-        best = ndimage.maximum_position(depth, labels, index=np.arange(1, n + 1))
-        candidate[1:] = np.asarray(best, dtype=np.int64).reshape(-1, 2)
+        flat = labels.ravel()
+        cells = np.flatnonzero(flat)
+        order = cells[np.lexsort((cells, -depth.ravel()[cells], flat[cells]))]
+        _, first = np.unique(flat[order], return_index=True)
+        best = order[first]
+        candidate[1:, 0], candidate[1:, 1] = best // nx, best % nx
     return View(state=state, free=free, goal_comp=goal_comp, nearest_frontier=nearest,
                 comp_labels=labels, n_comps=n, touches_border=border, candidate=candidate,
                 origin=tuple(origin), resolution=resolution)

@@ -41,17 +41,13 @@ def replay_map(poses: np.ndarray, scans, truth_blocked: np.ndarray, origin, res:
             true_r = np.empty(len(angles))
             true_o = np.empty(len(angles), np.int8)
             if scans is None:
-                # Noise-free: the scan is the truth; compute it first, then apply it.
-                tmp_state = np.zeros((1, 1), np.int8)
-                replay_scan(truth_blocked, np.zeros((1, 1)), tmp_state, origin[0], origin[1], res, x, y, angles,
-                            laser.range, np.full(len(angles), -1.0), np.zeros(len(angles), np.int8),
-                            true_r, true_o, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-                ranges, outcome = true_r.copy(), true_o.copy()
+                # Noise-free: the scan is the truth, recomputed here and applied at once.
+                ranges, outcome = true_r, true_o
             else:
                 ranges, outcome = scans[k]
             replay_scan(truth_blocked, amap.logodds, amap.state, origin[0], origin[1], res, x, y, angles,
                         laser.range, ranges, outcome, true_r, true_o, model.l_free, model.l_occ, model.l_min,
-                        model.l_max, model.th_free, model.th_obs)
+                        model.l_max, model.th_free, model.th_obs, scans is None)
             if scans is not None:
                 given = ranges >= 0
                 hit = outcome == HIT
