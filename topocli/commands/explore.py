@@ -42,6 +42,8 @@ def explore(
     min_frontier_size: float = typer.Option(0.75, "--min-frontier-size", help="explore_lite: smallest frontier (m)"),
     potential_scale: float = typer.Option(3.0, "--potential-scale", help="explore_lite: weight of the path length"),
     gain_scale: float = typer.Option(1.0, "--gain-scale", help="explore_lite: weight of the frontier size"),
+    coordinate: bool = typer.Option(True, "--coordinate/--no-coordinate",
+                                    help="frontier baseline: lower a frontier's utility once a robot is sent near it"),
     animate: bool = typer.Option(False, "--animate", help="also write explore.gif"),
     frame_every: int = typer.Option(10, "--frame-every", help="iterations per GIF frame"),
     no_plot: bool = typer.Option(False, "--no-plot", help="no plots, snapshots or GIF"),
@@ -56,7 +58,8 @@ def explore(
                "max_iterations": max_iterations, "coverage": coverage, "replan_cells": replan_cells,
                "replan_interval": replan_interval, "resolution": resolution, "min_obstacle_area": min_area,
                "c": c, "R": R, "D": D, "max_classes": max_classes, "min_frontier_size": min_frontier_size,
-               "potential_scale": potential_scale, "gain_scale": gain_scale, "animate": animate,
+               "potential_scale": potential_scale, "gain_scale": gain_scale, "coordinate": coordinate,
+               "animate": animate,
                "frame_every": frame_every}
 
     def compute():

@@ -9,7 +9,9 @@ assigned one at a time, each time the (robot, frontier) pair of least
 size and is lowered, for every frontier within laser range of a chosen target, by the
 factor distance / range, so that the next robot prefers another part of the map.
 When no frontier reaches the minimum size the smaller ones are used (explore_lite would
-stop there with unknown left).
+stop there with unknown left). Without coordination every robot picks its own best
+frontier, as a team of single-robot explore_lite instances would (the baseline that 4.4.1
+describes: the whole team driven to the one frontier).
 """
 
 from __future__ import annotations
@@ -37,6 +39,7 @@ class FrontierParams:
     potential_scale: float = 3.0
     gain_scale: float = 1.0
     sensor_range: float = 5.6
+    coordinate: bool = True          # False: every robot on its own, as single-robot explore_lite
 
 
 def frontiers(view: View, min_size: float) -> tuple[np.ndarray, int, np.ndarray]:
@@ -134,7 +137,7 @@ class FrontierExplorer:
                     continue
                 x2, y2 = view.xy(int(c2))
                 d = math.hypot(x2 - tx, y2 - ty)
-                if d < p.sensor_range:
+                if p.coordinate and d < p.sensor_range:
                     utility[f2] *= d / p.sensor_range
         planned = [list(rt.points) for _, rt in sorted(routes.items())]
         return PlanOutcome(routes=routes, planned=planned, expanded=0, classes=n, events=[], idle=idle)

@@ -39,6 +39,7 @@ class ExploreRequest(BaseModel):
     min_frontier_size: float = Field(0.75, ge=0)
     potential_scale: float = Field(3.0, ge=0)
     gain_scale: float = Field(1.0, ge=0)
+    coordinate: bool = True
     snapshots: int = Field(6, ge=0)
     animate: bool = False
     frame_every: int = Field(10, ge=1)
