@@ -99,9 +99,8 @@ def goal_tails(view: View, rays: RaySet, goal_vertices: np.ndarray) -> np.ndarra
             crosses[kids[i]] = True
     anc = _crossing_ancestor(order, pred, crosses)
     gr, gc = goal_vertices // nx, goal_vertices % nx
-    fr = view.nearest_frontier[0][gr, gc]
-    fc = view.nearest_frontier[1][gr, gc]
-    f_cells = fr * nx + fc
+    f_cells = view.goal_frontier[goal_vertices]
+    fr, fc = f_cells // nx, f_cells % nx
     # u: an unknown cell of the goal's component beside its frontier cell f.
     comp = view.goal_comp[gr, gc]
     ny = view.state.shape[0]

@@ -20,12 +20,13 @@ def distances_from(graph: GridGraph, source: int) -> np.ndarray:
 def descend(graph: GridGraph, dist: np.ndarray, target: int) -> list[int]:
     """The shortest path from the distances' source to ``target`` (vertices, source first),
     following decreasing distance back from the target (lowest direction index on ties)."""
-    mask, offs, costs = (a.tolist() for a in graph.kernel_arrays()[:3])
+    mask, offs, costs = graph.kernel_arrays()[:3]
+    offs, costs = offs.tolist(), costs.tolist()
     path = [target]
     v = target
     eps = 1e-9 * graph.occupancy.resolution
     while dist[v] > 0:
-        m = mask[v]
+        m = int(mask[v])
         for d in range(8):
             if m >> d & 1:
                 u = v + offs[d]

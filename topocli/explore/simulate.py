@@ -257,13 +257,16 @@ def _drop_failed(view: View, arrivals: list[int], radius_cells: float):
     if not arrivals:
         return None
     ny, nx = view.state.shape
-    rr, cc = np.mgrid[0:ny, 0:nx]
-    reach = radius_cells + 1.5
+    reach = radius_cells + 3.0  # every unknown cell beside a frontier cell within reach of v
+    k = int(np.ceil(reach))
     for v in sorted(set(arrivals)):
         if v < 0 or view.goal_comp.ravel()[v] < 0:
             continue
         r0, c0 = divmod(int(v), nx)
-        # Every unknown cell that makes v a goal: beside a frontier cell within ``reach`` of v.
-        near = ((rr - r0) ** 2 + (cc - c0) ** 2 <= (reach + 1.5) ** 2) & (view.state == UNKNOWN)
+        r_lo, r_hi, c_lo, c_hi = max(0, r0 - k), min(ny, r0 + k + 1), max(0, c0 - k), min(nx, c0 + k + 1)
+        rr, cc = np.mgrid[r_lo:r_hi, c_lo:c_hi]
+        near = np.zeros(view.state.shape, dtype=bool)
+        near[r_lo:r_hi, c_lo:c_hi] = (((rr - r0) ** 2 + (cc - c0) ** 2 <= reach ** 2)
+                                      & (view.state[r_lo:r_hi, c_lo:c_hi] == UNKNOWN))
         out.append((int(v), near))
     return out or None

@@ -48,13 +48,32 @@ class View:
     state: np.ndarray
     free: np.ndarray               # traversable cells
     goal_comp: np.ndarray          # unknown component id of each goal cell, -1 elsewhere
-    nearest_frontier: np.ndarray   # (2, ny, nx) row/col of the nearest frontier cell
+    goal_frontier: np.ndarray      # per vertex: the goal's nearest frontier cell, -1 elsewhere
     comp_labels: np.ndarray        # unknown components (0 = not a target unknown cell)
     n_comps: int
     touches_border: np.ndarray     # per component id (index 0 unused)
-    candidate: np.ndarray          # per component id: (row, col) of its candidate point
+    target: np.ndarray             # the unknown cells that may be goals (not dropped)
     origin: tuple[float, float]
     resolution: float
+    _candidate: np.ndarray | None = None
+
+    @property
+    def candidate(self) -> np.ndarray:
+        """Per component id: (row, col) of its candidate point, the cell deepest inside it
+        (padded from its edge, 4.3.1); index 0 unused."""
+        if self._candidate is None:
+            n, nx = self.n_comps, self.nx
+            cand = np.zeros((n + 1, 2), dtype=np.int64)
+            if n:
+                depth = ndimage.distance_transform_edt(np.pad(self.target, 1, constant_values=False))[1:-1, 1:-1]
+                flat = self.comp_labels.ravel()
+                cells = np.flatnonzero(flat)
+                order = cells[np.lexsort((cells, -depth.ravel()[cells], flat[cells]))]
+                _, first = np.unique(flat[order], return_index=True)
+                best = order[first]
+                cand[1:, 0], cand[1:, 1] = best // nx, best % nx
+            self._candidate = cand
+        return self._candidate
 
     @property
     def nx(self) -> int:
@@ -95,26 +114,41 @@ def build_view(state: np.ndarray, dropped: np.ndarray, radius_cells: float, orig
         border[edge] = True
     border[0] = False
     goal_comp = np.full(state.shape, -1, dtype=np.int64)
-    nearest = np.zeros((2, ny, nx), dtype=np.int64)
-    candidate = np.zeros((n + 1, 2), dtype=np.int64)
+    goal_frontier = np.full(ny * nx, -1, dtype=np.int64)
     if n:
         # Frontier cells: known free cells next to a target unknown cell (so the unknown inside
         # a solid obstacle, walled in by obstacle cells, is never a goal).
         beside = ndimage.maximum_filter(labels, size=3, mode="constant", cval=0)
         frontier = (state == FREE) & (beside > 0)
-        if frontier.any():
-            dist, idx = ndimage.distance_transform_edt(~frontier, return_indices=True)
-            nearest = idx
-            near = free & (dist <= radius_cells + 1.5)
-            goal_comp[near] = beside[idx[0][near], idx[1][near]]
-        # Candidate point: the cell of each component deepest inside it (padded from its edge).
-        depth = ndimage.distance_transform_edt(np.pad(target, 1, constant_values=False))[1:-1, 1:-1]
-        flat = labels.ravel()
-        cells = np.flatnonzero(flat)
-        order = cells[np.lexsort((cells, -depth.ravel()[cells], flat[cells]))]
-        _, first = np.unique(flat[order], return_index=True)
-        best = order[first]
-        candidate[1:, 0], candidate[1:, 1] = best // nx, best % nx
-    return View(state=state, free=free, goal_comp=goal_comp, nearest_frontier=nearest,
-                comp_labels=labels, n_comps=n, touches_border=border, candidate=candidate,
+        reach = radius_cells + 1.5
+        offsets = _disk_offsets(reach)
+        near = free & ndimage.binary_dilation(frontier, structure=_disk(offsets))
+        rows, cols = np.nonzero(near)
+        f = np.full(len(rows), -1, dtype=np.int64)
+        # The nearest frontier cell of each goal: offsets in order of distance, first hit wins.
+        for dr, dc in offsets:
+            r2, c2 = rows + dr, cols + dc
+            ok = (f < 0) & (r2 >= 0) & (r2 < ny) & (c2 >= 0) & (c2 < nx)
+            hit = np.zeros(len(rows), dtype=bool)
+            hit[ok] = frontier[r2[ok], c2[ok]]
+            f[hit] = r2[hit] * nx + c2[hit]
+        goal_comp[rows, cols] = beside.ravel()[f]
+        goal_frontier[rows * nx + cols] = f
+    return View(state=state, free=free, goal_comp=goal_comp, goal_frontier=goal_frontier,
+                comp_labels=labels, n_comps=n, touches_border=border, target=target,
                 origin=tuple(origin), resolution=resolution)
+
+
+def _disk_offsets(reach: float) -> list[tuple[int, int]]:
+    """(dr, dc) with dr^2 + dc^2 <= reach^2, nearest first (ties in row-major order)."""
+    k = int(np.floor(reach))
+    offs = [(dr, dc) for dr in range(-k, k + 1) for dc in range(-k, k + 1) if dr * dr + dc * dc <= reach * reach]
+    return sorted(offs, key=lambda o: (o[0] ** 2 + o[1] ** 2, o))
+
+
+def _disk(offsets: list[tuple[int, int]]) -> np.ndarray:
+    k = max(max(abs(a), abs(b)) for a, b in offsets)
+    out = np.zeros((2 * k + 1, 2 * k + 1), dtype=bool)
+    for dr, dc in offsets:
+        out[dr + k, dc + k] = True
+    return out
