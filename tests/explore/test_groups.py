@@ -93,3 +93,17 @@ def test_goal_tails_differ_by_a_loop_in_L():
     hop = rays.segment_letters(tuple(view.xy(left)), tuple(view.xy(right)))
     assert hop == (1,)
     assert int(tails[0, 0] - tails[1, 0]) == 1
+
+
+def test_fast_dilation_equals_scipy():
+    from scipy import ndimage
+
+    from topocli.explore.space import _disk, _disk_offsets, dilate, kernel
+    from topocli.world.grid import inflate
+
+    rng = np.random.default_rng(1)
+    mask = rng.random((57, 83)) < 0.03
+    for r in (0.6, 1.0, 2.75, 3.3, 5.0):
+        np.testing.assert_array_equal(dilate(mask, kernel(r)), inflate(mask, r))
+        disk = _disk(_disk_offsets(r + 1.5))
+        np.testing.assert_array_equal(dilate(mask, disk), ndimage.binary_dilation(mask, structure=disk))

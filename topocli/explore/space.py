@@ -26,12 +26,49 @@ def planning_radius(robot_radius: float, resolution: float) -> float:
     return robot_radius + 0.75 * resolution
 
 
+def dilate(mask: np.ndarray, structure: np.ndarray) -> np.ndarray:
+    """Binary dilation by a symmetric structure whose rows are centred intervals (a disk-like
+    kernel), as one 1-D maximum filter per distinct row width plus shifted ORs: the same
+    result as ``scipy.ndimage.binary_dilation`` (a test checks it), several times faster on
+    the map sizes here, where it runs a few times per planning cycle."""
+    k = structure.shape[0] // 2
+    out = np.zeros(mask.shape, dtype=bool)
+    if not mask.any():
+        return out
+    src = mask.astype(np.uint8)
+    rows_by_width: dict[int, list[int]] = {}
+    for dr in range(-k, k + 1):
+        width = int(structure[dr + k].sum())
+        if width:
+            rows_by_width.setdefault(width, []).append(dr)
+    ny = mask.shape[0]
+    for width, drs in rows_by_width.items():
+        h = ndimage.maximum_filter1d(src, size=width, axis=1, mode="constant", cval=0).astype(bool)
+        for dr in drs:
+            if dr >= 0:
+                out[dr:] |= h[:ny - dr] if dr else h
+            else:
+                out[:dr] |= h[-dr:]
+    return out
+
+
+def kernel(radius_cells: float) -> np.ndarray:
+    """The structuring element of ``topocli.world.grid.inflate`` (cells within the radius of a
+    blocked cell's square), read off by inflating one cell."""
+    k = int(np.ceil(radius_cells + 0.5)) + 1
+    one = np.zeros((2 * k + 1, 2 * k + 1), dtype=bool)
+    one[k, k] = True
+    return inflate(one, radius_cells)
+
+
 def clear_of(blocked: np.ndarray, radius_cells: float) -> np.ndarray:
     """Cells farther than ``radius_cells`` from every blocked cell and from the outside of the
     grid (the workspace's edge is a wall)."""
     k = int(np.ceil(radius_cells)) + 1
     padded = np.pad(blocked, k, constant_values=True)
-    return ~inflate(padded, radius_cells)[k:-k, k:-k]
+    if radius_cells <= 0:
+        return ~padded[k:-k, k:-k]
+    return ~dilate(padded, kernel(radius_cells))[k:-k, k:-k]
 
 
 def traversable(state: np.ndarray, radius_cells: float) -> np.ndarray:
@@ -122,7 +159,7 @@ def build_view(state: np.ndarray, dropped: np.ndarray, radius_cells: float, orig
         frontier = (state == FREE) & (beside > 0)
         reach = radius_cells + 1.5
         offsets = _disk_offsets(reach)
-        near = free & ndimage.binary_dilation(frontier, structure=_disk(offsets))
+        near = free & dilate(frontier, _disk(offsets))
         rows, cols = np.nonzero(near)
         f = np.full(len(rows), -1, dtype=np.int64)
         # The nearest frontier cell of each goal: offsets in order of distance, first hit wins.
