@@ -82,6 +82,10 @@ class FrontierExplorer:
     def take_arrivals(self) -> list[int]:
         return []
 
+    def idle(self, routes) -> bool:
+        """Whether every robot has reached the end of its route."""
+        return all(r.done for r in routes.values())
+
     def plan(self, view: View, positions: np.ndarray, iteration: int) -> PlanOutcome:
         p = self.params
         free = view.free.copy()

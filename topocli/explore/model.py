@@ -54,6 +54,7 @@ class RobotTrack(BaseModel):
 
 class Cycle(BaseModel):
     iteration: int
+    trigger: str = Field(description="start, arrival, goal reached, move refused or map changed")
     groups: list[list[int]] = Field(default_factory=list, description="robot indices per group")
     classes: int
     expanded: int

@@ -70,6 +70,17 @@ def _bfs_forest(labels, roots):
     return order[:tail], pred
 
 
+def _may_cross(rays: RaySet, P: np.ndarray, Q: np.ndarray) -> np.ndarray:
+    """Segments whose extent across the ray direction holds some ray's line (a float
+    pre-filter with a margin far above rounding; the exact test is ``edge_letters``)."""
+    dx, dy = rays.direction
+    lat_p, lat_q = dx * P[:, 1] - dy * P[:, 0], dx * Q[:, 1] - dy * Q[:, 0]
+    lo, hi = np.minimum(lat_p, lat_q), np.maximum(lat_p, lat_q)
+    lines = np.sort(dx * rays.points[:, 1] - dy * rays.points[:, 0])
+    slack = 1e-9 * (float(np.abs(P).max(initial=0.0)) + float(np.abs(rays.points).max(initial=0.0)) + 1.0)
+    return np.searchsorted(lines, hi + slack, side="right") > np.searchsorted(lines, lo - slack, side="left")
+
+
 def goal_tails(view: View, rays: RaySet, goal_vertices: np.ndarray) -> np.ndarray:
     """H (one row of ``rays.n`` counts per goal vertex) of the piece v -> f -> u -> c.
 
@@ -89,15 +100,6 @@ def goal_tails(view: View, rays: RaySet, goal_vertices: np.ndarray) -> np.ndarra
     nx = view.nx
     cand = view.candidate[1:view.n_comps + 1]
     order, pred = _bfs_forest(view.comp_labels, cand[:, 0] * nx + cand[:, 1])
-    crosses = np.zeros(pred.shape[0], np.bool_)
-    edge_letters: dict[int, tuple[int, ...]] = {}
-    kids = order[pred[order] >= 0]
-    if len(kids):
-        found = rays.edge_letters(view.xy(pred[kids]), view.xy(kids))
-        for i, word in found.items():
-            edge_letters[int(kids[i])] = word
-            crosses[kids[i]] = True
-    anc = _crossing_ancestor(order, pred, crosses)
     gr, gc = goal_vertices // nx, goal_vertices % nx
     f_cells = view.goal_frontier[goal_vertices]
     fr, fc = f_cells // nx, f_cells % nx
@@ -109,13 +111,25 @@ def goal_tails(view: View, rays: RaySet, goal_vertices: np.ndarray) -> np.ndarra
         r2, c2 = np.clip(fr + dr, 0, ny - 1), np.clip(fc + dc, 0, nx - 1)
         ok = (u_cells < 0) & (view.comp_labels[r2, c2] == comp)
         u_cells[ok] = r2[ok] * nx + c2[ok]
-    # v -> f -> u: short straight segments through known free cells (f is the nearest frontier
-    # cell, u beside it).
-    for a, b in ((goal_vertices, f_cells), (f_cells, u_cells)):
-        hops = rays.edge_letters(view.xy(a), view.xy(b))
-        for i, word in hops.items():
-            for x in word:
-                tails[i, abs(x) - 1] += 1 if x > 0 else -1
+    # One exact crossing computation for every segment involved: the tree edges that may cross
+    # a ray, then v -> f and f -> u (short straight segments through known free cells: f is the
+    # frontier cell nearest v, u beside it).
+    kids = order[pred[order] >= 0]
+    kids = kids[_may_cross(rays, view.xy(pred[kids]), view.xy(kids))] if len(kids) else kids
+    m, g = len(kids), len(goal_vertices)
+    P = np.concatenate([pred[kids], goal_vertices, f_cells])
+    Q = np.concatenate([kids, f_cells, u_cells])
+    crosses = np.zeros(pred.shape[0], np.bool_)
+    edge_letters: dict[int, tuple[int, ...]] = {}
+    for i, word in rays.edge_letters(view.xy(P), view.xy(Q)).items():
+        if i < m:
+            edge_letters[int(kids[i])] = word
+            crosses[kids[i]] = True
+            continue
+        row = (i - m) % g
+        for x in word:
+            tails[row, abs(x) - 1] += 1 if x > 0 else -1
+    anc = _crossing_ancestor(order, pred, crosses)
     for i in np.flatnonzero(anc[u_cells] >= 0).tolist():
         w = int(anc[u_cells[i]])
         while w >= 0:

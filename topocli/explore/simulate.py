@@ -2,8 +2,9 @@
 
 One iteration: every robot moves one step of ``speed`` metres along its route, then every
 robot scans. A planning cycle (Algorithm 1's Line 4) runs at the start, when a group or
-robot reached its goal, or when more than ``replan_cells`` cells changed state since the
-last cycle (at most every ``replan_interval`` iterations). The end: the reachable cells known
+robot reached its goal (at most every ``arrival_interval`` iterations unless every robot is
+idle), or when more than ``replan_cells`` cells changed state since the last cycle (at most
+every ``replan_interval`` iterations). The end: the reachable cells known
 to ``coverage`` (complete), no goal left for the robots (complete or stalled), or
 ``max_iterations`` (truncated). The ground truth decides the end only; the planners see
 the robots' map.
@@ -36,6 +37,8 @@ class Explorer(Protocol):
     def reached(self) -> bool: ...
 
     def take_arrivals(self) -> list[int]: ...
+
+    def idle(self, routes: dict[int, Route]) -> bool: ...
 
 
 @dataclass
@@ -80,6 +83,8 @@ class SimConfig:
     seed: int
     model: MapModel = field(default_factory=MapModel)
     frame_every: int = 0
+    arrival_interval: int = 3
+    min_unknown_cells: int = 9
 
 
 @dataclass
@@ -160,6 +165,7 @@ def simulate(explorer: Explorer, truth: Truth, starts: np.ndarray, known: np.nda
     status, reason = "truncated", f"--max-iterations {cfg.max_iterations} reached"
     blocked_moves = 0
     bumped = False
+    pending: list[int] = []
     while True:
         cov = float((amap.known & target).sum()) / n_target
         coverage.append((t, cov))
@@ -170,13 +176,20 @@ def simulate(explorer: Explorer, truth: Truth, starts: np.ndarray, known: np.nda
             break
         if t >= cfg.max_iterations:
             break
-        arrivals = explorer.take_arrivals() + robot_arrivals
+        arrivals = pending + explorer.take_arrivals() + robot_arrivals
         robot_arrivals = []
-        need = (t == 0 or bool(arrivals) or explorer.reached() or bumped
-                or (changed_since >= cfg.replan_cells and t - last_plan >= cfg.replan_interval))
-        if need:
+        settled = t - last_plan >= cfg.arrival_interval or explorer.idle(routes)
+        trigger = ("start" if t == 0 else "arrival" if arrivals and settled
+                   else "goal reached" if explorer.reached() and settled
+                   else "move refused" if bumped
+                   else "map changed" if (changed_since >= cfg.replan_cells and t - last_plan >= cfg.replan_interval)
+                   else None)
+        if trigger is None:
+            pending = arrivals  # an arrival waits for its cycle
+        else:
+            pending = []
             t0 = time.perf_counter()
-            view = build_view(amap.state, dropped, radius_cells, truth.origin, res)
+            view = build_view(amap.state, dropped, radius_cells, truth.origin, res, cfg.min_unknown_cells)
             newly = _drop_failed(view, arrivals, radius_cells)
             if newly is not None:
                 for v, mask in newly:
@@ -185,7 +198,7 @@ def simulate(explorer: Explorer, truth: Truth, starts: np.ndarray, known: np.nda
                         drops.append({"iteration": t, "at": tuple(float(c) for c in view.xy(v)),
                                       "cells": cells})
                     dropped |= mask
-                view = build_view(amap.state, dropped, radius_cells, truth.origin, res)
+                view = build_view(amap.state, dropped, radius_cells, truth.origin, res, cfg.min_unknown_cells)
             if not view.goals.any():
                 status, reason = _end(cov, cfg.coverage, "no unknown cell is next to a cell the robots can reach")
                 break
@@ -200,7 +213,7 @@ def simulate(explorer: Explorer, truth: Truth, starts: np.ndarray, known: np.nda
                     robot_arrivals.append(routes[r].goal)
             planned = outcome.planned
             events.extend(outcome.events)
-            cycles.append({"iteration": t, "classes": outcome.classes, "expanded": outcome.expanded,
+            cycles.append({"iteration": t, "trigger": trigger, "classes": outcome.classes, "expanded": outcome.expanded,
                            "groups": _groups_of(explorer)})
             snapshots.append(Frame(t, amap.state.copy(), pos.copy(), [list(p) for p in planned]))
             changed_since = 0

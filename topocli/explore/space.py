@@ -132,10 +132,11 @@ class View:
                 int(np.floor((p[0] - self.origin[0]) / self.resolution)))
 
 
-def build_view(state: np.ndarray, dropped: np.ndarray, radius_cells: float, origin, resolution: float
-               ) -> View:
+def build_view(state: np.ndarray, dropped: np.ndarray, radius_cells: float, origin, resolution: float,
+               min_unknown_cells: int = 1) -> View:
     """The planning picture of ``state``; ``dropped`` unknown cells are no goals (they are kept
-    out of the free space all the same).
+    out of the free space all the same), nor, while larger ones remain, unknown components of
+    fewer than ``min_unknown_cells`` cells (crumbs between laser beams).
 
     Goal cells are free cells within ``radius_cells + 1.5`` cells of a frontier cell (a known
     free cell next to a target unknown cell): the robot there sees into the unknown beside it.
@@ -145,6 +146,13 @@ def build_view(state: np.ndarray, dropped: np.ndarray, radius_cells: float, orig
     free = traversable(state, radius_cells)
     target = (state == UNKNOWN) & ~dropped
     labels, n = ndimage.label(target, structure=EIGHT)
+    if n and min_unknown_cells > 1:
+        sizes = np.bincount(labels.ravel(), minlength=n + 1)
+        big = sizes >= min_unknown_cells
+        big[0] = False
+        if big.any() and not big[1:].all():
+            target &= big[labels]
+            labels, n = ndimage.label(target, structure=EIGHT)
     ny, nx = state.shape
     border = np.zeros(n + 1, dtype=bool)
     for edge in (labels[0], labels[-1], labels[:, 0], labels[:, -1]):

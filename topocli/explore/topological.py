@@ -101,6 +101,10 @@ class TopologicalExplorer:
         out, self.arrived = self.arrived, []
         return out
 
+    def idle(self, routes) -> bool:
+        """Whether every group has reached the end of its path."""
+        return all(g.route.done for g in self.groups)
+
     # -- a planning cycle ----------------------------------------------------------------------
     def plan(self, view: View, positions: np.ndarray, iteration: int) -> PlanOutcome:
         p = self.params
