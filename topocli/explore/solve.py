@@ -16,7 +16,7 @@ from topocli.explore.model import (Cycle, Dropped, ExploreRequest, ExploreResult
 from topocli.explore.occupancy import UNKNOWN, MapModel
 from topocli.explore.sensor import Laser
 from topocli.explore.simulate import SimConfig, SimRecord, Truth, reachable_cells, simulate
-from topocli.explore.space import clear_of
+from topocli.explore.space import clear_of, planning_radius
 from topocli.explore.topological import TopologicalExplorer, TopoParams
 from topocli.explore.verify import verify_run
 from topocli.result import Check, Verification
@@ -85,16 +85,22 @@ def make_team(world: World, req: ExploreRequest, blocked: np.ndarray, origin, re
 def _check_start(world: World, p, blocked, origin, res, radius, field) -> None:
     if not world.workspace.contains(p):
         raise InputError(f"start {tuple(p)} is outside the workspace", field=field)
-    clear = clear_of(blocked, radius / res)
     row, col = int(math.floor((p[1] - origin[1]) / res)), int(math.floor((p[0] - origin[0]) / res))
-    if not (0 <= row < blocked.shape[0] and 0 <= col < blocked.shape[1]) or not clear[row, col]:
+    inside = 0 <= row < blocked.shape[0] and 0 <= col < blocked.shape[1]
+    if not inside or not clear_of(blocked, radius / res)[row, col]:
         raise InputError(f"start {tuple(p)} is in an obstacle (or within the robot's radius {radius:g} m of one)",
                          field=field, hint="move the start into free space")
+    margin = planning_radius(radius, res)
+    if not clear_of(blocked, margin / res)[row, col]:
+        raise InputError(f"start {tuple(p)} is within {margin:g} m (the robot's radius plus 0.75 of a "
+                         f"{res:g} m cell) of an obstacle or the edge: the robot could not move from there",
+                         field=field, hint="move the start, or use a finer --resolution")
 
 
 def _cluster(start, n: int, blocked, origin, res, radius) -> np.ndarray:
-    """n non-overlapping starts on free cells nearest ``start`` (the first is ``start``)."""
-    clear = clear_of(blocked, radius / res)
+    """n non-overlapping starts on free cells nearest ``start`` (the first is ``start``), each
+    where the robot can move from (clear by the planning radius)."""
+    clear = clear_of(blocked, planning_radius(radius, res) / res)
     rows, cols = np.nonzero(clear)
     xy = np.column_stack([origin[0] + (cols + 0.5) * res, origin[1] + (rows + 0.5) * res])
     order = np.lexsort((xy[:, 0], xy[:, 1], np.hypot(xy[:, 0] - start[0], xy[:, 1] - start[1])))
