@@ -1,9 +1,9 @@
 """Exploration benchmark: the thesis's 4.4.1 scene and the Willow Garage office (4.4.2), both
 strategies, iterations beside the thesis's, wall time, iterations per second, planning-cycle times.
 
-    python benchmarks/explore.py             # both scenes
+    python benchmarks/explore.py             # both scenes (a markdown table)
     python benchmarks/explore.py --quick     # the 4.4.1 scene only
-    python benchmarks/explore.py --markdown  # a table for the README
+    python benchmarks/explore.py --willow    # the Willow scene only
 
 Each scene runs in this process after a warm-up (numba kernels compiled or loaded from the
 cache); wall times are for `solve` (simulation, planning, verification; no plotting).
@@ -28,7 +28,7 @@ from topocli.explore.solve import solve  # noqa: E402
 SCENES = [
     ("4.4.1 partially known, 4 robots", ROOT / "maps/explore/partially_known.yaml", {}, {"topological": 1045, "frontier": 2359}),
     ("4.4.2 Willow Garage, 8 robots", ROOT / "maps/real/ros/willow-full.yaml",
-     {"robots": 8, "start": (29.35, 21.75), "max_iterations": 6000}, {}),
+     {"robots": 8, "start": (29.35, 21.75), "max_iterations": 3000}, {}),
 ]
 
 
@@ -40,14 +40,15 @@ def warm_up() -> None:
 def run(path: Path, extra: dict) -> list[dict]:
     world, known = load_explore_world(path)
     rows = []
-    for strategy in ("topological", "frontier"):
+    for strategy, more in (("topological", {}), ("frontier", {}), ("frontier", {"coordinate": False})):
         t0 = time.perf_counter()
-        out = solve(world, ExploreRequest(strategy=strategy, **extra), known)
+        out = solve(world, ExploreRequest(strategy=strategy, **extra, **more), known)
         wall = time.perf_counter() - t0
         res = out.result
         rec = out.records[strategy]
         cyc = np.asarray(rec.cycle_seconds) if rec.cycle_seconds else np.zeros(1)
-        rows.append({"strategy": strategy, "status": res.status, "iterations": res.iterations,
+        label = strategy if more.get("coordinate", True) else "frontier, uncoordinated"
+        rows.append({"strategy": label, "status": res.status, "iterations": res.iterations,
                      "coverage": res.coverage[-1][1], "wall": wall, "it_per_s": res.iterations / wall,
                      "cycles": len(rec.cycle_seconds), "cycle_mean": float(cyc.mean()),
                      "cycle_max": float(cyc.max()), "planning": float(cyc.sum()),
@@ -59,17 +60,18 @@ def run(path: Path, extra: dict) -> list[dict]:
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
-    ap.add_argument("--markdown", action="store_true")
+    ap.add_argument("--willow", action="store_true", help="the Willow scene only")
     args = ap.parse_args()
     warm_up()
     header = ("| scene | strategy | status | iterations | thesis | coverage | robot distance m | wall s | "
               "iterations/s | cycles | cycle mean s | cycle max s | planning s | verified |")
     print(header)
     print("|" + "---|" * (header.count("|") - 1))
-    for name, path, extra, thesis in SCENES[:1] if args.quick else SCENES:
+    scenes = SCENES[:1] if args.quick else SCENES[1:] if args.willow else SCENES
+    for name, path, extra, thesis in scenes:
         for row in run(path, extra):
             print(f"| {name} | {row['strategy']} | {row['status']} | {row['iterations']} | "
-                  f"{thesis.get(row['strategy'], '-')} | {row['coverage']:.3f} | {row['distance']:.0f} | "
+                  f"{thesis.get(row['strategy'].split(',')[0], '-')} | {row['coverage']:.3f} | {row['distance']:.0f} | "
                   f"{row['wall']:.1f} | {row['it_per_s']:.1f} | {row['cycles']} | {row['cycle_mean']:.3f} | "
                   f"{row['cycle_max']:.3f} | {row['planning']:.1f} | {'yes' if row['verified'] else 'NO'} |",
                   flush=True)
