@@ -12,7 +12,7 @@ from topocli.separate.heuristic import word_bound
 from topocli.separate.models import SeparateRequest
 from topocli.separate.problem import build_problem
 from topocli.separate.sequential import class_search, plan_sequential, problem_geometry
-from topocli.separate.solve import separate
+from topocli.separate.solve import solve as separate
 
 
 @pytest.fixture(scope="module")
@@ -38,7 +38,7 @@ def test_three_planners_agree_on_the_optimal_cost(results) -> None:
 def test_every_plan_is_verified(results) -> None:
     for r in results.values():
         v = r.verification
-        assert v.ok, v.problems
+        assert v.passed, v.problems
         assert v.separates and v.h_matches and v.H_matches and v.tightened_h_matches
         assert r.enclosed_colour in ("red", "blue")
         kinds = {p.object: p.kind for p in r.reference_points}
@@ -65,7 +65,7 @@ def test_decoupled_modes_and_orders(world) -> None:
 def test_enclose_option_is_respected(world) -> None:
     for colour in ("red", "blue"):
         r = separate(world, SeparateRequest(planner="decoupled", enclose=colour, workers="serial"))
-        assert r.status == "optimal" and r.enclosed_colour == colour and r.verification.ok
+        assert r.status == "optimal" and r.enclosed_colour == colour and r.verification.passed
 
 
 def test_class_bound_is_admissible(world) -> None:
@@ -107,7 +107,7 @@ def test_thesis_30x30_joint_and_decoupled_agree() -> None:
     dec = separate(w, SeparateRequest(planner="decoupled"))
     assert joint.status == dec.status == "optimal"
     assert math.isclose(joint.cost, dec.cost, abs_tol=1e-6)
-    assert joint.verification.ok and dec.verification.ok
+    assert joint.verification.passed and dec.verification.passed
 
 
 def _bench_module():
@@ -133,9 +133,32 @@ def test_planners_agree_on_random_worlds(seed: int) -> None:
     d = separate(w, SeparateRequest(planner="decoupled", workers="serial"))
     j = separate(w, SeparateRequest(planner="joint"))
     s = separate(w, SeparateRequest(planner="sequential"))
-    assert d.verification.ok and j.verification.ok and s.verification.ok
+    assert d.verification.passed and j.verification.passed and s.verification.passed
     assert math.isclose(d.cost, j.cost, abs_tol=1e-6)
     assert s.cost >= d.cost - 1e-6  # the sequential candidates are a subset (no ray twice)
     dm = separate(w, SeparateRequest(planner="decoupled", cost_order="max", workers="serial"))
     sm = separate(w, SeparateRequest(planner="sequential", cost_order="max"))
-    assert sm.cost >= dm.cost - 1e-6 and dm.verification.ok and sm.verification.ok
+    assert sm.cost >= dm.cost - 1e-6 and dm.verification.passed and sm.verification.passed
+
+
+@pytest.mark.parametrize("seed", [4, 5, 11])
+def test_sequential_is_bounded_on_small_worlds_with_many_objects(seed: int) -> None:
+    """30 m x 30 m, 11 disks, 1 m grid: the rays are close together compared with the paths'
+    costs, so almost every word has a bound below the optimum; the enumeration budget ends the
+    run `truncated` with a note instead of growing without end."""
+    import time
+
+    import yaml
+
+    from topocli.world.model import World
+
+    text = _bench_module().make_world(f"r{seed}", 30.0, 5, 6, seed, (0.03, 0.07), "random")
+    w = World.model_validate(yaml.safe_load(text))
+    t = time.perf_counter()
+    s = separate(w, SeparateRequest(planner="sequential", max_words=3000))
+    assert time.perf_counter() - t < 60
+    assert s.status in ("optimal", "feasible", "truncated", "infeasible")
+    if s.status in ("feasible", "truncated"):
+        assert any("--max-words" in n for n in s.notes)
+    if s.status == "truncated":
+        assert s.cost is None and not s.verification.passed

@@ -1,9 +1,10 @@
 """`topocli separate WORLD`: two robots carry a cable into a configuration that separates the red
 objects from the blue ones (thesis chapter 6.1-6.4). Reads the world (the one place with file
-I/O), calls ``topocli.separate.solve.separate`` and writes the run folder via ``common.execute``."""
+I/O), calls ``topocli.separate.solve.solve`` and writes the run folder via ``common.execute``."""
 
 from __future__ import annotations
 
+import signal
 from pathlib import Path
 from typing import Optional
 
@@ -16,6 +17,10 @@ from topocli.errors import InputError
 PLANNERS = ("joint", "decoupled", "sequential")
 
 
+def _interrupt(signum, frame) -> None:
+    raise KeyboardInterrupt(f"signal {signum}")
+
+
 def separate(
     world_file: Path = typer.Argument(..., help="World file (YAML or GeoJSON) with red/blue objects, two robots "
                                       "and the initial cable"),
@@ -24,15 +29,20 @@ def separate(
     enclose: str = typer.Option("either", "--enclose", help="red | blue | either: the colour the cable encloses"),
     resolution: Optional[float] = typer.Option(None, "--resolution", help="grid cell size (default: the world's)"),
     max_states: Optional[int] = typer.Option(None, "--max-states", help="expansion budget per search"),
+    max_words: Optional[int] = typer.Option(None, "--max-words",
+                                            help="sequential: budget of word prefixes enumerated (default 100000)"),
     workers: str = typer.Option("processes", "--workers", help="decoupled: processes | threads | serial"),
     out: Optional[Path] = typer.Option(None, "--out", help="write the run folder here (must be new)"),
     json_out: bool = typer.Option(False, "--json", help="also print the result on stdout"),
 ) -> None:
     """Optimal robot paths that carry the cable into a separating configuration."""
+    # SIGTERM ends the run like Ctrl-C: the search processes are stopped and no partial run
+    # folder is left (the default action would kill this process with its clean-up undone).
+    signal.signal(signal.SIGTERM, _interrupt)
 
     def compute():
         from topocli.separate.models import SeparateRequest
-        from topocli.separate.solve import separate as solve
+        from topocli.separate.solve import solve
         from topocli.world.load import load_world
 
         for name, value, allowed in (("--planner", planner, PLANNERS), ("--cost-order", cost_order, ("sum", "max")),
@@ -42,11 +52,12 @@ def separate(
                 raise InputError(f"unknown value {value!r}", field=name, hint=" | ".join(allowed))
         if resolution is not None and resolution <= 0:
             raise InputError("resolution must be positive", field="--resolution")
-        if max_states is not None and max_states < 1:
-            raise InputError("max-states must be at least 1", field="--max-states")
+        for name, value in (("--max-states", max_states), ("--max-words", max_words)):
+            if value is not None and value < 1:
+                raise InputError(f"{name[2:]} must be at least 1", field=name, hint="give a positive budget")
         world = load_world(world_file)
         req = SeparateRequest(planner=planner, cost_order=cost_order, enclose=enclose, resolution=resolution,
-                              max_states=max_states, workers=workers)
+                              max_states=max_states, max_words=max_words, workers=workers)
         try:
             result = solve(world, req)
         except InputError as err:
@@ -61,7 +72,7 @@ def separate(
 
     execute("separate", compute, inputs=[world_file] if world_file.is_file() else [], out=out, json_out=json_out,
             options={"planner": planner, "cost_order": cost_order, "enclose": enclose, "resolution": resolution,
-                     "max_states": max_states, "workers": workers})
+                     "max_states": max_states, "max_words": max_words, "workers": workers})
 
 
 def register(app: typer.Typer) -> None:

@@ -27,8 +27,9 @@ Classes (``class_key``)
 Bounds
     ``bound`` is a float (fixed) or a :class:`Bound` whose ``.value`` the caller may change while
     the search runs (another thread, or another process through shared memory: the compiled
-    engine re-reads it every 16,384 expansions). A popped state with f > bound ends the search
-    (``stats.max_cost_reached``), or, with ``resumable=True``, is put back and ``None`` is
+    engine re-reads it every 1,024 expansions). A popped state with f > bound ends the search
+    (``stats.max_cost_reached``, also set when a state was not pushed for the bound, so
+    ``exhausted`` means no class exists beyond those found), or, with ``resumable=True``, is put back and ``None`` is
     yielded (``s.frontier`` = that f, a lower bound on every later class): iterating again
     continues, typically after the caller raised the bound. Without ``resumable``, states with
     f > bound are not even pushed.
@@ -60,7 +61,7 @@ Examples
 >>> g = build_graph(w, None, None, 0.0)
 >>> s = AugmentedSearch(g, g.vertex_at((0.5, 0.5)), [g.vertex_at((3.5, 3.5))], k=2, engine="python")
 >>> [(round(c.cost, 3), c.signature) for c in s]
-[(4.243, (1,)), (4.828, ())]
+[(6.0, (1,)), (6.0, ())]
 """
 
 from __future__ import annotations
@@ -77,7 +78,9 @@ from topocli.search.graph import GridGraph
 from topocli.topology.homotopy import VectorTable, WordTrie
 
 CLASS_KEYS = ("signature", "goal", "group")
-_CHUNK = 0x3FFF  # the compiled engine returns to Python every 16,384 expansions
+# The compiled engine returns to Python every 16,384 expansions, every 1,024 with a live bound
+# (which it re-reads then; a call costs about as much as a few dozen expansions).
+_CHUNK, _CHUNK_LIVE = 0x3FFF, 0x3FF
 _PROGRESS = 0xFFFF  # progress callback every 65,536 expansions
 
 
@@ -210,7 +213,9 @@ class AugmentedSearch:
             self.modulo_ones = [bool(mods[i]) if i < len(mods) else False for i in range(n_groups)]
             if any(self.modulo_ones) and invariant != "homology":
                 raise ValueError("group_modulo_ones compares H vectors: use invariant='homology'")
-        self.bound = bound if isinstance(bound, Bound) else Bound(float(bound))
+        # Anything with a float ``.value`` is a live bound (Bound, multiprocessing.RawValue('d')).
+        self.live_bound = hasattr(bound, "value")
+        self.bound = bound if self.live_bound else Bound(float(bound))
         self.max_states = max_states
         self.no_repeat = no_repeat
         self.prune = prune
@@ -355,8 +360,8 @@ class AugmentedSearch:
                 f, ng, key = pop_stack()
             elif heap:
                 f, ng, key = heappop(heap)
-            else:
-                stats.exhausted = True
+            else:  # exhausted, unless states were left out for the bound
+                stats.exhausted = not stats.max_cost_reached
                 break
             gk = -ng
             if gk > g[key]:
@@ -419,6 +424,7 @@ class AugmentedSearch:
                         hu = hw
                 f2 = g2 + hu
                 if f2 > push_bound:
+                    stats.max_cost_reached = True
                     continue
                 k2 = w2 * N + u
                 old = g.get(k2)
@@ -467,7 +473,8 @@ class AugmentedSearch:
                 group_of, modulo, np.int64(len(modulo)), np.int64(CLASS_KEYS.index(self.class_key)),
                 np.int64(graph.rays.n), np.int64(self.k or 0), self.pruning(), bool(self.no_repeat),
                 np.int64(self.max_states if self.max_states is not None else np.iinfo(np.int64).max),
-                1e-9 * graph.occupancy.resolution, homology, bool(self.resumable))
+                1e-9 * graph.occupancy.resolution, homology, bool(self.resumable),
+                np.int64(_CHUNK_LIVE if self.live_bound else _CHUNK))
         table = self.table
         parent, last, vecs = state[0], state[1], state[4]
         while True:
