@@ -115,3 +115,20 @@ def test_unreachable_room_seen_through_a_slit_ends_the_run(tmp_path):
     state = run.records["frontier"].state
     behind = state[:, 32:]
     assert (behind == 1).any() and (behind == 0).any()
+
+
+def test_stalled_when_no_goal_is_left_below_the_coverage(tmp_path):
+    """A laser that returns almost nothing (97 % missed returns): the robots run out of goals
+    they can reach long before the coverage, and the run ends stalled (not truncated), saying
+    why and what is left."""
+    path = tmp_path / "rooms.yaml"
+    path.write_text(ROOMS)
+    world, known = load_explore_world(path)
+    run = solve(world, ExploreRequest(strategy="frontier", miss_rate=0.97, seed=1, **SMALL), known)
+    res = run.result
+    assert res.status == "stalled", res.notes
+    assert res.iterations < SMALL["max_iterations"]
+    assert res.remaining.cells > 0
+    assert "goal" in res.notes[0]
+    assert res.coverage[-1][1] < 0.99
+    assert res.verification.passed
