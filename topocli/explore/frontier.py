@@ -24,7 +24,7 @@ from scipy import ndimage
 
 from topocli.explore.routes import Route, descend, distances_from, route_along
 from topocli.explore.space import EIGHT, View
-from topocli.explore.topological import PlanOutcome
+from topocli.explore.outcome import PlanOutcome
 from topocli.search.graph import build_grid_graph
 from topocli.world.grid import Occupancy
 from topocli.world.model import World, Workspace

@@ -19,12 +19,14 @@ from dataclasses import dataclass, field
 from typing import Protocol
 
 import numpy as np
+from scipy import ndimage
 
 from topocli.explore.occupancy import UNKNOWN, MapModel, OccupancyMap
 from topocli.explore.routes import Route
 from topocli.explore.sensor import Laser
-from topocli.explore.space import View, build_view, clear_of, planning_radius
-from topocli.explore.topological import PlanOutcome
+from topocli.explore.space import EIGHT, View, build_view, clear_of, planning_radius
+from topocli.world.grid import inflate
+from topocli.explore.outcome import PlanOutcome
 
 
 class Explorer(Protocol):
@@ -59,11 +61,6 @@ def reachable_cells(blocked: np.ndarray, starts_rc: list[tuple[int, int]], radiu
                     resolution: float) -> np.ndarray:
     """Free cells the robot's disk can cover from the starts: the centres reachable under the
     planning inflation, widened by the robot's radius."""
-    from scipy import ndimage
-
-    from topocli.explore.space import EIGHT
-    from topocli.world.grid import inflate
-
     centres = clear_of(blocked, planning_radius(radius, resolution) / resolution)
     labels, _ = ndimage.label(centres, structure=EIGHT)
     keep = sorted({int(labels[rc]) for rc in starts_rc if labels[rc] > 0})

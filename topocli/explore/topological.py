@@ -12,7 +12,7 @@ with several classes.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -21,6 +21,7 @@ from topocli.explore.groups import (ClassKey, Offer, assign_classes, redistribut
 from topocli.explore.findpaths import find_paths, planning_graph, start_letters
 from topocli.explore.obstacles import ObstacleTracker
 from topocli.explore.routes import Route, descend, distances_from, route_along
+from topocli.explore.outcome import PlanOutcome
 from topocli.explore.space import View
 from topocli.search.engine import FoundClass
 from topocli.search.graph import GridGraph
@@ -52,18 +53,6 @@ class Group:
     H: dict[int, int] | None = None
     modulo_ones: bool = False
     key: ClassKey | None = None
-
-
-@dataclass
-class PlanOutcome:
-    """What a planning cycle decided."""
-
-    routes: dict[int, Route]
-    planned: list[list[tuple[float, float]]]
-    expanded: int
-    classes: int
-    events: list[dict]
-    idle: list[int] = field(default_factory=list)
 
 
 class TopologicalExplorer:
