@@ -14,6 +14,7 @@ MAPS = Path(__file__).resolve().parents[2] / "maps" / "explore"
 
 
 @pytest.mark.slow
+@pytest.mark.timeout(1800)
 def test_partially_known_scene_both_strategies():
     world, known = load_explore_world(MAPS / "partially_known.yaml")
     run = solve(world, ExploreRequest(strategy="both"), known)
