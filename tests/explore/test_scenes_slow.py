@@ -21,7 +21,7 @@ def test_partially_known_scene_both_strategies():
     res = run.result
     assert res.status == "complete" and res.verification.passed
     topo = res.strategies["topological"]
-    # Fig. 4.4(c): the team of four finds two classes at the first cycle and splits in two.
+    # Fig. 4.4(c): the team of four finds two classes early (iteration 5) and splits in two.
     first = topo.groups[0]
     assert first["event"] == "split" and [len(g["robots"]) for g in first["into"]] == [2, 2]
     for s in res.strategies.values():
