@@ -1,0 +1,140 @@
+"""The quotient space (4.2): H of the piece of path from a goal cell to its unknown component's
+candidate point, through that component.
+
+A path found by the search ends at a goal cell v next to unknown component L; in the
+quotient space (R^2 - O)/L it continues to the point q(L). Its class is that of
+H(search path) + H(v -> f -> u -> c): f the frontier cell nearest v, u an unknown cell of L
+beside f, c the candidate point, the last piece running inside L along a breadth-first
+tree rooted at c. Two pieces into
+the same L differ by a loop in L, whose H is in Q (Prop. 4.2.1): all zero for a component
+that does not touch the workspace boundary, a multiple of all-ones for one that does
+(outside the workspace counts as unknown, so a loop around everything lies in L).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from topocli.explore.space import View
+from topocli.topology.rays import RaySet
+
+
+@njit(cache=True)
+def _crossing_ancestor(order, pred, crosses):
+    """anc[u]: the node w on the tree path root -> u nearest u whose edge pred[w] -> w crosses
+    a ray (-1 if none). ``order`` lists parents before children."""
+    anc = np.full(pred.shape[0], -1, np.int64)
+    for u in order:
+        p = pred[u]
+        if p < 0:
+            continue
+        anc[u] = u if crosses[u] else anc[p]
+    return anc
+
+
+@njit(cache=True)
+def _bfs_forest(labels, roots):
+    """Breadth-first forest over the cells with ``labels > 0`` (8-connected), one tree per root
+    cell (row-major index). Returns (order, pred) over cell indices; pred -1 at roots and
+    outside the forest."""
+    ny, nx = labels.shape
+    pred = np.full(ny * nx, -1, np.int64)
+    seen = np.zeros(ny * nx, np.bool_)
+    order = np.empty(ny * nx, np.int64)
+    head = 0
+    tail = 0
+    for r in roots:
+        if not seen[r]:
+            seen[r] = True
+            order[tail] = r
+            tail += 1
+    while head < tail:
+        v = order[head]
+        head += 1
+        row, col = v // nx, v % nx
+        for dr in (-1, 0, 1):
+            for dc in (-1, 0, 1):
+                if dr == 0 and dc == 0:
+                    continue
+                r2, c2 = row + dr, col + dc
+                if r2 < 0 or r2 >= ny or c2 < 0 or c2 >= nx:
+                    continue
+                u = r2 * nx + c2
+                if seen[u] or labels[r2, c2] == 0:
+                    continue
+                seen[u] = True
+                pred[u] = v
+                order[tail] = u
+                tail += 1
+    return order[:tail], pred
+
+
+def _may_cross(rays: RaySet, P: np.ndarray, Q: np.ndarray) -> np.ndarray:
+    """Segments whose extent across the ray direction holds some ray's line (a float
+    pre-filter with a margin far above rounding; the exact test is ``edge_letters``)."""
+    dx, dy = rays.direction
+    lat_p, lat_q = dx * P[:, 1] - dy * P[:, 0], dx * Q[:, 1] - dy * Q[:, 0]
+    lo, hi = np.minimum(lat_p, lat_q), np.maximum(lat_p, lat_q)
+    lines = np.sort(dx * rays.points[:, 1] - dy * rays.points[:, 0])
+    slack = 1e-9 * (float(np.abs(P).max(initial=0.0)) + float(np.abs(rays.points).max(initial=0.0)) + 1.0)
+    return np.searchsorted(lines, hi + slack, side="right") > np.searchsorted(lines, lo - slack, side="left")
+
+
+def goal_tails(view: View, rays: RaySet, goal_vertices: np.ndarray) -> np.ndarray:
+    """H (one row of ``rays.n`` counts per goal vertex) of the piece v -> f -> u -> c.
+
+    Parameters
+    ----------
+    view
+        The planning picture (unknown components, candidate points, nearest frontier cells).
+    rays
+        The cycle's reference rays.
+    goal_vertices
+        Vertex indices (``row * nx + col``) of goal cells.
+    """
+    n = rays.n
+    tails = np.zeros((len(goal_vertices), n), np.int64)
+    if n == 0 or len(goal_vertices) == 0:
+        return tails
+    nx = view.nx
+    cand = view.candidate[1:view.n_comps + 1]
+    order, pred = _bfs_forest(view.comp_labels, cand[:, 0] * nx + cand[:, 1])
+    gr, gc = goal_vertices // nx, goal_vertices % nx
+    f_cells = view.goal_frontier[goal_vertices]
+    fr, fc = f_cells // nx, f_cells % nx
+    # u: an unknown cell of the goal's component beside its frontier cell f.
+    comp = view.goal_comp[gr, gc]
+    ny = view.state.shape[0]
+    u_cells = np.full(len(goal_vertices), -1, np.int64)
+    for dr, dc in ((0, 1), (1, 0), (0, -1), (-1, 0), (1, 1), (1, -1), (-1, 1), (-1, -1)):
+        r2, c2 = np.clip(fr + dr, 0, ny - 1), np.clip(fc + dc, 0, nx - 1)
+        ok = (u_cells < 0) & (view.comp_labels[r2, c2] == comp)
+        u_cells[ok] = r2[ok] * nx + c2[ok]
+    # One exact crossing computation for every segment involved: the tree edges that may cross
+    # a ray, then v -> f and f -> u (short straight segments through known free cells: f is the
+    # frontier cell nearest v, u beside it).
+    kids = order[pred[order] >= 0]
+    kids = kids[_may_cross(rays, view.xy(pred[kids]), view.xy(kids))] if len(kids) else kids
+    m, g = len(kids), len(goal_vertices)
+    P = np.concatenate([pred[kids], goal_vertices, f_cells])
+    Q = np.concatenate([kids, f_cells, u_cells])
+    crosses = np.zeros(pred.shape[0], np.bool_)
+    edge_letters: dict[int, tuple[int, ...]] = {}
+    for i, word in rays.edge_letters(view.xy(P), view.xy(Q)).items():
+        if i < m:
+            edge_letters[int(kids[i])] = word
+            crosses[kids[i]] = True
+            continue
+        row = (i - m) % g
+        for x in word:
+            tails[row, abs(x) - 1] += 1 if x > 0 else -1
+    anc = _crossing_ancestor(order, pred, crosses)
+    for i in np.flatnonzero(anc[u_cells] >= 0).tolist():
+        w = int(anc[u_cells[i]])
+        while w >= 0:
+            # The tree path runs root -> u; the piece we need runs u -> root: subtract.
+            for x in edge_letters[w]:
+                tails[i, abs(x) - 1] -= 1 if x > 0 else -1
+            w = int(anc[pred[w]]) if pred[w] >= 0 else -1
+    return tails

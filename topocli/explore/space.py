@@ -1,0 +1,199 @@
+"""What the planners see at a planning cycle: the free space a robot fits in, the goal cells
+next to the unknown region, and the unknown region's components with their candidate points.
+
+A robot centre may stand on a cell only when no known obstacle *and no unknown cell* is
+within the planning radius of it (unknown cells may hide obstacles), so a path through
+such cells never touches a true obstacle. The planning radius is the robot's radius plus
+0.75 of a cell: a point on a move between two cell centres is within 0.71 cells of one of
+them, so the whole move keeps the robot's radius of clearance.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import ndimage
+
+from topocli.explore.occupancy import FREE, OBSTACLE, UNKNOWN
+from topocli.world.grid import inflate
+
+EIGHT = np.ones((3, 3), dtype=bool)
+
+
+def planning_radius(robot_radius: float, resolution: float) -> float:
+    """Inflation radius (m) that keeps ``robot_radius`` of clearance on moves between centres."""
+    return robot_radius + 0.75 * resolution
+
+
+def dilate(mask: np.ndarray, structure: np.ndarray) -> np.ndarray:
+    """Binary dilation by a symmetric structure whose rows are centred intervals (a disk-like
+    kernel), as one 1-D maximum filter per distinct row width plus shifted ORs: the same
+    result as ``scipy.ndimage.binary_dilation`` (a test checks it), several times faster on
+    the map sizes here, where it runs a few times per planning cycle."""
+    k = structure.shape[0] // 2
+    out = np.zeros(mask.shape, dtype=bool)
+    if not mask.any():
+        return out
+    src = mask.astype(np.uint8)
+    rows_by_width: dict[int, list[int]] = {}
+    for dr in range(-k, k + 1):
+        width = int(structure[dr + k].sum())
+        if width:
+            rows_by_width.setdefault(width, []).append(dr)
+    ny = mask.shape[0]
+    for width, drs in rows_by_width.items():
+        h = ndimage.maximum_filter1d(src, size=width, axis=1, mode="constant", cval=0).astype(bool)
+        for dr in drs:
+            if dr >= 0:
+                out[dr:] |= h[:ny - dr] if dr else h
+            else:
+                out[:dr] |= h[-dr:]
+    return out
+
+
+def kernel(radius_cells: float) -> np.ndarray:
+    """The structuring element of ``topocli.world.grid.inflate`` (cells within the radius of a
+    blocked cell's square), read off by inflating one cell."""
+    k = int(np.ceil(radius_cells + 0.5)) + 1
+    one = np.zeros((2 * k + 1, 2 * k + 1), dtype=bool)
+    one[k, k] = True
+    return inflate(one, radius_cells)
+
+
+def clear_of(blocked: np.ndarray, radius_cells: float) -> np.ndarray:
+    """Cells farther than ``radius_cells`` from every blocked cell and from the outside of the
+    grid (the workspace's edge is a wall)."""
+    k = int(np.ceil(radius_cells)) + 1
+    padded = np.pad(blocked, k, constant_values=True)
+    if radius_cells <= 0:
+        return ~padded[k:-k, k:-k]
+    return ~dilate(padded, kernel(radius_cells))[k:-k, k:-k]
+
+
+def traversable(state: np.ndarray, radius_cells: float) -> np.ndarray:
+    """Cells a robot centre may occupy: known, and farther than the radius from anything
+    obstacle or unknown."""
+    return clear_of((state == OBSTACLE) | (state == UNKNOWN), radius_cells)
+
+
+@dataclass
+class View:
+    """The planners' picture of one planning cycle (arrays are ``[row, col]``, row 0 at the
+    bottom; vertex index ``row * nx + col``)."""
+
+    state: np.ndarray
+    free: np.ndarray               # traversable cells
+    goal_comp: np.ndarray          # unknown component id of each goal cell, -1 elsewhere
+    goal_frontier: np.ndarray      # per vertex: the goal's nearest frontier cell, -1 elsewhere
+    comp_labels: np.ndarray        # unknown components (0 = not a target unknown cell)
+    n_comps: int
+    touches_border: np.ndarray     # per component id (index 0 unused)
+    target: np.ndarray             # the unknown cells that may be goals (not dropped)
+    origin: tuple[float, float]
+    resolution: float
+    _candidate: np.ndarray | None = None
+
+    @property
+    def candidate(self) -> np.ndarray:
+        """Per component id: (row, col) of its candidate point, the cell deepest inside it
+        (padded from its edge, 4.3.1); index 0 unused."""
+        if self._candidate is None:
+            n, nx = self.n_comps, self.nx
+            cand = np.zeros((n + 1, 2), dtype=np.int64)
+            if n:
+                depth = ndimage.distance_transform_edt(np.pad(self.target, 1, constant_values=False))[1:-1, 1:-1]
+                flat = self.comp_labels.ravel()
+                cells = np.flatnonzero(flat)
+                order = cells[np.lexsort((cells, -depth.ravel()[cells], flat[cells]))]
+                _, first = np.unique(flat[order], return_index=True)
+                best = order[first]
+                cand[1:, 0], cand[1:, 1] = best // nx, best % nx
+            self._candidate = cand
+        return self._candidate
+
+    @property
+    def nx(self) -> int:
+        return self.state.shape[1]
+
+    @property
+    def goals(self) -> np.ndarray:
+        return self.goal_comp >= 0
+
+    def xy(self, v: np.ndarray | int) -> np.ndarray:
+        """Centre of vertex/vertices v."""
+        v = np.asarray(v)
+        col, row = v % self.nx, v // self.nx
+        return np.stack([self.origin[0] + (col + 0.5) * self.resolution,
+                         self.origin[1] + (row + 0.5) * self.resolution], axis=-1)
+
+    def cell(self, p) -> tuple[int, int]:
+        return (int(np.floor((p[1] - self.origin[1]) / self.resolution)),
+                int(np.floor((p[0] - self.origin[0]) / self.resolution)))
+
+
+def build_view(state: np.ndarray, dropped: np.ndarray, radius_cells: float, origin, resolution: float,
+               min_unknown_cells: int = 1) -> View:
+    """The planning picture of ``state``; ``dropped`` unknown cells are no goals (they are kept
+    out of the free space all the same), nor, while larger ones remain, unknown components of
+    fewer than ``min_unknown_cells`` cells (crumbs between laser beams).
+
+    Goal cells are free cells within ``radius_cells + 1.5`` cells of a frontier cell (a known
+    free cell next to a target unknown cell): the robot there sees into the unknown beside it.
+    A goal belongs to the component beside its nearest frontier cell (the highest label when
+    several meet there).
+    """
+    free = traversable(state, radius_cells)
+    target = (state == UNKNOWN) & ~dropped
+    labels, n = ndimage.label(target, structure=EIGHT)
+    if n and min_unknown_cells > 1:
+        sizes = np.bincount(labels.ravel(), minlength=n + 1)
+        big = sizes >= min_unknown_cells
+        big[0] = False
+        if big.any() and not big[1:].all():
+            target &= big[labels]
+            labels, n = ndimage.label(target, structure=EIGHT)
+    ny, nx = state.shape
+    border = np.zeros(n + 1, dtype=bool)
+    for edge in (labels[0], labels[-1], labels[:, 0], labels[:, -1]):
+        border[edge] = True
+    border[0] = False
+    goal_comp = np.full(state.shape, -1, dtype=np.int64)
+    goal_frontier = np.full(ny * nx, -1, dtype=np.int64)
+    if n:
+        # Frontier cells: known free cells next to a target unknown cell (so the unknown inside
+        # a solid obstacle, walled in by obstacle cells, is never a goal).
+        beside = ndimage.maximum_filter(labels, size=3, mode="constant", cval=0)
+        frontier = (state == FREE) & (beside > 0)
+        reach = radius_cells + 1.5
+        offsets = _disk_offsets(reach)
+        near = free & dilate(frontier, _disk(offsets))
+        rows, cols = np.nonzero(near)
+        f = np.full(len(rows), -1, dtype=np.int64)
+        # The nearest frontier cell of each goal: offsets in order of distance, first hit wins.
+        for dr, dc in offsets:
+            r2, c2 = rows + dr, cols + dc
+            ok = (f < 0) & (r2 >= 0) & (r2 < ny) & (c2 >= 0) & (c2 < nx)
+            hit = np.zeros(len(rows), dtype=bool)
+            hit[ok] = frontier[r2[ok], c2[ok]]
+            f[hit] = r2[hit] * nx + c2[hit]
+        goal_comp[rows, cols] = beside.ravel()[f]
+        goal_frontier[rows * nx + cols] = f
+    return View(state=state, free=free, goal_comp=goal_comp, goal_frontier=goal_frontier,
+                comp_labels=labels, n_comps=n, touches_border=border, target=target,
+                origin=tuple(origin), resolution=resolution)
+
+
+def _disk_offsets(reach: float) -> list[tuple[int, int]]:
+    """(dr, dc) with dr^2 + dc^2 <= reach^2, nearest first (ties in row-major order)."""
+    k = int(np.floor(reach))
+    offs = [(dr, dc) for dr in range(-k, k + 1) for dc in range(-k, k + 1) if dr * dr + dc * dc <= reach * reach]
+    return sorted(offs, key=lambda o: (o[0] ** 2 + o[1] ** 2, o))
+
+
+def _disk(offsets: list[tuple[int, int]]) -> np.ndarray:
+    k = max(max(abs(a), abs(b)) for a, b in offsets)
+    out = np.zeros((2 * k + 1, 2 * k + 1), dtype=bool)
+    for dr, dc in offsets:
+        out[dr + k, dc + k] = True
+    return out
