@@ -31,10 +31,7 @@ def imported_after(args: list[str]) -> set[str]:
 @pytest.mark.parametrize("args,heavy", [
     (["--help"], HEAVY),
     (["classes", "--help"], HEAVY),
-    (["validate", "maps/two_blocks.yaml"], ("matplotlib", "cvxpy", "numba")),
-    pytest.param(["validate", "maps/two_blocks.yaml"], ("scipy",), marks=pytest.mark.xfail(
-        strict=True, reason="world.load imports every reader, the grid ones with scipy.ndimage, "
-                            "even for a YAML world (world package)")),
+    (["validate", "maps/two_blocks.yaml"], HEAVY),
 ])
 def test_startup_does_not_import_heavy_libraries(args, heavy):
     mods = imported_after(args)

@@ -7,10 +7,12 @@ The CLI reads the scene (the one place with file I/O), calls one library functio
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, Optional
+from typing import TYPE_CHECKING, Any, Optional
 
 import typer
-from pydantic import BaseModel, ValidationError
+
+if TYPE_CHECKING:  # pydantic is imported by the commands that run, not by `--help`
+    from pydantic import BaseModel
 
 from topocli.commands.common import execute, parse_floats
 from topocli.errors import InputError
@@ -53,6 +55,8 @@ def ground(
 
     def compute() -> tuple[BaseModel, dict[str, Any]]:
         # library imports here, not at the top: `topocli --help` must not pay for them
+        from pydantic import ValidationError
+
         from topocli.commands.common import Progress
         from topocli.tow.ground_model import GroundRequest, GroundScene
         from topocli.tow.scene import load_scene

@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Optional
+from typing import TYPE_CHECKING, Optional
 
 import typer
-from pydantic import BaseModel
+
+if TYPE_CHECKING:  # pydantic is imported by the commands that run, not by `--help`
+    from pydantic import BaseModel
 
 from topocli.commands.common import execute, parse_point
 from topocli.commands.core import _inputs as world_inputs  # TODO(lead): move to commands/common.py

@@ -5,8 +5,6 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-from scipy.sparse import csr_matrix
-from scipy.sparse.csgraph import dijkstra
 
 from topocli.search.graph import GridGraph
 
@@ -14,6 +12,11 @@ from topocli.search.graph import GridGraph
 def plain_distances(graph: GridGraph, sources: Sequence[int]) -> np.ndarray:
     """Shortest-path distance from every cell to the nearest of ``sources`` (inf if unreachable),
     with scipy's Dijkstra (the compiled engine's ``fast.grid_distances`` gives the same values)."""
+    # scipy.sparse.csgraph costs about 0.5 s CPU to import: only the Python engine's heuristic
+    # needs it (the compiled engine uses fast.grid_distances), so it is imported here.
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import dijkstra
+
     src, dst, cost = graph.edges()
     n = graph.n_cells
     m = csr_matrix((cost, (src, dst)), shape=(n, n))

@@ -421,12 +421,35 @@ def flat_words(words: list[tuple[int, ...]]) -> tuple[np.ndarray, np.ndarray]:
     return np.asarray(ptr, dtype=np.int64), np.asarray(vals, dtype=np.int64)
 
 
+@njit(cache=True)
+def word_array(w, parent, last):
+    """The letters of trie word ``w``, first to last, as an array.
+
+    Compiled and cached: reading a numba typed List from interpreted Python compiles its
+    ``__getitem__`` at every process start (seconds, never cached), so the tables made by
+    ``new_state`` are only ever read in here."""
+    n = 0
+    u = w
+    while u > 0:
+        n += 1
+        u = parent[u]
+    out = np.empty(n, dtype=np.int64)
+    u = w
+    for i in range(n - 1, -1, -1):
+        out[i] = last[u]
+        u = parent[u]
+    return out
+
+
+@njit(cache=True)
+def vector_array(w, vecs):
+    """A copy of H vector ``w`` of the table made by ``new_state`` (see ``word_array``)."""
+    return vecs[w].copy()
+
+
 def word_of(w: int, parent, last) -> tuple[int, ...]:
-    out = []
-    while w > 0:
-        out.append(int(last[w]))
-        w = int(parent[w])
-    return tuple(reversed(out))
+    """The letters of trie word ``w`` as a tuple of ints."""
+    return tuple(word_array(np.int64(w), parent, last).tolist())
 
 
 if __name__ == "__main__":  # `make warm`: compile the kernels into numba's cache

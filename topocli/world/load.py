@@ -12,9 +12,7 @@ from pathlib import Path
 
 from topocli.errors import InputError
 from topocli.world.geojson import load_geojson
-from topocli.world.map_server import load_map_server
 from topocli.world.model import World
-from topocli.world.movingai import load_movingai
 from topocli.world.reading import parse_json, parse_yaml, positions, read_text
 from topocli.world.yaml_world import world_from_mapping
 
@@ -63,7 +61,11 @@ def load_world(path: Path, *, min_obstacle_area: float | None = None,
         raise InputError("an image alone is not a world", file=str(path),
                          hint="give the map_server YAML that names this image")
     text = read_text(path)
+    # The grid readers are imported only for grid maps (lazy for start-up speed: they pull in
+    # scipy.ndimage, which a YAML or GeoJSON world never needs).
     if suffix == ".map" or text.lstrip().startswith("type "):
+        from topocli.world.movingai import load_movingai
+
         return load_movingai(path, text, min_obstacle_area, start)
     if suffix in (".geojson", ".json"):
         data = parse_json(path, text)
@@ -72,6 +74,8 @@ def load_world(path: Path, *, min_obstacle_area: float | None = None,
         return world_from_mapping(path, data)
     data = parse_yaml(path, text)
     if isinstance(data, dict) and ("image" in data or ("workspace" not in data and _MAP_SERVER_ONLY & set(data))):
+        from topocli.world.map_server import load_map_server
+
         return load_map_server(path, data, min_obstacle_area, start)
     if isinstance(data, dict) and data.get("type") == "FeatureCollection":
         return load_geojson(path, data)
