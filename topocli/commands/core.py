@@ -65,7 +65,7 @@ def classes(
     def compute():
         from pydantic import ValidationError
 
-        from topocli.search.classes import ClassesRequest, find_classes
+        from topocli.search.classes import ClassesRequest, compiled_search_likely, find_classes
 
         if invariant not in ("homotopy", "homology"):
             raise InputError(f"unknown invariant {invariant!r}", field="--invariant", hint="homotopy or homology")
@@ -89,6 +89,8 @@ def classes(
             raise from_validation(exc, option=True) from None
         _preload(plot=not no_plot and not plots_disabled())
         world = load(world_file, min_area, p_start)
+        if compiled_search_likely(world, req):
+            background(_import_kernel)
         with Progress("searching") as bar:
             result = find_classes(world, req, progress=bar.update if bar.active else None)
         return result, {"plot.png": lambda p: _plot_classes(result, world, p)}
@@ -101,21 +103,21 @@ def classes(
 
 
 def _preload(plot: bool) -> None:
-    """Import the compiled search kernel (numba) and, when a plot will be drawn, matplotlib, in
-    a background thread: they overlap the world's loading and rasterization (numpy and shapely
-    release the GIL). Lazy imports, for start-up speed."""
+    """When a plot will be drawn, import matplotlib in a background thread: it overlaps the
+    world's loading and the search (numpy and shapely release the GIL). Lazy, for start-up speed."""
+    if plot:
+        from topocli.plots.common import preload
 
-    def work() -> None:
-        try:
-            import topocli.search.fast  # noqa: F401
-        except ImportError:  # numba missing: the search runs the Python engine
-            pass
-        if plot:
-            from topocli.plots.common import preload
+        background(preload)
 
-            preload()
 
-    background(work)
+def _import_kernel() -> None:
+    """Import the compiled search kernel (numba), in a background thread, while the grid is
+    built; only when the search will most likely use it (a small search runs in Python)."""
+    try:
+        import topocli.search.fast  # noqa: F401
+    except ImportError:  # numba missing: the search runs the Python engine
+        pass
 
 
 def _plot_classes(result: Any, world: Any, path: Path) -> None:

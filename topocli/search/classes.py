@@ -11,7 +11,7 @@ from pydantic import BaseModel, Field
 
 from topocli.errors import InputError
 from topocli.result import Check, ResultBase, Status, Verification
-from topocli.search.engine import AugmentedSearch, FoundClass
+from topocli.search.engine import SMALL_SEARCH, AugmentedSearch, FoundClass
 from topocli.search.graph import GridGraph, build_grid_graph
 from topocli.topology.homotopy import format_word, hurewicz, parse_word
 from topocli.verify import check_path, winding_check
@@ -152,6 +152,17 @@ def robot_endpoints(world: World, req: ClassesRequest) -> tuple[tuple[float, flo
         raise InputError("no start or goal", field="robots.0.start/goal",
                          hint="give them in the world's robots or with --start X,Y --goal X,Y")
     return tuple(start), tuple(goal), (robot.radius if robot else 0.0)
+
+
+def compiled_search_likely(world: World, req: ClassesRequest) -> bool:
+    """Whether ``find_classes`` will most likely run the compiled kernel (its engine is "auto":
+    see ``engine.SMALL_SEARCH``), estimated before the grid is built, so that the CLI imports
+    numba in the background only when it will be used. A wrong guess costs time, never results."""
+    if req.target is not None or req.exclude or req.no_repeat:
+        return True
+    res = req.resolution or world.default_resolution()
+    cells = math.ceil(world.workspace.width / res) * math.ceil(world.workspace.height / res)
+    return req.k * cells > SMALL_SEARCH
 
 
 def build_graph(world: World, resolution: float | None, connectivity: int | None,

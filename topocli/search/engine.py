@@ -49,7 +49,8 @@ Options beyond the shared contract
     be consistent; Python engine only); ``count_cells`` keeps ``s.cell_counts`` (expansions per
     cell, for plots). ``target`` and ``exclude`` are signatures (h-word or H vector tuples) or
     ids in ``s.table``. ``engine``: ``"python"``, ``"compiled"`` or ``"auto"`` (compiled when
-    numba is importable and no ``word_heuristic`` is given).
+    numba is importable and no ``word_heuristic`` is given, except for a small pruned search,
+    see ``SMALL_SEARCH``).
 
 Examples
 --------
@@ -135,6 +136,13 @@ def trace_back(parent: Mapping[int, int], key: int) -> list[int]:
 def vector_letters(vector: Sequence[int]) -> tuple[int, ...]:
     """Some word whose H-signature is ``vector`` (|H_j| copies of the letter of ray j)."""
     return tuple(((j + 1) if a > 0 else -(j + 1)) for j, a in enumerate(vector) for _ in range(abs(int(a))))
+
+
+#: ``engine="auto"`` runs a pruned search (each cell expanded at most k times) with k x cells
+#: at most this in Python: at most that many expansions, about 100,000 per second in Python,
+#: against about 1.5 s CPU of importing numba and loading the cached kernels (measured on the
+#: 2-core benchmark machine, benchmarks/latency.py). The engines give identical results.
+SMALL_SEARCH = 300_000
 
 
 def numba_available() -> bool:
@@ -259,7 +267,14 @@ class AugmentedSearch:
             return False
         if self.engine == "compiled":
             return True
+        if self.small():
+            return False
         return numba_available()
+
+    def small(self) -> bool:
+        """Whether ``engine="auto"`` runs this search in Python (see ``SMALL_SEARCH``)."""
+        return bool(self.pruning() and not self.resumable and not self.live_bound
+                    and self.k * self.graph.n_cells <= SMALL_SEARCH)
 
     def heuristic_values(self) -> np.ndarray:
         """Admissible, consistent estimate of the cost to the nearest goal, per cell."""
