@@ -13,6 +13,8 @@ $(STAMP): requirements.lock pyproject.toml
 	$(BIN)/python -m pip install -q --no-deps -e .
 	@echo "compiling the search kernel once (numba, cached on disk)..."
 	$(BIN)/python -m topocli.search.fast
+	@echo "compiling topocli's bytecode once (start-up: an environment may forbid writing it at run time)..."
+	$(BIN)/python -m compileall -q topocli
 	touch $(STAMP)
 
 demo: $(STAMP)

@@ -31,12 +31,21 @@ def imported_after(args: list[str]) -> set[str]:
 @pytest.mark.parametrize("args,heavy", [
     (["--help"], HEAVY),
     (["classes", "--help"], HEAVY),
+    (["--help"], ("pydantic", "numpy")),
     (["validate", "maps/two_blocks.yaml"], HEAVY),
 ])
 def test_startup_does_not_import_heavy_libraries(args, heavy):
     mods = imported_after(args)
     assert "topocli" in mods and "typer" in mods
     assert not mods & set(heavy), f"`topocli {' '.join(args)}` imported {sorted(mods & set(heavy))}"
+
+
+def test_a_small_search_runs_without_numba_or_matplotlib(tmp_path):
+    # k x cells within engine.SMALL_SEARCH: the Python engine (identical results) beats the
+    # 1.5 s CPU of importing numba and loading its cached kernels
+    mods = imported_after(["classes", "maps/fig2_3.yaml", "-k", "3", "--no-plot", "--out", str(tmp_path / "run")])
+    assert (tmp_path / "run" / "plan.json").is_file()
+    assert not mods & {"numba", "matplotlib", "cvxpy"}, sorted(mods & {"numba", "matplotlib", "cvxpy"})
 
 
 def spawn(args: list[str], cwd: Path) -> subprocess.Popen:
