@@ -58,16 +58,18 @@ def cases(tmp: Path) -> list[tuple[str, list[str], float | None]]:
     ]
 
 
-def time_case(args: list[str], runs: int, tmp: Path,
-              env: dict[str, str]) -> tuple[list[float], list[float], int, str]:
-    """Wall and CPU (user + system) seconds of each run, the last exit code and stderr line."""
+def time_case(args: list[str], runs: int, tmp: Path, env: dict[str, str],
+              tree: Path = ROOT) -> tuple[list[float], list[float], int, str]:
+    """Wall and CPU (user + system) seconds of each run in ``tree``, the last exit code and
+    stderr line. The run's working directory is ``tree``: ``python -m`` puts it first on the
+    path, so it decides which ``topocli`` runs."""
     times, cpus, code, err = [], [], 0, ""
     for i in range(runs):
         out = tmp / f"run-{time.monotonic_ns()}-{i}"
         argv = [sys.executable, "-m", "topocli"] + [a.replace("{out}", str(out)) for a in args]
         before = resource.getrusage(resource.RUSAGE_CHILDREN)
         t0 = time.perf_counter()
-        proc = subprocess.run(argv, cwd=ROOT, env=env, capture_output=True, text=True)
+        proc = subprocess.run(argv, cwd=tree, env=env, capture_output=True, text=True)
         times.append(time.perf_counter() - t0)
         after = resource.getrusage(resource.RUSAGE_CHILDREN)
         cpus.append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
@@ -103,7 +105,7 @@ def main() -> int:
         for label, args, target in cases(tmp):
             if opts.only and opts.only not in label:
                 continue
-            times, cpus, code, err = time_case(args, opts.runs, tmp, env)
+            times, cpus, code, err = time_case(args, opts.runs, tmp, env, opts.tree.resolve())
             med = statistics.median(times)
             verdict = "-" if target is None else ("ok" if med < target else "SLOW")
             print(f"{label:<38} {med:9.3f} {min(times):7.3f} {max(times):7.3f} {statistics.median(cpus):7.3f} "
