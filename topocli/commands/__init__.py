@@ -7,4 +7,4 @@ app) and ``schemas()`` (name -> pydantic model, for ``topocli schema``). ``cli.p
 ``schemas.py`` both read this one list.
 """
 
-COMMAND_MODULES: tuple[str, ...] = ("core", "trajectory", "explore", "tow", "separate")
+COMMAND_MODULES: tuple[str, ...] = ("core", "trajectory", "explore", "tow", "separate", "batch")
