@@ -28,18 +28,20 @@ def prewarm() -> None:
     """Import what every job needs once, before forking (the children share it). No threads
     may run at fork time, so nothing here starts one."""
     import topocli.cli  # noqa: F401
-    import topocli.search.classes  # noqa: F401
     import topocli.world.load  # noqa: F401
+    from topocli.search.classes import warm_up
 
     try:
-        import topocli.search.fast  # noqa: F401  (numba kernel, cached on disk)
-    except ImportError:
+        warm_up()  # loads the numba kernels (from the disk cache) here once, not in every child
+    except ImportError:  # numba missing: the jobs run the Python engine
         pass
 
 
 def _child(conn, task: Task, log_fd: int) -> None:  # noqa: ANN001 - a multiprocessing Connection
     os.dup2(log_fd, 1)
     os.dup2(log_fd, 2)
+    # Python-level streams too: the parent's may be replaced (a test runner, a notebook).
+    sys.stdout = sys.stderr = open(log_fd, "w", buffering=1, closefd=False)  # noqa: SIM115
     signal.signal(signal.SIGINT, signal.SIG_DFL)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     job_id, argv, out = task
@@ -49,6 +51,14 @@ def _child(conn, task: Task, log_fd: int) -> None:  # noqa: ANN001 - a multiproc
     conn.send(outcome)
     conn.close()
     os._exit(0)  # skip interpreter teardown: the parent owns every shared resource
+
+
+def _received(conn) -> Outcome | None:  # noqa: ANN001 - a multiprocessing Connection
+    """The outcome a finished child sent, or ``None`` when it died first (the pipe is at EOF)."""
+    try:
+        return conn.recv() if conn.poll() else None
+    except (EOFError, OSError):
+        return None
 
 
 def _death(code: int | None) -> str:
@@ -78,7 +88,7 @@ def run_local(tasks: Iterable[Task], workers: int, on_done: Callable[[Outcome], 
                 running[proc.sentinel] = (proc, recv, log, task)
             for sentinel in wait(list(running)):
                 proc, recv, log, task = running.pop(sentinel)
-                outcome = recv.recv() if recv.poll() else None
+                outcome = _received(recv)
                 proc.join()
                 recv.close()
                 if outcome is None:
