@@ -25,7 +25,7 @@ from topocli.batch.worker import Outcome, run_job
 from topocli.errors import InputError
 
 
-def connect(scheduler: Any):  # noqa: ANN201 - distributed.Client
+def connect(scheduler: Any, timeout: str = "15s"):  # noqa: ANN201 - distributed.Client
     """A client of ``scheduler`` (an address such as ``tcp://host:8786``, or a cluster object);
     ``InputError`` when dask is not installed or the scheduler cannot be reached."""
     try:
@@ -34,7 +34,7 @@ def connect(scheduler: Any):  # noqa: ANN201 - distributed.Client
         raise InputError("the dask executor needs dask[distributed]", field="--executor",
                          hint="pip install 'topocli[dask]', or use --executor local") from None
     try:
-        return Client(scheduler, timeout="15s")
+        return Client(scheduler, timeout=timeout)
     except (OSError, TimeoutError, ValueError) as exc:
         raise InputError(f"cannot reach the Dask scheduler {scheduler!r} ({exc})", field="--scheduler",
                          hint="give the address the scheduler prints, e.g. tcp://host:8786") from None
