@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test test-slow bench latency schemas figures clean-venv
+.PHONY: demo test test-slow bench latency schemas figures sweep clean-venv
 
 $(STAMP): requirements.lock pyproject.toml
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
@@ -31,6 +31,11 @@ bench: latency
 latency: $(STAMP)
 	@echo "== benchmarks/latency.py"
 	$(BIN)/python benchmarks/latency.py --runs 5
+
+# One target per batch folder, --out fixed: running it again resumes (complete jobs are skipped,
+# failed ones rerun). See the README section `batch`.
+sweep: $(STAMP)
+	$(BIN)/topocli batch maps/sweeps/movingai.yaml --out runs/batch/movingai
 
 schemas: $(STAMP)
 	$(BIN)/topocli schema --out schemas

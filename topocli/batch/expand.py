@@ -12,6 +12,7 @@ import glob
 import hashlib
 import itertools
 import json
+import os
 import random
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -81,7 +82,8 @@ def _flag(param: Any, key: str, value: Any) -> list[str]:
     if getattr(param, "is_flag", False):
         if not isinstance(value, bool):
             raise ValueError(f"option {key!r} is a flag: give true or false, not {value!r}")
-        return [name] if value else []
+        off = param.secondary_opts[:1]  # a --x/--no-x pair: false is said explicitly
+        return [name] if value else off
     if getattr(param, "multiple", False) and isinstance(value, list):
         return [w for v in value for w in (name, _text(v))]
     if isinstance(value, (list, dict)):
@@ -127,7 +129,7 @@ def _map_of(row: ScenRow, scen_file: Path, worlds: list[Path]) -> Path:
         raise ValueError(f"{scen_file} row {row.index} names map {row.map!r}, which is not among the job's worlds")
     for candidate in (scen_file.parent / row.map, scen_file.parent / name):
         if candidate.is_file():
-            return candidate
+            return Path(os.path.normpath(candidate))
     raise ValueError(f"{scen_file} row {row.index} names map {row.map!r}, not found beside the .scen file")
 
 

@@ -59,7 +59,7 @@ def previous_outcomes(folder: Path) -> dict[str, dict[str, Any]]:
         data = json.loads((folder / MANIFEST).read_text(encoding="utf-8"))
     except (OSError, ValueError):
         return {}
-    return {j["id"]: j.get("outcome") or {} for j in data.get("jobs", [])}
+    return {j["id"]: j.get("outcome") or {} for j in data.get("jobs", []) if isinstance(j, dict)}
 
 
 def _normal_argv(argv: list[str], words: int) -> list[str]:

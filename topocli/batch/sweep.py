@@ -79,7 +79,7 @@ class Progress:
             sys.stderr.write("\r" + " " * 70 + "\r")
 
 
-def _execute(jobs: list[Job], jobs_dir: Path, executor: str, workers: int, client: Any, retries: int,
+def execute_jobs(jobs: list[Job], jobs_dir: Path, executor: str, workers: int, client: Any, retries: int,
              progress: Progress) -> dict[str, Outcome]:
     """Run ``jobs``, retrying failed ones up to ``retries`` times; job id -> last outcome."""
     from topocli.batch.local import prewarm, run_local
@@ -152,7 +152,7 @@ def run_sweep(sweep_file: Path, *, out: Path | None = None, executor: str = "loc
         raise InputError("the dask executor needs a scheduler", field="--scheduler", hint="e.g. tcp://host:8786")
     if retries < 0:
         raise InputError(f"must be >= 0, got {retries}", field="--retries")
-    workers = workers or len(os.sched_getaffinity(0))
+    workers = len(os.sched_getaffinity(0)) if workers is None else workers
     if workers < 1:
         raise InputError(f"must be >= 1, got {workers}", field="--workers")
     target = out if out is not None else batch_folder.default_folder(sweep.name)
@@ -166,12 +166,14 @@ def run_sweep(sweep_file: Path, *, out: Path | None = None, executor: str = "loc
         jobs_dir = target / "jobs"
         jobs_dir.mkdir(parents=True, exist_ok=True)
         previous = batch_folder.previous_outcomes(target) if resumed else {}
+        if not resumed:  # from now on the folder is this sweep's, resumable even after a crash
+            _write_manifest(target, sweep.name, sweep_file, jobs, {}, {"started": True})
         todo = [j for j in jobs if not batch_folder.is_complete(j, jobs_dir / j.id)]
         for job in todo:
             batch_folder.clear_partial(jobs_dir, job)
         progress = Progress(len(todo))
         try:
-            ran = _execute(todo, jobs_dir, executor, workers, client, retries, progress)
+            ran = execute_jobs(todo, jobs_dir, executor, workers, client, retries, progress)
         finally:
             progress.close()
     finally:
@@ -196,24 +198,31 @@ def run_sweep(sweep_file: Path, *, out: Path | None = None, executor: str = "loc
 
         plot_summary(rows, target / "summary.png", f"{sweep.name}: {len(rows)} jobs")
     code = 5 if counts["failed"] else 4 if counts["scen_mismatched"] or counts["unverified"] else 0
+    _write_manifest(target, sweep.name, sweep_file, jobs, records, {
+        "executor": executor, "workers": workers if executor == "local" else None,
+        "scheduler": str(scheduler) if executor == "dask" else None, "retries": retries, "resumed": resumed,
+        "wall_time_s": round(time.perf_counter() - t0, 3), "counts": counts, "parquet": parquet,
+        "exit_code": code})
+    return BatchReport(target, rows, counts, parquet, code, jobs)
+
+
+def _write_manifest(target: Path, name: str, sweep_file: Path, jobs: list[Job], records: dict[str, Any],
+                    run: dict[str, Any]) -> None:
+    """Write ``batch.json`` (and ``sweep.yaml``, the sweep as read) atomically."""
     from topocli.runs import sha256_of
 
+    jobs_dir = target / "jobs"
     manifest = {
-        "schema": "topocli.batch/1", "name": sweep.name, "topocli_version": __version__,
+        "schema": "topocli.batch/1", "name": name, "topocli_version": __version__,
         "sweep_file": str(sweep_file), "sweep_sha256": sha256_of(sweep_file),
-        "executor": executor, "workers": workers if executor == "local" else None,
-        "scheduler": str(scheduler) if executor == "dask" else None, "retries": retries,
-        "resumed": resumed, "created_utc": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
-        "wall_time_s": round(time.perf_counter() - t0, 3), "counts": counts, "parquet": parquet,
-        "exit_code": code,
+        "created_utc": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"), **run,
         "jobs": [{"id": j.id, "spec": j.spec, "command": " ".join(j.command), "world": j.world,
                   "inputs": [{"path": p, "sha256": s} for p, s in zip(j.inputs, j.input_sha256)],
                   "options": j.options, "scen": j.scen, "argv": ["topocli", *j.argv, "--out", str(jobs_dir / j.id)],
-                  "outcome": records[j.id]} for j in jobs],
+                  "outcome": records.get(j.id)} for j in jobs],
     }
     batch_folder.write_atomic(target / "sweep.yaml", sweep_file.read_bytes())
     batch_folder.write_atomic(target / batch_folder.MANIFEST, json.dumps(manifest, indent=1, default=str) + "\n")
-    return BatchReport(target, rows, counts, parquet, code, jobs)
 
 
 def dry_run(sweep_file: Path, out: Path | None = None) -> list[tuple[Job, bool]]:

@@ -11,7 +11,8 @@ from typing import Optional
 
 import typer
 
-from topocli.commands.common import fail, interrupted
+from topocli.commands import common
+from topocli.commands.common import INTERRUPTED, fail
 from topocli.errors import InputError
 
 
@@ -42,8 +43,10 @@ def batch(
         fail(err)
         return
     except KeyboardInterrupt:
-        interrupted("batch")
-        return
+        common._reported.append(True)  # said here: the entry point must not add "nothing was written"
+        typer.echo("batch: interrupted; the complete run folders are kept: run it again with the same --out "
+                   "to resume", err=True)
+        raise typer.Exit(INTERRUPTED) from None
     c = report.counts
     typer.echo(f"batch: {c['jobs']} jobs ({c['run']} run, {c['skipped']} skipped), {c['failed']} failed"
                + (f", {c['scen_mismatched']} of {c['scen_checked']} .scen rows off their optimal length"
