@@ -74,9 +74,13 @@ def run_dask(client: Any, jobs: list[Job], jobs_dir: Path, on_done: Callable[[Ou
     from distributed import as_completed
 
     futures = {}
+    shipped: dict[tuple[str, ...], Any] = {}  # each world's bytes go to the cluster once, not once per job
     for job in jobs:
+        if job.inputs not in shipped:
+            [shipped[job.inputs]] = client.scatter([payload(job)], hash=False)
         future = client.submit(remote_job, job.id, job.argv, len(job.command), list(job.inputs),
-                               list(job.input_sha256), payload(job), pure=False, key=f"topocli-{job.id}-{os.urandom(3).hex()}")
+                               list(job.input_sha256), shipped[job.inputs], pure=False,
+                               key=f"topocli-{job.id}-{os.urandom(3).hex()}")
         futures[future] = job
     for future in as_completed(list(futures)):
         job = futures[future]
