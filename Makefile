@@ -35,7 +35,7 @@ latency: $(STAMP)
 # One target per batch folder, --out fixed: running it again resumes (complete jobs are skipped,
 # failed ones rerun). See the README section `batch`.
 sweep: $(STAMP)
-	$(BIN)/topocli batch maps/sweeps/movingai.yaml --out runs/batch/movingai
+	$(BIN)/topocli batch maps/sweeps/movingai.yml --out runs/batch/movingai
 
 schemas: $(STAMP)
 	$(BIN)/topocli schema --out schemas

@@ -1,6 +1,6 @@
 # `make sweep`: the bundled MovingAI maps (maps/real/movingai/) with the scenario rows made here
 # (maps/sweeps/*.scen, see SOURCES.md). Run from the repository root:
-#   topocli batch maps/sweeps/movingai.yaml --out runs/batch/movingai
+#   topocli batch maps/sweeps/movingai.yml --out runs/batch/movingai
 name: movingai
 jobs:
   # one run per scenario row; classes with 8-connectivity forbids corner cutting, so the cheapest
