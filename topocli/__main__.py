@@ -7,8 +7,15 @@ before the application is imported, so an interrupt at any moment ends with one 
 
 from __future__ import annotations
 
+import os
 import signal
 import sys
+
+# OpenBLAS's worker threads spin on the small dense systems this CLI solves (the trajectory KKT
+# systems have a few hundred rows): on a loaded 2-core machine a 200x200 solve cost 25-70 ms of
+# CPU threaded against 3 ms on one thread. A batch tool runs one BLAS thread unless the user sets
+# the variable; it must be set before numpy is imported.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 
 def _interrupt(signum: int, frame: object) -> None:

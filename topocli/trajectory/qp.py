@@ -173,6 +173,8 @@ class CorridorQP:
         settings.tol_feas = 1e-9
         self._settings = settings
         self.solves = 0
+        self.kkt_solves = 0
+        self._active: np.ndarray | None = None  # region rows active at the last solve
 
     def _factors(self, T: np.ndarray) -> np.ndarray:
         """Per equality part: ``T_seg^-m`` divided by its row's scale (largest entry at T)."""
@@ -197,36 +199,94 @@ class CorridorQP:
 
     def solve(self, durations: np.ndarray, gradient: bool = False) -> QPSolution:
         """Solve at ``durations``; with ``gradient`` also ``dJ*/dT`` (envelope theorem: only the
-        cost and the equality rows depend on the durations; the region rows do not)."""
+        cost and the equality rows depend on the durations; the region rows do not).
+
+        First the KKT system of the equality-constrained QP whose equalities are the boundary and
+        continuity rows plus the region rows active at the previous solve (warm start), repaired
+        for a few rounds (add violated rows, drop rows with negative multipliers); its solution is
+        accepted only when it satisfies every KKT condition of the full QP (feasible, multipliers
+        of the active rows >= 0; the QP is strictly convex on its feasible set, so that point is
+        THE optimum). Otherwise, and at the first solve, Clarabel solves it and gives the active
+        set for the next one.
+        """
         T = np.asarray(durations, dtype=float)
         P, A, b = self.matrices(T)
         self.solves += 1
         t0 = time.perf_counter()
-        try:
-            sol = self._clarabel.DefaultSolver(P, np.zeros(self.nv), A, b, self._cones, self._settings).solve()
-        except Exception:  # noqa: BLE001 - a solver failure is a status, not a crash
-            return QPSolution("error", float("inf"), None, T, time.perf_counter() - t0)
+        found = self._active_set(P, A, b) if self._active is not None else None
+        if found is not None:
+            x, z_eq = found
+            self.kkt_solves += 1
+        else:
+            try:
+                sol = self._clarabel.DefaultSolver(P, np.zeros(self.nv), A, b, self._cones, self._settings).solve()
+            except Exception:  # noqa: BLE001 - a solver failure is a status, not a crash
+                return QPSolution("error", float("inf"), None, T, time.perf_counter() - t0)
+            st = str(sol.status)
+            if st not in ("Solved", "AlmostSolved", "SolverStatus.Solved", "SolverStatus.AlmostSolved") \
+                    or not np.all(np.isfinite(np.asarray(sol.x))):
+                status = "infeasible" if "Infeasible" in st else "error"
+                return QPSolution(status, float("inf"), None, T, time.perf_counter() - t0)
+            x = np.asarray(sol.x)
+            zz = np.asarray(sol.z)
+            z_eq = zz[: self.n_eq]
+            # interior-point complementarity: on an active row the multiplier dominates the slack
+            z_in, s_in = zz[self.n_eq:], np.asarray(sol.s)[self.n_eq:]
+            self._active = np.flatnonzero(z_in > s_in)
         dt = time.perf_counter() - t0
-        st = str(sol.status)
-        if st not in ("Solved", "AlmostSolved", "SolverStatus.Solved", "SolverStatus.AlmostSolved") \
-                or not np.all(np.isfinite(np.asarray(sol.x))):
-            status = "infeasible" if "Infeasible" in st else "error"
-            return QPSolution(status, float("inf"), None, T, dt)
-        x = np.asarray(sol.x)
         ctrl = x.reshape(self.ns, self.nb, 2)
         # per-segment cost x_j' Q(T_j) x_j (both coordinates)
         seg_cost = np.einsum("jkc,kl,jlc->j", ctrl, self.Q1, ctrl) * T ** (1 - 2 * self.r)
         cost = float(seg_cost.sum())
         grad = None
         if gradient:
-            z = np.asarray(sol.z)[: self.n_eq]
             eqs = self.eqs
             fac = self._factors(T)
             part_val = (eqs.parts @ x) * fac * (-eqs.part_m / T[eqs.part_seg])
-            dres = np.bincount(eqs.part_seg, weights=part_val * z[eqs.part_row], minlength=self.ns)
+            dres = np.bincount(eqs.part_seg, weights=part_val * z_eq[eqs.part_row], minlength=self.ns)
             grad = (1 - 2 * self.r) / T * seg_cost + dres
         return QPSolution("optimal", cost, ctrl, T, dt, grad)
 
+    def _active_set(self, P: sp.csc_matrix, A: sp.csc_matrix, b: np.ndarray,
+                    rounds: int = 6, tol: float = 1e-9) -> tuple[np.ndarray, np.ndarray] | None:
+        """The optimum from the KKT system of the warm-start active set, or None.
+
+        Dense linear algebra (the system has a few hundred rows): one ``numpy.linalg.solve`` is
+        about a tenth of a Clarabel solve here. ``None`` when a few repair rounds do not reach a
+        point satisfying every KKT condition within ``tol`` (the caller then runs Clarabel).
+        """
+        ne = self.n_eq
+        Pd = P.toarray()
+        Pd = Pd + np.triu(Pd, 1).T
+        Ad = A.toarray()
+        E, G = Ad[:ne], Ad[ne:]
+        be, h = b[:ne], b[ne:]
+        W = self._active
+        scale = max(1.0, float(np.abs(Pd).max()))
+        for _ in range(rounds):
+            C = np.vstack([E, G[W]])
+            m = len(C)
+            K = np.zeros((self.nv + m, self.nv + m))
+            K[: self.nv, : self.nv] = Pd
+            K[: self.nv, self.nv:] = C.T
+            K[self.nv:, : self.nv] = C
+            rhs = np.concatenate([np.zeros(self.nv), be, h[W]])
+            try:
+                sol = np.linalg.solve(K, rhs)
+            except np.linalg.LinAlgError:
+                return None
+            if not np.all(np.isfinite(sol)) or np.abs(K @ sol - rhs).max() > tol * scale * 10:
+                return None
+            x, y = sol[: self.nv], sol[self.nv:]
+            mu = y[ne:]
+            viol = G @ x - h
+            add = np.flatnonzero(viol > tol)
+            drop = mu < -tol * scale
+            if not len(add) and not drop.any():
+                self._active = W
+                return x, y[:ne]
+            W = np.union1d(W[~drop], add)
+        return None
 
 @dataclass(frozen=True)
 class EqualitySystem:
