@@ -21,6 +21,8 @@ from __future__ import annotations
 
 import argparse
 import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # as the CLI (topocli/__main__.py); before numpy
 import resource
 import shutil
 import statistics

@@ -34,7 +34,7 @@ def test_cli_writes_run_folder_and_json(tmp_path: Path) -> None:
     t = data["trajectories"][0]
     assert t["H"] == [1, 1] and t["verification"]["ok"]
     assert len(t["samples"][0]) == 7
-    assert (out / "plot.png").stat().st_size > 0 and (out / "anytime.png").is_file()
+    assert (out / "plot.png").stat().st_size > 0 and not (out / "anytime.png").exists()
     assert (out / "manifest.json").is_file()
 
 
@@ -67,7 +67,7 @@ def test_cli_unreachable_class_is_infeasible_exit_3(tmp_path: Path) -> None:
     ok = CliRunner().invoke(_app(), ["plan-trajectory", str(world), "--class", "all", "--qp-budget", "12",
                                      "--out", str(tmp_path / "run2")])
     assert ok.exit_code == 0, ok.output
-    assert (tmp_path / "run2" / "speed.png").is_file()
+    assert (tmp_path / "run2" / "plot.png").is_file()
 
 
 def test_two_identical_runs_give_byte_identical_plans(tmp_path: Path) -> None:

@@ -8,7 +8,7 @@ from typing import Optional
 import typer
 from pydantic import BaseModel
 
-from topocli.commands.common import execute, parse_point
+from topocli.commands.common import NO_PLOT_HELP, background, execute, parse_point, plots_disabled
 from topocli.commands.core import _inputs as world_inputs  # TODO(lead): move to commands/common.py
 from topocli.errors import InputError
 
@@ -50,6 +50,7 @@ def register(app: typer.Typer) -> None:
         out: Optional[Path] = typer.Option(None, "--out", help="run folder to write"),
         json_out: bool = typer.Option(False, "--json", help="print the result JSON to stdout"),
         seed: int = typer.Option(0, "--seed", help="random seed (the methods are deterministic)"),
+        no_plot: bool = typer.Option(False, "--no-plot", help=NO_PLOT_HELP),
     ) -> None:
         """Optimal smooth trajectories in a homology/homotopy class, or the best of each class."""
         from pydantic import ValidationError
@@ -57,7 +58,7 @@ def register(app: typer.Typer) -> None:
         options = dict(world=str(world), class_spec=class_, method=method, k=k, segments=segments, degree=degree,
                        order=order, continuity=continuity, tf=tf, qp_budget=qp_budget, time_limit=time_limit, start=start, goal=goal,
                        start_vel=start_vel, goal_vel=goal_vel, invariant=invariant, allow_loops=allow_loops,
-                       resolution=resolution, vehicle=vehicle, wheelbase=wheelbase, seed=seed)
+                       resolution=resolution, vehicle=vehicle, wheelbase=wheelbase, seed=seed, plot=not no_plot)
 
         def compute():  # noqa: ANN202
             # library imports here, not at the top: `topocli --help` must not pay for them
@@ -80,6 +81,10 @@ def register(app: typer.Typer) -> None:
                 option = "--" + str(err["loc"][0]).replace("_", "-").replace("class-spec", "class")
                 hint = "give finite numbers" if err["type"] == "finite_number" else None
                 raise InputError(f"{err['msg']} (got {err.get('input')!r})", field=option, hint=hint) from None
+            if not no_plot and not plots_disabled():
+                from topocli.plots.common import preload
+
+                background(preload)  # matplotlib imports while the planner runs (lazy, for start-up)
             result = solve(w, req)
 
             def render(path: Path) -> None:
@@ -87,17 +92,7 @@ def register(app: typer.Typer) -> None:
 
                 plot_trajectories(w, result, path)
 
-            def render_speed(path: Path) -> None:
-                from topocli.plots.trajectory import plot_trajectories
-
-                plot_trajectories(w, result, path, color_by="speed")
-
-            def render_anytime(path: Path) -> None:
-                from topocli.plots.trajectory import plot_anytime
-
-                plot_anytime(result, path)
-
-            return result, {"plot.png": render, "speed.png": render_speed, "anytime.png": render_anytime}
+            return result, {"plot.png": render}
 
         execute("plan-trajectory", compute, inputs=world_inputs(world), options=options, out=out,
-                json_out=json_out, seed=seed)
+                json_out=json_out, seed=seed, plot=not no_plot)

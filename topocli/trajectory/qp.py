@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 import scipy.sparse as sp
@@ -123,7 +124,7 @@ class CorridorQP:
         self._P_base, self._P_seg = base[order], seg[order]
         self._P_indptr = np.searchsorted(self._P_cols, np.arange(nv + 1)).astype(np.int64)
 
-        eqs = equality_system(ns, p, np.ones(ns), bc, continuity)
+        eqs = _unit_equality_system(ns, p, _boundary_key(bc), continuity)
         self.eqs = eqs
         n_eq = eqs.A.shape[0]
         self.n_eq = n_eq
@@ -213,6 +214,8 @@ class CorridorQP:
         P, A, b = self.matrices(T)
         self.solves += 1
         t0 = time.perf_counter()
+        # cold, Clarabel: from the equality-only optimum, adding violated rows converged in 2 of
+        # 31 corridors on Fig. 3.6 within 12 rounds
         found = self._active_set(P, A, b) if self._active is not None else None
         if found is not None:
             x, z_eq = found
@@ -287,6 +290,19 @@ class CorridorQP:
                 return x, y[:ne]
             W = np.union1d(W[~drop], add)
         return None
+
+def _boundary_key(bc: Boundary) -> tuple:
+    return tuple(None if v is None else tuple(float(c) for c in v)
+                 for v in (bc.start, bc.goal, bc.start_vel, bc.goal_vel, bc.start_acc, bc.goal_acc))
+
+
+@lru_cache(maxsize=64)
+def _unit_equality_system(ns: int, p: int, bc_key: tuple, continuity: int) -> "EqualitySystem":
+    """The equality system at unit durations, shared by every corridor QP of the same shape (its
+    rows are built in Python, which cost more than the solves it serves). Treated as read-only."""
+    bc = Boundary(*(None if v is None else np.asarray(v) for v in bc_key))
+    return equality_system(ns, p, np.ones(ns), bc, continuity)
+
 
 @dataclass(frozen=True)
 class EqualitySystem:
