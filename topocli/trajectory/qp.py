@@ -250,6 +250,14 @@ class CorridorQP:
             grad = (1 - 2 * self.r) / T * seg_cost + dres
         return QPSolution("optimal", cost, ctrl, T, dt, grad)
 
+    def seed_active(self, control: np.ndarray, tol: float = 1e-7) -> None:
+        """Warm-start the next solve with the region rows that ``control`` (a solution of another
+        corridor, e.g. the one these regions were re-grown around) meets with equality."""
+        x = np.asarray(control, float).ravel()
+        _, A, b = self.matrices(np.ones(self.ns))  # the region rows do not depend on T
+        slack = b[self.n_eq:] - A[self.n_eq:] @ x
+        self._active = np.flatnonzero(slack <= tol)
+
     def _active_set(self, P: sp.csc_matrix, A: sp.csc_matrix, b: np.ndarray,
                     rounds: int = 6, tol: float = 1e-9) -> tuple[np.ndarray, np.ndarray] | None:
         """The optimum from the KKT system of the warm-start active set, or None.
