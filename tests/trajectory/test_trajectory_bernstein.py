@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 from scipy.integrate import quad
 
 from topocli.trajectory.bernstein import basis, cost_matrix, end_derivative_rows, evaluate, to_monomial
-from topocli.trajectory.qp import Boundary, Region, solve_corridor_qp, trajectory_cost
+from topocli.trajectory.qp import Boundary, CorridorQP, Region, solve_corridor_qp, trajectory_cost
 
 
 @pytest.mark.parametrize("p,r,T", [(8, 2, 1.7), (5, 3, 0.4), (9, 2, 10.0), (4, 1, 2.0)])
@@ -82,3 +82,27 @@ def test_duration_gradient_matches_finite_differences() -> None:
         Tm[j] -= h
         fd = (solve_corridor_qp(regions, Tp, bc, 7, 2, 2).cost - solve_corridor_qp(regions, Tm, bc, 7, 2, 2).cost) / (2 * h)
         assert g[j] == pytest.approx(fd, rel=1e-4)
+
+
+def test_warm_kkt_solves_equal_fresh_clarabel_solves() -> None:
+    # The active-set KKT path (every solve after the first) must give the optimum Clarabel gives
+    # from scratch, multipliers (so dJ*/dT) included, and must actually be taken.
+    regions, bc, T0 = _l_corridor()
+    qp = CorridorQP(regions, bc, 7, 2, 2)
+    qp.solve(T0, gradient=True)
+    rng = np.random.default_rng(3)
+    for _ in range(4):
+        T = T0 * np.exp(rng.uniform(-0.15, 0.15, size=4))
+        T *= T0.sum() / T.sum()
+        warm = qp.solve(T, gradient=True)
+        fresh = CorridorQP(regions, bc, 7, 2, 2).solve(T, gradient=True)
+        assert warm.cost == pytest.approx(fresh.cost, rel=1e-7)
+        assert np.allclose(warm.gradient, fresh.gradient, rtol=1e-4, atol=1e-6)
+        for j, reg in enumerate(regions):
+            assert reg.contains(warm.control[j], tol=1e-8).all()
+    assert qp.kkt_solves >= 3
+    # A corridor seeded from a point's tight rows solves by KKT at once.
+    seeded = CorridorQP(regions, bc, 7, 2, 2)
+    seeded.seed_active(warm.control)
+    again = seeded.solve(warm.durations)
+    assert seeded.kkt_solves == 1 and again.cost == pytest.approx(warm.cost, rel=1e-7)
