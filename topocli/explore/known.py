@@ -1,7 +1,8 @@
 """Reading an exploration world: the ground truth (any format the core reads) plus the
 initially known region.
 
-The world model has no ``explore`` section, so the region is read here from the raw file:
+The world model accepts an ``explore`` section (so `validate` reads these worlds) but leaves it
+untyped beyond points; the region is validated here, from the raw file:
 ``explore: {known: [[x, y], ...]}`` at the top level of a YAML world or a map_server YAML,
 or a GeoJSON Polygon feature with ``"role": "known"``. The rest of the file goes to the
 core's loader unchanged (through a temporary copy without those parts, so that its

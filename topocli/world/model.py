@@ -127,6 +127,13 @@ class Raster:
         return self.occupied.shape  # type: ignore[return-value]
 
 
+class ExploreSection(_Strict):
+    """What `explore` reads beside the ground truth (topocli/explore/known.py validates it)."""
+
+    known: list[Point] | list[list[Point]] | None = Field(
+        None, description="initially known region: a polygon [[x, y], ...], or rings (outer, then holes)")
+
+
 class World(_Strict):
     """A planning world."""
 
@@ -137,6 +144,7 @@ class World(_Strict):
     ray_direction: Point = Field((0.0, 1.0), description="direction of every reference ray")
     grid: Grid = Field(default_factory=Grid)
     cable: list[Point] | None = Field(None, description="initial cable polyline (for `separate`)")
+    explore: ExploreSection | None = Field(None, description="settings for `explore` (ignored by the other commands)")
 
     _raster: Raster | None = PrivateAttr(default=None)
     _notes: list[str] = PrivateAttr(default_factory=list)
