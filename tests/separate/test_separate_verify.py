@@ -5,7 +5,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from test_separate_fixtures import SMALL, world_from
 from topocli.separate.models import SeparateRequest
 from topocli.separate.problem import LEFT, RIGHT, build_problem
 from topocli.separate.solve import solve as separate
@@ -13,8 +12,8 @@ from topocli.separate.verify import check_loop
 
 
 @pytest.fixture(scope="module")
-def setup():
-    world = world_from(SMALL)
+def setup(small_world):
+    world = small_world
     problem = build_problem(world)
     result = separate(world, SeparateRequest(planner="decoupled", workers="serial"))
     return world, problem, result

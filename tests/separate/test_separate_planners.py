@@ -6,7 +6,6 @@ import math
 
 import pytest
 
-from test_separate_fixtures import SMALL, world_from
 from topocli.separate.decoupled import plan_decoupled
 from topocli.separate.heuristic import word_bound
 from topocli.separate.models import SeparateRequest
@@ -16,8 +15,8 @@ from topocli.separate.solve import solve as separate
 
 
 @pytest.fixture(scope="module")
-def world():
-    return world_from(SMALL)
+def world(small_world):
+    return small_world
 
 
 @pytest.fixture(scope="module")
@@ -102,7 +101,7 @@ def test_thesis_30x30_joint_and_decoupled_agree() -> None:
 
     from topocli.world.load import load_world
 
-    w = load_world(Path(__file__).resolve().parents[1] / "maps" / "separate" / "grid30.yaml")
+    w = load_world(Path(__file__).resolve().parents[2] / "maps" / "separate" / "grid30.yaml")
     joint = separate(w, SeparateRequest(planner="joint"))
     dec = separate(w, SeparateRequest(planner="decoupled"))
     assert joint.status == dec.status == "optimal"
@@ -114,7 +113,7 @@ def _bench_module():
     import importlib.util
     from pathlib import Path
 
-    path = Path(__file__).resolve().parents[1] / "benchmarks" / "separate.py"
+    path = Path(__file__).resolve().parents[2] / "benchmarks" / "separate.py"
     spec = importlib.util.spec_from_file_location("bench_separate", path)
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)  # type: ignore[union-attr]

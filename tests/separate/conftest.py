@@ -1,6 +1,11 @@
-"""Small worlds shared by the separate tests (not a test module)."""
+"""Shared fixtures of the separate tests: a small two-robot world, as YAML text and as a World."""
 
 from __future__ import annotations
+
+import pytest
+import yaml
+
+from topocli.world.model import World
 
 SMALL = """
 name: small
@@ -18,9 +23,13 @@ cable: [[6.5, 8.2], [8.0, 7.4], [9.5, 8.2]]
 """
 
 
-def world_from(text: str):
-    import yaml
+@pytest.fixture(scope="session")
+def small_text() -> str:
+    """The small world as YAML text (tests derive bad variants from it with str.replace)."""
+    return SMALL
 
-    from topocli.world.model import World
 
-    return World.model_validate(yaml.safe_load(text))
+@pytest.fixture(scope="session")
+def small_world() -> World:
+    """The small world, validated (shared: tests must not mutate it)."""
+    return World.model_validate(yaml.safe_load(SMALL))

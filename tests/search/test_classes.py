@@ -14,7 +14,7 @@ from topocli.topology.signature import polyline_signature
 from topocli.world.load import load_world
 from topocli.world.model import World
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 REAL = ROOT / "maps" / "real"
 
 
@@ -51,20 +51,16 @@ def test_cheapest_class_costs_the_plain_shortest_path(name):
             assert f2.cost == pytest.approx(expected, rel=1e-12, abs=1e-9)
 
 
-def test_movingai_octile_semantics_no_corner_cutting():
-    text = "type octile\nheight 3\nwidth 3\nmap\n.@.\n...\n...\n"
-    path = ROOT / "tests" / "_tmp_corner.map"
-    path.write_text(text)
-    try:
-        world = load_world(path)
-        graph = build_graph(world, None, 8, 0.0)
-        # From (0, top) to (2, top): blocked middle-top cell; diagonal past its corner is forbidden.
-        a = graph.vertex_at((0.5, 2.5))
-        b = graph.vertex_at((2.5, 2.5))
-        first = next(iter(ClassSearch(graph, a, [b], k=1, invariant="homology")))
-        assert first.cost == pytest.approx(2 + 2 ** 0.5 * 0 + 2.0)  # down, right, right, up: 4 straight moves
-    finally:
-        path.unlink()
+def test_movingai_octile_semantics_no_corner_cutting(tmp_path):
+    path = tmp_path / "corner.map"
+    path.write_text("type octile\nheight 3\nwidth 3\nmap\n.@.\n...\n...\n")
+    world = load_world(path)
+    graph = build_graph(world, None, 8, 0.0)
+    # From (0, top) to (2, top): blocked middle-top cell; diagonal past its corner is forbidden.
+    a = graph.vertex_at((0.5, 2.5))
+    b = graph.vertex_at((2.5, 2.5))
+    first = next(iter(ClassSearch(graph, a, [b], k=1, invariant="homology")))
+    assert first.cost == pytest.approx(4.0)  # down, right, right, up: 4 straight moves
 
 
 def small_world(obstacles, size=6, res=1.0, conn=4):

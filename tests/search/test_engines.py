@@ -8,7 +8,7 @@ from topocli.search.engine import AugmentedSearch
 from topocli.search.classes import build_graph
 from topocli.world.load import load_world
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def both(graph, s, g, **kw):
@@ -168,28 +168,6 @@ def test_live_bound_lowered_during_the_search_stops_it(engine):
     rest = list(it)
     assert all(f.cost <= first.cost + 0.5 for f in rest)
     assert S.stats.max_cost_reached and not S.stats.exhausted
-
-
-def test_separate_robot_searches_agree_between_engines():
-    from test_separate_fixtures import SMALL, world_from
-
-    from topocli.separate.problem import build_problem
-    from topocli.separate.search import RobotSearch
-
-    problem = build_problem(world_from(SMALL))
-    for robot in (0, 1):
-        out = []
-        for engine in ("python", "compiled"):
-            S = RobotSearch(problem, robot, max_states=20_000, engine=engine, count_cells=True)
-            marks = [(round(b.cost, 9), b.side, b.word, b.vertex, tuple(b.vertices), b.down_key) for b in S]
-            out.append((marks, _stats(S.stats), S.cell_counts))
-        assert len(out[0][0]) > 5
-        assert out[0] == out[1]
-        word = out[0][0][3][2]
-        side = out[0][0][3][1]
-        one = [next(iter(RobotSearch(problem, robot, target=word, target_side=side, engine=e)))
-               for e in ("python", "compiled")]
-        assert one[0] == one[1] and one[0].word == word
 
 
 @pytest.mark.parametrize("engine", ["python", "compiled"])

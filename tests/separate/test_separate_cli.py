@@ -11,7 +11,6 @@ import pytest
 import typer
 from typer.testing import CliRunner
 
-from test_separate_fixtures import SMALL
 from topocli.commands import separate as cmd
 
 
@@ -36,8 +35,8 @@ def _run(app, tmp_path: Path, text: str, *args: str):
     return res, out
 
 
-def test_ok_run_writes_folder_and_json(app, tmp_path: Path) -> None:
-    res, out = _run(app, tmp_path, SMALL, "--json", "--workers", "serial", "--cost-order", "max")
+def test_ok_run_writes_folder_and_json(app, tmp_path: Path, small_text: str) -> None:
+    res, out = _run(app, tmp_path, small_text, "--json", "--workers", "serial", "--cost-order", "max")
     assert res.exit_code == 0, res.output
     plan = json.loads((out / "plan.json").read_text())
     assert plan["schema"] == "topocli.separate/1" and plan["status"] == "optimal"
@@ -46,38 +45,43 @@ def test_ok_run_writes_folder_and_json(app, tmp_path: Path) -> None:
     assert json.loads(res.stdout[res.stdout.index("{"):])["cost"] == plan["cost"]
 
 
-def test_sequential_and_joint_run(app, tmp_path: Path) -> None:
+def test_sequential_and_joint_run(app, tmp_path: Path, small_text: str) -> None:
     for planner in ("sequential", "joint"):
-        res, out = _run(app, tmp_path / planner, SMALL, "--planner", planner, "--resolution", "2")
+        res, out = _run(app, tmp_path / planner, small_text, "--planner", planner, "--resolution", "2")
         assert res.exit_code == 0, res.output
         assert (out / "plot.png").exists()
 
 
+# Each bad variant of the small world: (text to replace, replacement), applied in order.
 BAD = {
-    "overlap": SMALL.replace("center: [11.4, 4.6], radius: 1.3", "center: [11.4, 10.0], radius: 1.3"),
-    "cable": SMALL.replace("[8.0, 7.4]", "[4.3, 5.2]"),
-    "colour": SMALL.replace("kind: blue", "kind: red"),
-    "robot": SMALL.replace("start: [6.5, 8.2]", "start: [4.3, 5.6]").replace("[[6.5, 8.2]", "[[4.3, 5.6]"),
-    "unreachable": SMALL.replace("obstacles:\n", "obstacles:\n  - {id: W, kind: blue, type: polygon, "
-                                 "points: [[0.2, 0.2], [0.8, 0.2], [0.8, 15.8], [0.2, 15.8]]}\n"),
-    "cable_end": SMALL.replace("[9.5, 8.2]]", "[9.0, 8.2]]"),
+    "overlap": [("center: [11.4, 4.6], radius: 1.3", "center: [11.4, 10.0], radius: 1.3")],
+    "cable": [("[8.0, 7.4]", "[4.3, 5.2]")],
+    "colour": [("kind: blue", "kind: red")],
+    "robot": [("start: [6.5, 8.2]", "start: [4.3, 5.6]"), ("[[6.5, 8.2]", "[[4.3, 5.6]")],
+    "unreachable": [("obstacles:\n", "obstacles:\n  - {id: W, kind: blue, type: polygon, "
+                     "points: [[0.2, 0.2], [0.8, 0.2], [0.8, 15.8], [0.2, 15.8]]}\n")],
+    "cable_end": [("[9.5, 8.2]]", "[9.0, 8.2]]")],
 }
 
 
 @pytest.mark.parametrize("case", sorted(BAD))
-def test_bad_input_exits_2(app, tmp_path: Path, case: str) -> None:
-    res, out = _run(app, tmp_path, BAD[case], "--workers", "serial")
+def test_bad_input_exits_2(app, tmp_path: Path, small_text: str, case: str) -> None:
+    text = small_text
+    for old, new in BAD[case]:
+        assert old in text, (case, old)
+        text = text.replace(old, new)
+    res, out = _run(app, tmp_path, text, "--workers", "serial")
     assert res.exit_code == 2, (case, res.output)
     assert "error" in res.output and not out.exists()
 
 
-def test_bad_option_exits_2(app, tmp_path: Path) -> None:
-    res, _ = _run(app, tmp_path, SMALL, "--planner", "quantum")
+def test_bad_option_exits_2(app, tmp_path: Path, small_text: str) -> None:
+    res, _ = _run(app, tmp_path, small_text, "--planner", "quantum")
     assert res.exit_code == 2 and "--planner" in res.output
 
 
-def test_no_configuration_within_limits_exits_3(app, tmp_path: Path) -> None:
-    res, out = _run(app, tmp_path, SMALL, "--max-states", "20", "--workers", "serial")
+def test_no_configuration_within_limits_exits_3(app, tmp_path: Path, small_text: str) -> None:
+    res, out = _run(app, tmp_path, small_text, "--max-states", "20", "--workers", "serial")
     assert res.exit_code == 3, res.output
     plan = json.loads((out / "plan.json").read_text())
     # the budget, not the world, ended it: truncated (never "infeasible"), with the note to raise it
@@ -90,10 +94,8 @@ def test_schema_hook() -> None:
     assert "verification" in schema["properties"] and "schema" in schema["properties"]
 
 
-def test_geojson_world_with_cable_role(app, tmp_path: Path) -> None:
-    from test_separate_fixtures import world_from
-
-    w = world_from(SMALL)
+def test_geojson_world_with_cable_role(app, tmp_path: Path, small_world) -> None:
+    w = small_world
     feats = [{"type": "Feature", "properties": {"role": "workspace", "resolution": 1.0},
               "geometry": {"type": "Polygon", "coordinates": [[[0, 0], [16, 0], [16, 16], [0, 16], [0, 0]]]}}]
     for ob in w.obstacles:
@@ -122,10 +124,10 @@ def test_geojson_world_with_cable_role(app, tmp_path: Path) -> None:
     assert plan["cable"]["initial_h"] == ref.cable.initial_h
 
 
-def test_objects_joined_by_blocked_cells_are_infeasible_at_once(app, tmp_path: Path) -> None:
+def test_objects_joined_by_blocked_cells_are_infeasible_at_once(app, tmp_path: Path, small_text: str) -> None:
     # B4 moved within 0.2 of R1: at resolution 1 their blocked cells touch, so no cable the
     # robots drag can pass between them and the two colours cannot be separated.
-    text = SMALL.replace("center: [11.4, 4.6], radius: 1.3", "center: [7.1, 5.2], radius: 1.2")
+    text = small_text.replace("center: [11.4, 4.6], radius: 1.3", "center: [7.1, 5.2], radius: 1.2")
     res, out = _run(app, tmp_path, text, "--workers", "serial")
     assert res.exit_code == 3, res.output
     plan = json.loads((out / "plan.json").read_text())
@@ -156,7 +158,7 @@ def test_search_processes_die_with_their_parent(tmp_path: Path, sig: str) -> Non
     import subprocess
     import time
 
-    root = Path(__file__).resolve().parent.parent
+    root = Path(__file__).resolve().parents[2]
     out = tmp_path / "run"
     proc = subprocess.Popen([sys.executable, "-m", "topocli", "separate", "maps/separate/grid400.yaml",
                              "--planner", "decoupled", "--out", str(out)], cwd=root,
