@@ -6,10 +6,10 @@ from pathlib import Path
 
 import numpy as np
 
+from topocli.plots.common import draw_world, new_figure, save
+
 
 def _draw_world(ax, world, result) -> None:  # noqa: ANN001
-    from topocli.plots.common import draw_world
-
     draw_world(ax, world, np.asarray(result.reference_points, float).reshape(-1, 2), tuple(result.ray_direction))
     ax.plot(*result.start, "go", ms=6, zorder=5)
     ax.plot(*result.goal, "r*", ms=9, zorder=5)
@@ -31,8 +31,6 @@ def plot_trajectories(world, result, path: Path, color_by: str = "class") -> Non
     """
     import matplotlib.pyplot as plt
     from matplotlib.collections import LineCollection
-
-    from topocli.plots.common import new_figure, save
 
     fig, ax = new_figure(world)
     _draw_world(ax, world, result)
@@ -95,7 +93,5 @@ def plot_anytime(result, path: Path) -> None:  # noqa: ANN001
     ax.set_title(f"{result.world}: anytime cost ({result.method})", fontsize=9)
     if result.trajectories:
         ax.legend(fontsize=7)
-    from topocli.plots.common import save
-
     fig.subplots_adjust(left=0.1, right=0.97, bottom=0.13, top=0.92)
     save(fig, path, tight=False)

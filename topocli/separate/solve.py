@@ -8,6 +8,8 @@ import time
 import numpy as np
 
 from topocli.separate.conditions import final_cable_word, separates
+from topocli.separate.decoupled import plan_decoupled
+from topocli.separate.joint import plan_joint
 from topocli.separate.models import (
     CableResult,
     PairTried,
@@ -20,6 +22,7 @@ from topocli.separate.models import (
     SeparateVerification,
 )
 from topocli.separate.problem import LEFT, SIDE_NAMES, Problem, build_problem
+from topocli.separate.sequential import DEFAULT_MAX_WORDS, plan_sequential
 from topocli.separate.tighten import tighten
 from topocli.separate.verify import check_loop
 from topocli.search.classes import path_geometry
@@ -88,8 +91,6 @@ def solve(world: World, req: SeparateRequest) -> SeparateResult:
     cells: tuple[list[int], list[int]] | None = None
     final_word: tuple[int, ...] | None = None
     if req.planner == "joint":
-        from topocli.separate.joint import plan_joint
-
         out = plan_joint(problem, budget, req.joint_heuristic, req.joint_reduce_order)
         searches.append(SearchStat(name="joint", expanded=out.stats.expanded, truncated=out.stats.truncated,
                                    exhausted=out.stats.exhausted))
@@ -102,8 +103,6 @@ def solve(world: World, req: SeparateRequest) -> SeparateResult:
             notes.append("the joint planner minimises the sum of the path lengths (section 6.4.1); "
                          "--cost-order max applies to the decoupled and sequential planners")
     elif req.planner == "decoupled":
-        from topocli.separate.decoupled import plan_decoupled
-
         out = plan_decoupled(problem, req.cost_order, budget, req.workers)
         for k, st in enumerate(out.stats):
             searches.append(SearchStat(name=f"robot {k + 1}", expanded=st.expanded, truncated=st.truncated,
@@ -117,8 +116,6 @@ def solve(world: World, req: SeparateRequest) -> SeparateResult:
             cells = (out.best.b1.vertices, out.best.b2.vertices)
             words = (out.best.b1.word, out.best.b2.word)
     else:
-        from topocli.separate.sequential import DEFAULT_MAX_WORDS, plan_sequential
-
         out = plan_sequential(problem, req.cost_order, budget, max_words=req.max_words or DEFAULT_MAX_WORDS)
         counts = {0: 0, 1: 0}
         for robot, word, exp, real in out.searches:
