@@ -8,6 +8,7 @@ else that escapes is a bug (exit 1).
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any
 
 
@@ -53,11 +54,13 @@ class InputError(Exception):
 _UNION_TAGS = frozenset({"polygon", "disk"})
 
 
-def field_of(loc: tuple[Any, ...], prefix: str = "", option: bool = False) -> str:
+def field_of(loc: tuple[Any, ...], prefix: str = "", option: bool = False,
+             options: Mapping[str, str] | None = None) -> str:
     """Dotted field path of a pydantic error location, without discriminator tags.
 
     ``option=True`` spells a one-part path as a command-line option (``max_states`` becomes
-    ``--max-states``), for request models built from options.
+    ``--max-states``), for request models built from options; ``options`` names the fields
+    whose option is spelt otherwise.
 
     Examples
     --------
@@ -65,6 +68,8 @@ def field_of(loc: tuple[Any, ...], prefix: str = "", option: bool = False) -> st
     'obstacles.2.points'
     >>> field_of(("max_states",), option=True)
     '--max-states'
+    >>> field_of(("class_spec",), option=True, options={"class_spec": "--class"})
+    '--class'
     """
     parts: list[str] = []
     for i, p in enumerate(loc):
@@ -72,7 +77,7 @@ def field_of(loc: tuple[Any, ...], prefix: str = "", option: bool = False) -> st
             continue
         parts.append(str(p))
     if option and len(parts) == 1:
-        return "--" + parts[0].replace("_", "-")
+        return (options or {}).get(parts[0]) or "--" + parts[0].replace("_", "-")
     dotted = ".".join(parts)
     if prefix:
         return f"{prefix}.{dotted}" if dotted else prefix
@@ -80,7 +85,7 @@ def field_of(loc: tuple[Any, ...], prefix: str = "", option: bool = False) -> st
 
 
 def from_validation(exc: Any, *, file: str | None = None, prefix: str = "", option: bool = False,
-                    what: str = "file") -> InputError:
+                    options: Mapping[str, str] | None = None, what: str = "file") -> InputError:
     """The one translation of a pydantic ``ValidationError`` into an ``InputError``.
 
     Reports the first problem (field path, message and a fix) and how many more there are.
@@ -96,6 +101,8 @@ def from_validation(exc: Any, *, file: str | None = None, prefix: str = "", opti
         Dotted path prepended to the field (when a sub-mapping was validated).
     option
         The model was built from command-line options: name the field as ``--option``.
+    options
+        Field name -> option, for the fields whose option is not ``--field-name``.
     what
         Name of the format in the generic hint ("world", "scene", ...).
     """
@@ -104,7 +111,7 @@ def from_validation(exc: Any, *, file: str | None = None, prefix: str = "", opti
         return InputError(str(exc), file=file)
     err = errs[0]
     loc = tuple(err.get("loc", ()))
-    field = field_of(loc, prefix, option) or None
+    field = field_of(loc, prefix, option, options) or None
     kind = err.get("type", "")
     msg = str(err.get("msg", "invalid value")).removeprefix("Value error, ")
     if kind == "extra_forbidden":

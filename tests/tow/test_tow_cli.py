@@ -7,7 +7,7 @@ import json
 import pytest
 from tow_cli_helpers import MAPS, run
 
-from topocli.commands import common, tow
+from topocli.commands import tow
 
 
 def test_ground_run_folder(app, tmp_path):
@@ -32,11 +32,6 @@ def test_ground_goal_json(app, tmp_path):
     assert res["mode"] == "plan" and res["plan"]["final_error_xy"] <= 0.05
 
 
-# Until the cli branch's execute (exit codes from topocli.result) is merged, this branch's execute
-# counts "truncated" as a success (exit 0); the contract says exit 3.
-_OLD_EXECUTE = "truncated" in getattr(common, "OK_STATUSES", ())
-
-
 def test_unreachable_tolerance_is_truncated_with_folder(app, tmp_path):
     out = tmp_path / "p"
     scene = tmp_path / "strict.yaml"
@@ -44,7 +39,7 @@ def test_unreachable_tolerance_is_truncated_with_folder(app, tmp_path):
                      "  - {anchor: [0.3, 0], cable_length: 0.5}\nsimulation: {dt: 0.1}\n"
                      "goal: {pose: [2, 1, 0.5], tolerance_theta: 1.0e-12}\n")
     r = run(app, "tow", "ground", scene, "--out", out, "--no-plot")
-    assert r.exit_code == (0 if _OLD_EXECUTE else 3), r.output
+    assert r.exit_code == 3, r.output  # truncated: no complete answer
     res = json.loads((out / "plan.json").read_text())
     assert res["status"] == "truncated" and res["reason"] == "not_converged"
 

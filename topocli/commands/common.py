@@ -69,6 +69,27 @@ def check_positive(value: float | None, option: str, *, allow_zero: bool = False
         raise InputError(f"must be {need}, got {value!r}", field=option)
 
 
+def world_inputs(world_file: Path) -> list[Path]:
+    """The input files of a run: the world (or scene) file and, for a map_server YAML, its image
+    (copied into the run folder and hashed in the manifest).
+
+    A file that cannot be read or parsed here is left to the loader to report (exit 2).
+    """
+    files = [world_file]
+    if world_file.suffix.lower() in (".yaml", ".yml") and world_file.is_file():
+        import yaml  # lazy: `topocli --help` must not pay for it
+
+        try:
+            data = yaml.safe_load(world_file.read_text(encoding="utf-8"))
+        except Exception:  # noqa: BLE001 - the loader reports real problems (YAML errors, recursion...)
+            return files
+        if isinstance(data, dict) and isinstance(data.get("image"), str):
+            image = world_file.parent / data["image"]
+            if image.is_file():
+                files.append(image)
+    return files
+
+
 class Progress:
     """A one-line progress display on stderr, only when stderr is a terminal.
 

@@ -17,7 +17,7 @@ from typing import Any, Optional
 import typer
 
 from topocli.commands.common import (NO_PLOT_HELP, Progress, background, check_positive, execute, fail,
-                                     interrupted, parse_point, plots_disabled)
+                                     interrupted, parse_point, plots_disabled, world_inputs)
 from topocli.errors import InputError, from_validation
 
 MAX_GRID_SIDE = 5000  # cells; search.classes.build_graph refuses finer grids the same way
@@ -93,7 +93,7 @@ def classes(
             result = find_classes(world, req, progress=bar.update if bar.active else None)
         return result, {"plot.png": lambda p: _plot_classes(result, world, p)}
 
-    execute("classes", compute, inputs=_inputs(world_file), out=out, json_out=json_out, plot=not no_plot,
+    execute("classes", compute, inputs=world_inputs(world_file), out=out, json_out=json_out, plot=not no_plot,
             options={"k": k, "invariant": invariant, "max_cost": max_cost, "no_repeat": no_repeat,
                      "max_states": max_states, "class": target, "exclude": list(exclude),
                      "resolution": resolution, "connectivity": connectivity, "start": start, "goal": goal,
@@ -122,23 +122,6 @@ def _plot_classes(result: Any, world: Any, path: Path) -> None:
     from topocli.plots.classes import plot_classes  # lazy: matplotlib only when a plot is drawn
 
     plot_classes(result, world, path)
-
-
-def _inputs(world_file: Path) -> list[Path]:
-    """The world file and, for a map_server YAML, its image."""
-    files = [world_file]
-    if world_file.suffix.lower() in (".yaml", ".yml") and world_file.is_file():
-        try:
-            import yaml
-
-            data = yaml.safe_load(world_file.read_text(encoding="utf-8"))
-            if isinstance(data, dict) and isinstance(data.get("image"), str):
-                image = (world_file.parent / data["image"])
-                if image.is_file():
-                    files.append(image)
-        except Exception:  # noqa: BLE001 - the loader reports real problems
-            pass
-    return files
 
 
 def signature_notes(world: Any, pts: Any) -> list[str]:
@@ -170,7 +153,7 @@ def path_signature_in_world(world: Any, pts: Any):  # noqa: ANN201 - (PathSignat
     """
     import numpy as np
 
-    from topocli.search.graph import _clear_ref_points
+    from topocli.search.graph import clear_ref_points
     from topocli.topology.exact import cross_sign
     from topocli.topology.rays import RaySet
     from topocli.topology.signature import polyline_signature
@@ -189,8 +172,8 @@ def path_signature_in_world(world: Any, pts: Any):  # noqa: ANN201 - (PathSignat
                                  field="--path", hint="move the path off that point, or set the obstacle's "
                                                       "ref_point elsewhere inside it")
     try:
-        points, moves = _clear_ref_points(original, world, pts, world.ray_direction,
-                                          world.default_resolution())
+        points, moves = clear_ref_points(original, world, pts, world.ray_direction,
+                                         world.default_resolution())
         rays = RaySet(points, world.ray_direction)
     except ValueError as exc:
         raise InputError(str(exc), field="obstacles.ref_point", hint="set ref_point") from None

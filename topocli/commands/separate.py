@@ -11,7 +11,7 @@ from typing import Optional
 import typer
 from pydantic import BaseModel
 
-from topocli.commands.common import execute
+from topocli.commands.common import execute, world_inputs
 from topocli.errors import InputError
 
 PLANNERS = ("joint", "decoupled", "sequential")
@@ -70,7 +70,7 @@ def separate(
 
         return result, {"plot.png": render}
 
-    execute("separate", compute, inputs=[world_file] if world_file.is_file() else [], out=out, json_out=json_out,
+    execute("separate", compute, inputs=world_inputs(world_file), out=out, json_out=json_out,
             options={"planner": planner, "cost_order": cost_order, "enclose": enclose, "resolution": resolution,
                      "max_states": max_states, "max_words": max_words, "workers": workers})
 

@@ -12,8 +12,8 @@ from typing import Any, Optional
 import typer
 from pydantic import BaseModel, ValidationError
 
-from topocli.commands.common import execute, parse_floats
-from topocli.errors import InputError
+from topocli.commands.common import execute, parse_floats, world_inputs
+from topocli.errors import InputError, from_validation
 
 tow_app = typer.Typer(name="tow", help="Tow a payload with ground robots or carry it with aerial "
                       "robots (thesis chapter 5).", no_args_is_help=True)
@@ -62,9 +62,7 @@ def ground(
             req = GroundRequest(goal=parse_floats(goal, "--goal", 3) if goal is not None else None,
                                 tolerance=tolerance, dt=dt, max_steps=max_steps)
         except ValidationError as exc:
-            err = exc.errors()[0]
-            option = "--" + str(err["loc"][0]).replace("_", "-")
-            raise InputError(f"{err['msg']} (got {err.get('input')!r})", field=option) from None
+            raise from_validation(exc, option=True) from None
         sc = load_scene(scene, GroundScene)
         # elapsed time only: Progress counts "states expanded", not time steps (TODO(lead): a unit)
         with Progress("simulating"):
@@ -74,7 +72,7 @@ def ground(
                 raise err.with_file(str(scene)) from None
         return result, (_ground_plots(result) if plot else {})
 
-    execute("tow-ground", compute, inputs=[scene], out=out, json_out=json_out,
+    execute("tow-ground", compute, inputs=world_inputs(scene), out=out, json_out=json_out,
             options={"goal": goal, "tolerance": tolerance, "dt": dt, "max_steps": max_steps, "plot": plot})
 
 
@@ -97,7 +95,7 @@ def aerial(
         result = solve(load_scene(scene, AerialScene), AerialRequest(seed=seed))
         return result, (_aerial_plots(result) if plot else {})
 
-    execute("tow-aerial", compute, inputs=[scene], out=out, json_out=json_out, seed=seed,
+    execute("tow-aerial", compute, inputs=world_inputs(scene), out=out, json_out=json_out, seed=seed,
             options={"seed": seed, "plot": plot})
 
 

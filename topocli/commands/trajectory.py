@@ -8,9 +8,8 @@ from typing import Optional
 import typer
 from pydantic import BaseModel
 
-from topocli.commands.common import execute, parse_point
-from topocli.commands.core import _inputs as world_inputs  # TODO(lead): move to commands/common.py
-from topocli.errors import InputError
+from topocli.commands.common import execute, parse_point, world_inputs
+from topocli.errors import from_validation
 
 
 def schemas() -> dict[str, type[BaseModel]]:
@@ -76,10 +75,7 @@ def register(app: typer.Typer) -> None:
                     goal_vel=parse_point(goal_vel, "--goal-vel"), invariant=invariant, allow_loops=allow_loops,
                     resolution=resolution, vehicle=vehicle, wheelbase=wheelbase, seed=seed)
             except ValidationError as exc:
-                err = exc.errors()[0]
-                option = "--" + str(err["loc"][0]).replace("_", "-").replace("class-spec", "class")
-                hint = "give finite numbers" if err["type"] == "finite_number" else None
-                raise InputError(f"{err['msg']} (got {err.get('input')!r})", field=option, hint=hint) from None
+                raise from_validation(exc, option=True, options={"class_spec": "--class"}) from None
             result = solve(w, req)
 
             def render(path: Path) -> None:

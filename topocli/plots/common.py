@@ -38,6 +38,21 @@ def new_figure(world: World, size: float = 7.0, legend_width: float = 0.0) -> tu
     return fig, ax
 
 
+def polygon_path(points: Any, holes: Any = ()) -> Any:
+    """A matplotlib Path of a polygon with holes: the exterior counter-clockwise and each hole
+    clockwise, so that the holes stay empty under either fill rule."""
+    from matplotlib.path import Path
+
+    rings = []
+    for k, ring in enumerate([points, *holes]):
+        xy = np.asarray(ring, dtype=float)
+        area2 = float(np.dot(xy[:, 0], np.roll(xy[:, 1], -1)) - np.dot(xy[:, 1], np.roll(xy[:, 0], -1)))
+        if (area2 < 0) == (k == 0):  # exterior clockwise or hole counter-clockwise: reverse it
+            xy = xy[::-1]
+        rings.append(Path(np.vstack([xy, xy[:1]]), closed=True))
+    return Path.make_compound_path(*rings)
+
+
 def draw_world(ax: Any, world: World, ref_points: np.ndarray | None = None,
                direction: tuple[float, float] | None = None, label_rays: bool = True) -> None:
     """Draw the raster (if any), the obstacles, and each reference point with its ray.
@@ -45,7 +60,7 @@ def draw_world(ax: Any, world: World, ref_points: np.ndarray | None = None,
     A grid map is drawn as its raster only, once, at the map's own resolution (one image; the
     hole polygons traced from it would add nothing visible and cost one patch per hole).
     """
-    from matplotlib.patches import Circle, Polygon
+    from matplotlib.patches import Circle, PathPatch
 
     raster = world.raster
     if raster is not None:
@@ -59,8 +74,8 @@ def draw_world(ax: Any, world: World, ref_points: np.ndarray | None = None,
         if isinstance(ob, DiskObstacle):
             patch = Circle(ob.center, ob.radius, facecolor=colour, alpha=0.55, edgecolor="black", lw=0.6)
         else:
-            patch = Polygon(np.asarray(ob.points), closed=True, facecolor=colour, alpha=0.55,
-                            edgecolor="black", lw=0.6)
+            patch = PathPatch(polygon_path(ob.points, ob.holes), facecolor=colour, alpha=0.55,
+                              edgecolor="black", lw=0.6)
         ax.add_patch(patch)
     if ref_points is None or len(ref_points) == 0:
         return

@@ -143,12 +143,36 @@ def _allowed_moves(free: np.ndarray, connectivity: int) -> np.ndarray:
     return mask.ravel()
 
 
-def _clear_ref_points(world_points: np.ndarray, world, vertices: np.ndarray, direction,
-                      resolution: float) -> tuple[np.ndarray, list[RefPointMove]]:
+def clear_ref_points(world_points: np.ndarray, world, vertices: np.ndarray, direction,
+                     resolution: float) -> tuple[np.ndarray, list[RefPointMove]]:
     """Move reference points so that no vertex lies on a ray and no two rays share a line.
 
     Candidates are tried across the ray direction at irrational-looking fractions of a cell,
-    alternating sides, and must stay inside their obstacle.
+    alternating sides, and must stay inside their obstacle. Used by the graph build (grid
+    vertices) and by `signature` (a polyline's vertices).
+
+    Parameters
+    ----------
+    world_points
+        (n, 2) reference points, one per obstacle of ``world`` (not modified).
+    world
+        The World whose obstacles the moved points must stay inside.
+    vertices
+        (m, 2) points no ray may pass through.
+    direction
+        The rays' direction.
+    resolution
+        Length scale of the moves (a grid cell).
+
+    Returns
+    -------
+    (points, moves)
+        The moved points and one ``RefPointMove`` per moved point.
+
+    Raises
+    ------
+    ValueError
+        A point cannot be moved off the vertices within its obstacle.
     """
     points = world_points.copy()
     moves: list[RefPointMove] = []
@@ -218,7 +242,7 @@ def build_grid_graph(world, occupancy: Occupancy, connectivity: int = 8) -> Grid
     r = occupancy.resolution
     free_idx = np.nonzero(free.ravel())[0]
     vertex_xy = np.stack([x0 + (free_idx % nx + 0.5) * r, y0 + (free_idx // nx + 0.5) * r], axis=1)
-    points, moves = _clear_ref_points(reference_points(world), world, vertex_xy,
+    points, moves = clear_ref_points(reference_points(world), world, vertex_xy,
                                       world.ray_direction, r)
     rays = RaySet(points, world.ray_direction)
     # Letters of the four "forward" directions (0, 1, 4, 5), all at once, mirrored for the others.

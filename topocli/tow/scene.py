@@ -14,7 +14,7 @@ from typing import TypeVar
 
 from pydantic import BaseModel, ValidationError
 
-from topocli.errors import InputError
+from topocli.errors import InputError, from_validation
 from topocli.world.geometry import check_point, check_polygon
 from topocli.world.model import DiskObstacle, Obstacle
 
@@ -76,25 +76,7 @@ def load_scene(path: Path, model: type[M]) -> M:
     except InputError as err:  # raised by a model validator through the geometry validator
         raise err.with_file(str(path)) from None
     except ValidationError as exc:
-        raise _input_error(exc, str(path)) from None
+        raise from_validation(exc, file=str(path), what="scene") from None
     except (ValueError, TypeError, ArithmeticError) as exc:  # a validator's arithmetic on odd values
         raise InputError(f"invalid scene ({exc})", file=str(path)) from None
     return scene
-
-
-def _input_error(exc: ValidationError, file: str) -> InputError:
-    err = exc.errors()[0]
-    loc = ".".join(str(p) for p in err["loc"]) or None
-    msg = str(err["msg"]).removeprefix("Value error, ")
-    hint = None
-    if err["type"] == "extra_forbidden":
-        msg = "unknown field"
-        hint = "remove it or check its spelling (the schema is in schemas/)"
-    elif err["type"] == "missing":
-        hint = "add this required field"
-    elif err["type"] == "finite_number":
-        hint = "replace NaN/Inf by a finite number"
-    more = len(exc.errors()) - 1
-    if more:
-        msg += f" (and {more} more problem{'s' if more > 1 else ''})"
-    return InputError(msg, file=file, field=loc, hint=hint)

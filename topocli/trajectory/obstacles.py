@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from topocli.errors import InputError
+from topocli.world.geometry import check_polygon
 from topocli.world.model import DiskObstacle, PolygonObstacle, World
 
 
@@ -84,10 +85,9 @@ def convex_obstacles(world: World) -> tuple[list[ConvexObstacle], list[str]]:
             hulls.append(shapely.Point(c).buffer(ob.radius, quad_segs=64))
             continue
         assert isinstance(ob, PolygonObstacle)
-        poly = shapely.Polygon(ob.points)
-        if not poly.is_valid or poly.area <= 0:
-            raise InputError(f"polygon {ob.id!r} is not simple", field=f"obstacles.{i}.points",
-                             hint="list the vertices of a simple polygon in order")
+        # The one polygon validator (holes included): a hole makes the obstacle non-convex, so
+        # its hull (which fills the hole) is used and said so.
+        poly = check_polygon(ob.points, file=None, field=f"obstacles.{i}.points", holes=ob.holes)
         hull = poly.convex_hull
         nonconvex = hull.area - poly.area > 1e-9 * max(hull.area, 1e-12)
         ring = np.asarray(shapely.geometry.polygon.orient(hull, 1.0).exterior.coords)[:-1]

@@ -9,10 +9,10 @@ from typing import Any
 
 from pydantic import ValidationError
 
-from topocli.errors import InputError
+from topocli.errors import InputError, from_validation
 from topocli.world.geometry import check_obstacles
 from topocli.world.model import DiskObstacle, Grid, PolygonObstacle, Robot, World, Workspace
-from topocli.world.reading import position, positions, validation_error
+from topocli.world.reading import position, positions
 
 Point = tuple[float, float]
 
@@ -110,7 +110,7 @@ def load_geojson(path: Path, data: Any) -> World:
                                      field=f"{fp}.geometry.type",
                                      hint="split a MultiPolygon into one Polygon feature per part")
             except ValidationError as exc:
-                raise validation_error(exc, path, prefix=f"{fp}.properties") from None
+                raise from_validation(exc, file=str(path), what="world", prefix=f"{fp}.properties") from None
             obstacles.append(ob)
             ob_fields.append([f"{cfield}.{k}" for k in range(len(coords))] if gtype == "Polygon" else [cfield])
         elif role in ("start", "goal"):
@@ -150,7 +150,8 @@ def load_geojson(path: Path, data: Any) -> World:
         try:
             robot_models.append(Robot(**rec))
         except ValidationError as exc:
-            raise validation_error(exc, path, prefix=f"{robot_fields[rid]}.properties") from None
+            raise from_validation(exc, file=str(path), what="world",
+                                  prefix=f"{robot_fields[rid]}.properties") from None
 
     kwargs: dict[str, Any] = {"workspace": workspace, "obstacles": obstacles, "robots": robot_models,
                               "cable": cable, "name": path.stem}
@@ -172,8 +173,8 @@ def load_geojson(path: Path, data: Any) -> World:
         key = str(loc[0]) if loc else ""
         if key in where:
             parent = where[key].rpartition(".")[0]
-            raise validation_error(exc, path, prefix=parent) from None
-        raise validation_error(exc, path) from None
+            raise from_validation(exc, file=str(path), what="world", prefix=parent) from None
+        raise from_validation(exc, file=str(path), what="world") from None
     check_obstacles(world, file=str(path), fields=ob_fields)
     return world
 

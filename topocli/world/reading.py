@@ -1,5 +1,6 @@
-"""What every world reader shares: reading and parsing the file, and turning pydantic's
-errors and malformed positions into one ``InputError`` naming the file and the field."""
+"""What every world reader shares: reading and parsing the file, and turning malformed positions
+into one ``InputError`` naming the file and the field (pydantic's errors go through
+``topocli.errors.from_validation``)."""
 
 from __future__ import annotations
 
@@ -9,7 +10,6 @@ from pathlib import Path
 from typing import Any
 
 import yaml
-from pydantic import BaseModel, ValidationError
 
 from topocli.errors import InputError
 from topocli.world.geometry import check_point
@@ -48,51 +48,6 @@ def parse_yaml(path: Path, text: str) -> Any:
         problem = getattr(exc, "problem", None) or str(exc)
         raise InputError(f"YAML syntax error{where}: {problem}", file=str(path),
                          hint="fix the YAML syntax: indentation, colons, quotes") from None
-
-
-def _loc_to_field(loc: tuple[Any, ...], prefix: str = "") -> str:
-    """Dotted field path of a pydantic error location, without discriminator tags."""
-    parts: list[str] = []
-    for i, p in enumerate(loc):
-        # A discriminated union adds its tag ('polygon', 'disk') after the list index.
-        if i > 0 and isinstance(loc[i - 1], int) and p in ("polygon", "disk") and i + 1 < len(loc):
-            continue
-        parts.append(str(p))
-    dotted = ".".join(parts)
-    if prefix:
-        return f"{prefix}.{dotted}" if dotted else prefix
-    return dotted
-
-
-def validation_error(exc: ValidationError, path: Path, prefix: str = "",
-                      model: type[BaseModel] | None = None) -> InputError:
-    """Turn a pydantic ValidationError into one InputError (the first problem, and a count)."""
-    errs = exc.errors(include_url=False)
-    err = errs[0]
-    field = _loc_to_field(tuple(err["loc"]), prefix) or None
-    kind = err["type"]
-    msg = err["msg"]
-    if msg.startswith("Value error, "):
-        msg = msg[len("Value error, "):]
-    hint: str | None
-    if kind == "extra_forbidden":
-        name = str(err["loc"][-1]) if err["loc"] else "?"
-        msg = f"unknown field {name!r}"
-        hint = "remove it or fix its spelling; `topocli schema` lists the allowed fields"
-    elif kind == "missing":
-        hint = "add this field"
-    elif kind == "union_tag_not_found":
-        msg = "obstacle has no 'type'"
-        hint = "add `type: polygon` with points, or `type: disk` with center and radius"
-    elif kind == "union_tag_invalid":
-        hint = "type must be polygon or disk"
-    elif kind in ("greater_than", "greater_than_equal", "less_than", "less_than_equal"):
-        hint = f"got {err.get('input')!r}"
-    else:
-        hint = "see `topocli schema` for the world format"
-    if len(errs) > 1:
-        msg += f" (and {len(errs) - 1} more problem{'s' if len(errs) > 2 else ''})"
-    return InputError(msg, file=str(path), field=field, hint=hint)
 
 
 def is_number(v: Any) -> bool:

@@ -7,10 +7,9 @@ from typing import Any
 
 from pydantic import ValidationError
 
-from topocli.errors import InputError
+from topocli.errors import InputError, from_validation
 from topocli.world.geometry import check_obstacles
 from topocli.world.model import World
-from topocli.world.reading import validation_error
 
 
 def world_from_mapping(path: Path, data: Any) -> World:
@@ -23,7 +22,7 @@ def world_from_mapping(path: Path, data: Any) -> World:
     try:
         world = World.model_validate(data)
     except ValidationError as exc:
-        raise validation_error(exc, path) from None
+        raise from_validation(exc, file=str(path), what="world") from None
     check_obstacles(world, file=str(path))
     return world
 
