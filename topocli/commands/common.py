@@ -69,6 +69,17 @@ def check_positive(value: float | None, option: str, *, allow_zero: bool = False
         raise InputError(f"must be {need}, got {value!r}", field=option)
 
 
+MAX_COUNT = 2**53
+"""Largest count option (``-k``, budgets) accepted: the searches keep counts in 64-bit ints."""
+
+
+def check_count(value: int | None, option: str, minimum: int = 1) -> None:
+    """Refuse a count option below ``minimum`` or above ``MAX_COUNT``; ``None`` (not given) passes."""
+    if value is not None and not (minimum <= value <= MAX_COUNT):
+        raise InputError(f"must be an integer from {minimum} to 2^53, got {value}", field=option,
+                         hint="a budget that large is no budget: leave the option out for the default")
+
+
 def world_inputs(world_file: Path) -> list[Path]:
     """The input files of a run: the world (or scene) file and, for a map_server YAML, its image
     (copied into the run folder and hashed in the manifest).

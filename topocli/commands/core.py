@@ -16,7 +16,7 @@ from typing import Any, Optional
 
 import typer
 
-from topocli.commands.common import (NO_PLOT_HELP, Progress, background, check_positive, execute, fail,
+from topocli.commands.common import (NO_PLOT_HELP, Progress, background, check_count, check_positive, execute, fail,
                                      interrupted, parse_point, plots_disabled, world_inputs)
 from topocli.errors import InputError, from_validation
 
@@ -73,6 +73,8 @@ def classes(
             raise InputError(f"connectivity {connectivity} is not 4 or 8", field="--connectivity")
         check_positive(resolution, "--resolution")
         check_positive(min_area, "--min-obstacle-area", allow_zero=True)
+        check_count(k, "-k")
+        check_count(max_states, "--max-states")
         if max_cost is not None and not (max_cost > 0):  # NaN fails too; +inf means no bound
             raise InputError(f"must be a number > 0, got {max_cost!r}", field="--max-cost")
         check_class_option(target)

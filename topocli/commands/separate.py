@@ -11,7 +11,7 @@ from typing import Optional
 import typer
 from pydantic import BaseModel
 
-from topocli.commands.common import execute, world_inputs
+from topocli.commands.common import check_count, check_positive, execute, world_inputs
 from topocli.errors import InputError
 
 PLANNERS = ("joint", "decoupled", "sequential")
@@ -38,7 +38,18 @@ def separate(
     """Optimal robot paths that carry the cable into a separating configuration."""
     # SIGTERM ends the run like Ctrl-C: the search processes are stopped and no partial run
     # folder is left (the default action would kill this process with its clean-up undone).
-    signal.signal(signal.SIGTERM, _interrupt)
+    previous = signal.signal(signal.SIGTERM, _interrupt)
+    try:
+        _run_separate(world_file, planner, cost_order, enclose, resolution, max_states, max_words, workers,
+                      out, json_out)
+    finally:  # a caller that runs the command in-process (tests, notebooks) keeps its own handler
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _run_separate(world_file: Path, planner: str, cost_order: str, enclose: str, resolution: float | None,
+                  max_states: int | None, max_words: int | None, workers: str, out: Path | None,
+                  json_out: bool) -> None:
+    """The command's body: check the options, load the world, solve, write the run folder."""
 
     def compute():
         from topocli.separate.models import SeparateRequest
@@ -50,11 +61,9 @@ def separate(
                                      ("--workers", workers, ("processes", "threads", "serial"))):
             if value not in allowed:
                 raise InputError(f"unknown value {value!r}", field=name, hint=" | ".join(allowed))
-        if resolution is not None and resolution <= 0:
-            raise InputError("resolution must be positive", field="--resolution")
-        for name, value in (("--max-states", max_states), ("--max-words", max_words)):
-            if value is not None and value < 1:
-                raise InputError(f"{name[2:]} must be at least 1", field=name, hint="give a positive budget")
+        check_positive(resolution, "--resolution")  # NaN and Inf too
+        check_count(max_states, "--max-states")
+        check_count(max_words, "--max-words")
         world = load_world(world_file)
         req = SeparateRequest(planner=planner, cost_order=cost_order, enclose=enclose, resolution=resolution,
                               max_states=max_states, max_words=max_words, workers=workers)

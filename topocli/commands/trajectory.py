@@ -8,7 +8,7 @@ from typing import Optional
 import typer
 from pydantic import BaseModel
 
-from topocli.commands.common import execute, parse_point, world_inputs
+from topocli.commands.common import check_count, execute, parse_point, world_inputs
 from topocli.errors import from_validation
 
 
@@ -65,6 +65,8 @@ def register(app: typer.Typer) -> None:
 
             from topocli.world.load import load_world
 
+            check_count(k, "-k")
+            check_count(segments, "--segments")
             w = load_world(world)
             try:
                 req = TrajectoryRequest(
