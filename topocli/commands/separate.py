@@ -13,7 +13,7 @@ import typer
 if TYPE_CHECKING:  # pydantic is imported by the commands that run, not by `--help`
     from pydantic import BaseModel
 
-from topocli.commands.common import execute
+from topocli.commands.common import check_count, check_positive, execute, world_inputs
 from topocli.errors import InputError
 
 PLANNERS = ("joint", "decoupled", "sequential")
@@ -60,7 +60,7 @@ def separate(
                   "c_v": c_v, "c_s": c_s, "mu": mu}
     # SIGTERM ends the run like Ctrl-C: the search processes are stopped and no partial run
     # folder is left (the default action would kill this process with its clean-up undone).
-    signal.signal(signal.SIGTERM, _interrupt)
+    previous = signal.signal(signal.SIGTERM, _interrupt)
 
     def compute():
         from topocli.separate.models import SeparateRequest
@@ -72,11 +72,9 @@ def separate(
                                      ("--workers", workers, ("processes", "threads", "serial"))):
             if value not in allowed:
                 raise InputError(f"unknown value {value!r}", field=name, hint=" | ".join(allowed))
-        if resolution is not None and resolution <= 0:
-            raise InputError("resolution must be positive", field="--resolution")
-        for name, value in (("--max-states", max_states), ("--max-words", max_words)):
-            if value is not None and value < 1:
-                raise InputError(f"{name[2:]} must be at least 1", field=name, hint="give a positive budget")
+        check_positive(resolution, "--resolution")  # NaN and Inf too
+        check_count(max_states, "--max-states")
+        check_count(max_words, "--max-words")
         sim_opts = _simulate_options(sim_values) if simulate else None
         if animate and not simulate:
             raise InputError("--animate animates a simulation", field="--animate", hint="add --simulate")
@@ -112,10 +110,13 @@ def separate(
             return result, {"plot.png": render}
         return result, {"plan.png": render, **_simulation_outputs(result, world, traj, animate)}
 
-    execute("separate", compute, inputs=[world_file] if world_file.is_file() else [], out=out, json_out=json_out,
-            options={"planner": planner, "cost_order": cost_order, "enclose": enclose, "resolution": resolution,
-                     "max_states": max_states, "max_words": max_words, "workers": workers,
-                     **({"simulate": True, "animate": animate, **sim_values} if simulate else {})})
+    try:
+        execute("separate", compute, inputs=world_inputs(world_file), out=out, json_out=json_out,
+                options={"planner": planner, "cost_order": cost_order, "enclose": enclose, "resolution": resolution,
+                         "max_states": max_states, "max_words": max_words, "workers": workers,
+                         **({"simulate": True, "animate": animate, **sim_values} if simulate else {})})
+    finally:  # a caller that runs the command in-process (tests, notebooks) keeps its own handler
+        signal.signal(signal.SIGTERM, previous)
 
 
 def _simulate_options(values: dict):

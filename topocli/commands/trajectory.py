@@ -10,9 +10,9 @@ import typer
 if TYPE_CHECKING:  # pydantic is imported by the commands that run, not by `--help`
     from pydantic import BaseModel
 
-from topocli.commands.common import NO_PLOT_HELP, background, execute, parse_point, plots_disabled
-from topocli.commands.core import _inputs as world_inputs  # TODO(lead): move to commands/common.py
-from topocli.errors import InputError
+from topocli.commands.common import (NO_PLOT_HELP, background, check_count, execute, parse_point, plots_disabled,
+                                     world_inputs)
+from topocli.errors import from_validation
 
 
 def schemas() -> dict[str, type[BaseModel]]:
@@ -69,6 +69,8 @@ def register(app: typer.Typer) -> None:
 
             from topocli.world.load import load_world
 
+            check_count(k, "-k")
+            check_count(segments, "--segments")
             w = load_world(world)
             try:
                 req = TrajectoryRequest(
@@ -79,10 +81,7 @@ def register(app: typer.Typer) -> None:
                     goal_vel=parse_point(goal_vel, "--goal-vel"), invariant=invariant, allow_loops=allow_loops,
                     resolution=resolution, vehicle=vehicle, wheelbase=wheelbase, seed=seed)
             except ValidationError as exc:
-                err = exc.errors()[0]
-                option = "--" + str(err["loc"][0]).replace("_", "-").replace("class-spec", "class")
-                hint = "give finite numbers" if err["type"] == "finite_number" else None
-                raise InputError(f"{err['msg']} (got {err.get('input')!r})", field=option, hint=hint) from None
+                raise from_validation(exc, option=True, options={"class_spec": "--class"}) from None
             if not no_plot and not plots_disabled():
                 from topocli.plots.common import preload
 
