@@ -105,11 +105,20 @@ def test_no_function_level_import_hides_a_cycle() -> None:
     assert hidden == []
 
 
+# Lazy imports kept on purpose, for start-up time (issue 10), each with its reason.
+START_UP_LAZY = {
+    # the grid readers pull in scipy.ndimage; `validate` on a YAML world must not pay for it
+    ("topocli.world.load", "topocli.world.movingai"),
+    ("topocli.world.load", "topocli.world.map_server"),
+}
+
+
 @pytest.mark.parametrize("pkg", ["topology", "world", "trajectory", "tow", "separate"])
 def test_library_packages_import_their_siblings_at_module_level(pkg: str) -> None:
     """The algorithm packages have no start-up concern: every topocli import is at the top."""
     _, lazy = _graph()
-    found = {m: imports for m, imports in lazy.items() if m.startswith(f"topocli.{pkg}.") and imports}
+    found = {m: kept for m, imports in lazy.items() if m.startswith(f"topocli.{pkg}.")
+             and (kept := [(t, line) for t, line in imports if (m, t) not in START_UP_LAZY])}
     assert found == {}
 
 
