@@ -114,3 +114,13 @@ def test_non_finite_velocities_are_bad_input(tmp_path: Path) -> None:
         r = CliRunner().invoke(_app(), ["plan-trajectory", w, "--class", "[0,0]", option, value, "--out", str(out)])
         assert r.exit_code == 2, (option, value, r.output)
         assert option in r.output and not out.exists()
+
+
+def test_more_segments_than_the_guide_allows_is_bad_input(tmp_path: Path) -> None:
+    # Was a ValueError traceback (exit 1) from the corridor's guide split.
+    out = tmp_path / "run"
+    r = CliRunner().invoke(_app(), ["plan-trajectory", str(MAPS / "fig3_6.yaml"), "--class", "[0,0]",
+                                    "--segments", "100000", "--no-plot", "--out", str(out)])
+    assert r.exit_code == 2, r.output
+    assert "--segments" in r.output and "more than this class's guide path" in r.output
+    assert not out.exists()

@@ -194,6 +194,10 @@ def _greedy_pieces(pts: np.ndarray, sep: _Separator, need: float) -> list[tuple[
     return pieces
 
 
+class GuideTooShort(ValueError):
+    """A guide path with too few vertices for the number of segments asked for."""
+
+
 def _split_to(pts: np.ndarray, pieces: list[tuple[int, int]], n: int) -> list[tuple[int, int]]:
     seg = np.linalg.norm(np.diff(pts, axis=0), axis=1)
     csum = np.concatenate([[0.0], np.cumsum(seg)])
@@ -202,7 +206,7 @@ def _split_to(pts: np.ndarray, pieces: list[tuple[int, int]], n: int) -> list[tu
         lengths = [csum[b] - csum[a] if b - a >= 2 else -1.0 for a, b in pieces]
         i = int(np.argmax(lengths))
         if lengths[i] < 0:
-            raise ValueError("the guide is too short to cut into that many segments")
+            raise GuideTooShort(f"its {len(pts)} vertices give at most {len(pts) - 1} pieces")
         a, b = pieces[i]
         mid_len = 0.5 * (csum[a] + csum[b])
         m = int(np.clip(np.searchsorted(csum, mid_len), a + 1, b - 1))

@@ -29,7 +29,7 @@ from topocli.topology.rays import RaySet
 from topocli.trajectory.bernstein import to_monomial
 from topocli.trajectory.check import sample, verify
 from topocli.trajectory.context import ClassSolution, Context
-from topocli.trajectory.corridor import build_corridor, cut_guide, regions_around
+from topocli.trajectory.corridor import GuideTooShort, build_corridor, cut_guide, regions_around
 from topocli.trajectory.flat import feedforward
 from topocli.trajectory.homotopy_words import solve_homotopy
 from topocli.trajectory.miqp import solve_miqp
@@ -299,7 +299,11 @@ def _guided_start(ctx: Context, guide: np.ndarray, face_normals: list[np.ndarray
             f"(the guide crosses the obstacles' face lines m = {m} times, r = {req.order})",
             hint=f"use --segments {need} or more")
     ns = req.segments if req.segments is not None else max(6, need)
-    corridor = build_corridor(cut, ctx.obstacles, ctx.world.workspace, delta, ns)
+    try:
+        corridor = build_corridor(cut, ctx.obstacles, ctx.world.workspace, delta, ns)
+    except GuideTooShort as err:
+        raise _SegmentsError(f"{ns} segment(s) are more than this class's guide path can be cut into ({err})",
+                             hint="use fewer --segments") from None
     qp = CorridorQP(corridor.regions, ctx.bc, req.degree, req.order, ctx.continuity)
     best = qp.solve(initial_durations(corridor.piece_lengths(), req.tf, req.order), gradient=True)
     if best.status != "optimal" or best.control is None:
