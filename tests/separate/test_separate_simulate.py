@@ -16,7 +16,7 @@ from topocli.separate.solve import solve
 from topocli.topology.homology import winding_numbers
 from topocli.world.load import load_world
 
-MAPS = Path(__file__).resolve().parents[1] / "maps" / "separate"
+MAPS = Path(__file__).resolve().parents[2] / "maps" / "separate"
 
 
 @pytest.fixture(scope="module")

@@ -13,7 +13,7 @@ from typer.testing import CliRunner
 
 from topocli.commands import separate as cmd
 
-MAPS = Path(__file__).resolve().parents[1] / "maps" / "separate"
+MAPS = Path(__file__).resolve().parents[2] / "maps" / "separate"
 
 
 @pytest.fixture(scope="module")

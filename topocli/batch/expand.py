@@ -150,9 +150,9 @@ def _products(spec: JobSpec) -> list[dict[str, Any]]:
 
 def file_inputs(world: Path) -> list[Path]:
     """The files a run on ``world`` reads (a map_server YAML's image too): hashed into the id."""
-    from topocli.commands.core import _inputs  # the CLI's own rule for the run's inputs
+    from topocli.commands.common import world_inputs  # the CLI's own rule for the run's inputs
 
-    return _inputs(world)
+    return world_inputs(world)
 
 
 def job_id(command: tuple[str, ...], input_sha256: list[str], options: dict[str, Any]) -> str:

@@ -9,7 +9,7 @@ from typing import Optional
 
 import typer
 
-from topocli.commands.common import execute, parse_point
+from topocli.commands.common import execute, parse_point, world_inputs
 from topocli.errors import InputError
 
 WORLD_ARG = typer.Argument(..., help="ground-truth world: YAML, GeoJSON, ROS map_server YAML (+PGM) or MovingAI .map")
@@ -87,7 +87,7 @@ def explore(
             sys.stderr.write("\r" + " " * 72 + "\r")
         return run.result, ({} if no_plot else _outputs(run, animate)) | _files(run)
 
-    execute("explore", compute, inputs=_inputs(world_file), options=options, out=out, json_out=json_out,
+    execute("explore", compute, inputs=world_inputs(world_file), options=options, out=out, json_out=json_out,
             seed=seed)
 
 
@@ -99,10 +99,6 @@ def _progress():
     return show
 
 
-def _inputs(world_file: Path) -> list[Path]:
-    from topocli.commands.core import _inputs as core_inputs
-
-    return core_inputs(world_file)
 
 
 def _files(run) -> dict:
