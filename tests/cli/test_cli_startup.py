@@ -66,7 +66,9 @@ def test_ctrl_c_during_start_up_gives_no_traceback(tmp_path, delay):
         # program's reach: no frame of the traceback may be in topocli's sources.
         frames = [ln for ln in err.splitlines() if ln.strip().startswith("File ")]
         assert frames and not any(str(ROOT / "topocli") in ln for ln in frames), err
-        assert not any(tmp_path.iterdir())
+        left = [p.name for p in tmp_path.iterdir()]
+        # no run folder and no half-written one (the interpreter may leave its own files here)
+        assert "run" not in left and not any(n.startswith(".tmp") for n in left), left
         return
     # 130 once our handler is in place; killed by the signal if it came before Python set any.
     assert proc.returncode in (0, 130, -signal.SIGINT), (proc.returncode, err)
