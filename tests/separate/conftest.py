@@ -1,10 +1,12 @@
-"""Shared fixtures of the separate tests: a small two-robot world, as YAML text and as a World."""
+"""Shared fixtures of the separate tests: a small two-robot world (YAML text and World) and the `separate` typer app."""
 
 from __future__ import annotations
 
 import pytest
+import typer
 import yaml
 
+from topocli.commands import separate as cmd
 from topocli.world.model import World
 
 SMALL = """
@@ -33,3 +35,15 @@ def small_text() -> str:
 def small_world() -> World:
     """The small world, validated (shared: tests must not mutate it)."""
     return World.model_validate(yaml.safe_load(SMALL))
+
+
+@pytest.fixture(scope="session")
+def app() -> typer.Typer:
+    a = typer.Typer()
+    cmd.register(a)
+
+    @a.command("noop")
+    def _noop() -> None:  # a second command keeps typer in multi-command mode
+        pass
+
+    return a

@@ -14,18 +14,6 @@ from typer.testing import CliRunner
 from topocli.commands import separate as cmd
 
 
-@pytest.fixture(scope="module")
-def app() -> typer.Typer:
-    a = typer.Typer()
-    cmd.register(a)
-
-    @a.command("noop")
-    def _noop() -> None:  # a second command keeps typer in multi-command mode
-        pass
-
-    return a
-
-
 def _run(app, tmp_path: Path, text: str, *args: str):
     tmp_path.mkdir(parents=True, exist_ok=True)
     f = tmp_path / "w.yaml"

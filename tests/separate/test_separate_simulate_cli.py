@@ -11,21 +11,8 @@ import pytest
 import typer
 from typer.testing import CliRunner
 
-from topocli.commands import separate as cmd
 
 MAPS = Path(__file__).resolve().parents[2] / "maps" / "separate"
-
-
-@pytest.fixture(scope="module")
-def app() -> typer.Typer:
-    a = typer.Typer()
-    cmd.register(a)
-
-    @a.command("noop")
-    def _noop() -> None:  # a second command keeps typer in multi-command mode
-        pass
-
-    return a
 
 
 @pytest.fixture(scope="module")
