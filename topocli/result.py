@@ -76,6 +76,52 @@ class Verification(BaseModel):
         return cls(passed=all(c.passed for c in checks), checks=checks, method=method)
 
 
+def measured(default: Any = ..., *, description: str = "", **kwargs: Any) -> Any:
+    """A field that is measured on the machine (wall seconds, peak memory), not computed.
+
+    Such fields stay on the model (the CLI prints them, batch tables read them) but are left out
+    of ``plan.json`` so that identical inputs and options give a byte-identical plan; the run
+    folder keeps them in ``timings.json`` (see :func:`measurements`).
+    """
+    note = "measured, not part of plan.json: written to timings.json"
+    return Field(default, exclude=True, description=f"{description} ({note})" if description else note, **kwargs)
+
+
+def measurements(model: BaseModel) -> dict[str, Any]:
+    """The measured fields of ``model`` and of the models nested in it, in the same nesting.
+
+    Parameters
+    ----------
+    model
+        A result model (or any pydantic model).
+
+    Returns
+    -------
+    dict
+        Field name -> value for fields declared with :func:`measured`; nested models and lists
+        of models contribute their own measured fields (lists keyed by position). Empty when the
+        model has none.
+    """
+    found: dict[str, Any] = {}
+    for name, info in type(model).model_fields.items():
+        value = getattr(model, name)
+        if info.exclude:
+            found[name] = value
+        elif isinstance(value, BaseModel):
+            inner = measurements(value)
+            if inner:
+                found[name] = inner
+        elif isinstance(value, (list, tuple)):
+            items = {str(i): m for i, v in enumerate(value) if isinstance(v, BaseModel) and (m := measurements(v))}
+            if items:
+                found[name] = items
+        elif isinstance(value, dict):
+            items = {str(k): m for k, v in value.items() if isinstance(v, BaseModel) and (m := measurements(v))}
+            if items:
+                found[name] = items
+    return found
+
+
 class ResultBase(BaseModel):
     """Fields every result has; each command's result model extends this class."""
 

@@ -220,6 +220,13 @@ def write_run(
     tmp.mkdir()
     try:
         (tmp / "plan.json").write_text(result_json(result), encoding="utf-8")
+        from topocli.result import measurements  # pydantic: kept out of `topocli --help`'s start-up
+
+        measured = measurements(result)
+        if measured:
+            if "timings.json" in (plots or {}):
+                raise ValueError("a command gave timings.json and measured fields in its result")
+            (tmp / "timings.json").write_text(json.dumps(round_floats(measured), indent=1) + "\n", encoding="utf-8")
         input_rows = []
         inputs = [Path(p) for p in inputs]
         if inputs:

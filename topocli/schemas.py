@@ -11,6 +11,7 @@ from pydantic import BaseModel
 
 from topocli.cli import command_module
 from topocli.commands import COMMAND_MODULES
+from topocli.result import ResultBase
 
 
 def models() -> dict[str, type[BaseModel]]:
@@ -25,5 +26,12 @@ def models() -> dict[str, type[BaseModel]]:
 
 def all_schemas() -> dict[str, str]:
     """File stem -> JSON Schema text, deterministic (sorted keys)."""
-    return {name: json.dumps(model.model_json_schema(by_alias=True), indent=1, sort_keys=True) + "\n"
+    return {name: json.dumps(_schema(model), indent=1, sort_keys=True) + "\n"
             for name, model in sorted(models().items())}
+
+
+def _schema(model: type[BaseModel]) -> dict:
+    """A result's schema describes plan.json as written (measured fields left out); an input
+    model's describes what is read."""
+    mode = "serialization" if issubclass(model, ResultBase) else "validation"
+    return model.model_json_schema(by_alias=True, mode=mode)

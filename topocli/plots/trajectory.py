@@ -85,7 +85,7 @@ def plot_trajectories(world, result, path: Path) -> None:  # noqa: ANN001
                    f"r={result.order}, t_f={result.tf:g}", fontsize=9)
     ax_s.set_title("speed", fontsize=9)
     ax_a.set_xscale("log")
-    ax_a.set_xlabel("SCIP solving time [s]" if result.method == "miqp" else "QP evaluations")
+    ax_a.set_xlabel("SCIP branch-and-bound nodes" if result.method == "miqp" else "QP evaluations")
     ax_a.set_ylabel("cost J")
     ax_a.set_title(f"anytime cost ({result.method})", fontsize=9)
     # A fixed layout: tight_layout costs as much as drawing the whole figure.

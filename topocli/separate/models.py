@@ -6,7 +6,7 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, PrivateAttr
 
-from topocli.result import Check, ResultBase, Status, Verification
+from topocli.result import Check, ResultBase, Status, Verification, measured
 
 Planner = Literal["joint", "decoupled", "sequential"]
 
@@ -67,13 +67,13 @@ class PairTried(BaseModel):
 
 
 class SeparateStats(BaseModel):
-    seconds: float
+    seconds: float = measured(description="wall seconds of the planning")
     searches: list[SearchStat]
     states_expanded: int
     pairs_checked: int = 0
     classes_found: list[int] = Field(default_factory=list)
     pairs_tried: list[PairTried] = Field(default_factory=list)
-    worker_peak_mib: list[float] = Field(default_factory=list, description="peak RSS of each search process")
+    worker_peak_mib: list[float] = measured(default_factory=list, description="peak RSS of each search process")
 
 
 class SeparateVerification(Verification):

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from topocli.result import Verification
+from topocli.result import Verification, measured
 from topocli.separate.models import SeparateResult
 
 
@@ -41,7 +41,7 @@ class ReplanInfo(BaseModel):
     h1: list[int] | None = None
     h2: list[int] | None = None
     cost: float | None = None
-    seconds: float
+    seconds: float = measured(description="wall seconds of the re-plan")
     candidates: int = 0
     note: str = ""
 
@@ -68,8 +68,8 @@ class SimulationResult(BaseModel):
     dt: float
     steps: int
     simulated_seconds: float
-    wall_seconds: float
-    real_time_factor: float
+    wall_seconds: float = measured(description="wall seconds of the simulation")
+    real_time_factor: float = measured(description="simulated seconds per wall second")
     finished: bool = Field(..., description="both robots reached their paths' ends and stopped before t_max")
     model: str
     options: SimulateOptions

@@ -7,7 +7,7 @@ from typing import Literal
 from pydantic import BaseModel, Field
 
 import topocli.tow._base  # noqa: F401  (silences the `schema` field warning)
-from topocli.result import ResultBase, Status, Verification
+from topocli.result import ResultBase, Status, Verification, measured
 
 
 class Configuration(BaseModel):
@@ -53,7 +53,7 @@ class DirectInfo(BaseModel):
     configuration: Configuration | None = Field(None, description="the payload's configuration: "
                                                  "the relaxed optimum when tight, else the lowest "
                                                  "stable feasible equilibrium / local minimum")
-    solve_time_s: float
+    solve_time_s: float = measured(description="wall seconds of the solve")
 
 
 class InverseSample(BaseModel):

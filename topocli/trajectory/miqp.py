@@ -224,7 +224,7 @@ def _scip_solve(data: dict[str, Any]) -> dict[str, Any]:
             self.model.catchEvent(SCIP_EVENTTYPE.BESTSOLFOUND, self)
 
         def eventexec(self, event) -> None:  # noqa: ANN001
-            history.append((self.model.getSolvingTime(), self.model.getPrimalbound()))
+            history.append((float(self.model.getNNodes()), self.model.getPrimalbound()))
 
     m.includeEventhdlr(Incumbents(), "incumbents", "records each new incumbent")
     # Warm start: the face-restricted guided solution, with its binaries derived from geometry.

@@ -6,7 +6,7 @@ from typing import Literal
 
 from pydantic import BaseModel, Field
 
-from topocli.result import ResultBase, Status
+from topocli.result import ResultBase, Status, measured
 from topocli.world.model import Finite
 
 Method = Literal["guided", "homotopy", "miqp"]
@@ -78,13 +78,12 @@ class SolverInfo(BaseModel):
 
     name: str
     status: str
-    solve_time: float | None = None
+    solve_time: float | None = measured(None, description="miqp: wall seconds of SCIP")
     qp_solves: int = 0
     iterations: int = 0
     gap: float | None = None
     bound: float | None = None
     words_tried: int | None = None
-    guide_time: float | None = None
 
 
 class Feedforward(BaseModel):
@@ -114,7 +113,8 @@ class TrajectoryOut(BaseModel):
     samples: list[list[float]] = Field(description="[[t, x, y, vx, vy, ax, ay], ...]")
     anytime: list[tuple[float, float]] = Field(
         default_factory=list, description="[[step, cost], ...]: guided/homotopy: step = QP evaluation number; "
-                                          "miqp: seconds of SCIP's solving time (0: the warm start)")
+                                          "miqp: SCIP's branch-and-bound node count when the incumbent was found (0: the warm start; "
+                                          "nodes, not seconds, so that plan.json is reproducible)")
     solver: SolverInfo
     feedforward: Feedforward | None = None
     verification: TrajectoryVerification
