@@ -7,9 +7,10 @@ lexicographic order), robot j stops once its next class costs more than ``c* - l
 than ``max*``. Classes are found in increasing cost, so no later one can do better; when both
 searches stop the best pair is optimal.
 
-``workers``: ``processes`` runs the two searches in forked processes (both cores; the bound is
-shared memory), ``threads`` in two threads (concurrent, not parallel, under the GIL), ``serial``
-interleaves them in cost order in one thread (deterministic, no concurrency).
+``workers``: ``processes`` runs the two searches in forked processes (both cores), ``threads`` in
+two threads (concurrent, not parallel, under the GIL), ``serial`` interleaves them in cost order
+in one thread. The concurrent searches exchange bookmarks and bounds in lockstep rounds
+(:class:`SyncedBound`), so their result and statistics are deterministic too.
 """
 
 from __future__ import annotations
@@ -151,33 +152,124 @@ def _serial(problem: Problem, matcher: _Matcher, max_states, count_cells) -> Dec
     return _outcome(matcher, [s.stats for s in searches], [s.cell_counts for s in searches])
 
 
-def _threads(problem: Problem, matcher: _Matcher, max_states, count_cells) -> DecoupledOutcome:
-    bounds = [Bound(), Bound()]
-    searches = [_make_search(problem, k, bounds[k], max_states, count_cells) for k in range(2)]
-    q: _queue.Queue = _queue.Queue()
+class SyncedBound:
+    """A worker's bound that is only ever changed at synchronisation rounds (lockstep).
 
-    def work(k: int) -> None:
+    Every ``every``-th read of ``value`` (the compiled engine reads it once per chunk of
+    expansions, the Python engine at every pop) sends ``("sync",)`` on ``channel`` and waits
+    for the coordinator's new bound. The coordinator answers a round only when every running
+    search has reached it, after feeding the matcher all bookmarks sent before it in one fixed
+    order, so what each search sees, expands and finds depends on nothing but the inputs: the
+    concurrent planners give the same ``plan.json`` on an idle or a loaded machine.
+    """
+
+    def __init__(self, channel, every: int) -> None:
+        self.channel = channel
+        self.every = every
+        self.reads = 0
+        self.current = math.inf
+
+    @property
+    def value(self) -> float:
+        if self.reads % self.every == 0:
+            self.channel.send(("sync", None))
+            self.current = self.channel.recv()
+        self.reads += 1
+        return self.current
+
+
+def _search_loop(search: RobotSearch, bound: SyncedBound, channel, pack: Callable[[Bookmark], object]) -> None:
+    """A worker's part: stream bookmarks until the search ends or passes its bound."""
+    for b in search:
+        channel.send(("b", pack(b)))
+        if b.cost > bound.current:
+            break
+
+
+def _coordinate(matcher: _Matcher, channels: list, unpack: Callable[[int, object], Bookmark],
+                alive: Callable[[int], bool]) -> list:
+    """The coordinator's part of the lockstep protocol (see :class:`SyncedBound`).
+
+    Returns the ``done`` payload of each search."""
+    pending: list[list[Bookmark]] = [[], []]
+    waiting = [False, False]
+    finished = [False, False]
+    done: list = [None, None]
+    bounds = [math.inf, math.inf]
+    while True:
+        for k in range(2):  # read each running search up to its next round (or its end)
+            while not finished[k] and not waiting[k]:
+                if not channels[k].poll(1.0):
+                    if not alive(k) and not channels[k].poll(0):
+                        raise RuntimeError(f"the search process of robot {k + 1} died; try --workers serial")
+                    continue
+                kind, payload = channels[k].recv()
+                if kind == "b":
+                    pending[k].append(unpack(k, payload))
+                elif kind == "sync":
+                    waiting[k] = True
+                else:
+                    finished[k], done[k] = True, payload
+        arrived = sorted(pending[0] + pending[1], key=lambda b: (b.cost, b.robot))
+        pending = [[], []]
+        for b in arrived:
+            if b.cost <= bounds[b.robot]:
+                matcher.receive(b)
+                bounds = [matcher.bound(0), matcher.bound(1)]
+        if all(finished):
+            return done
+        for k in range(2):
+            if waiting[k]:
+                waiting[k] = False
+                channels[k].send(bounds[k])
+
+
+class _QueueChannel:
+    """One end of a two-queue channel between threads, with a Pipe's ``send/recv/poll``."""
+
+    def __init__(self, inbox: _queue.Queue, outbox: _queue.Queue) -> None:
+        self.inbox, self.outbox = inbox, outbox
+        self._held: list = []
+
+    def send(self, msg) -> None:
+        self.outbox.put(msg)
+
+    def recv(self):
+        return self._held.pop() if self._held else self.inbox.get()
+
+    def poll(self, timeout: float) -> bool:
+        if self._held:
+            return True
         try:
-            for b in searches[k]:
-                q.put(("b", k, b))
-                if b.cost > bounds[k].value:
-                    break
+            self._held.append(self.inbox.get(timeout=timeout) if timeout else self.inbox.get_nowait())
+        except _queue.Empty:
+            return False
+        return True
+
+
+def _sync_every(search: RobotSearch) -> int:
+    return 1 if search.search.uses_compiled() else 1024
+
+
+def _threads(problem: Problem, matcher: _Matcher, max_states, count_cells) -> DecoupledOutcome:
+    pairs = [(_queue.Queue(), _queue.Queue()) for _ in range(2)]
+    parent_ends = [_QueueChannel(a, b) for a, b in pairs]
+    child_ends = [_QueueChannel(b, a) for a, b in pairs]
+    searches: list = [None, None]
+
+    def work(k: int) -> None:  # the search is made in its thread: making it may read the bound
+        try:
+            bound = SyncedBound(child_ends[k], 1)
+            searches[k] = _make_search(problem, k, bound, max_states, count_cells)
+            bound.every = _sync_every(searches[k])
+            _search_loop(searches[k], bound, child_ends[k], lambda b: b)
         finally:
-            q.put(("done", k, None))
+            child_ends[k].send(("done", None))
 
     threads = [threading.Thread(target=work, args=(k,), daemon=True) for k in range(2)]
     for t in threads:
         t.start()
-    done = 0
-    while done < 2:
-        kind, k, b = q.get()
-        if kind == "done":
-            done += 1
-            continue
-        if b.cost <= bounds[k].value:
-            matcher.receive(b)
-            for i in range(2):
-                bounds[i].value = matcher.bound(i)
+    _coordinate(matcher, parent_ends, lambda k, b: b, lambda k: threads[k].is_alive())
     for t in threads:
         t.join()
     return _outcome(matcher, [s.stats for s in searches], [s.cell_counts for s in searches])
@@ -205,19 +297,27 @@ def die_with_parent(parent_pid: int, poll_s: float = 0.2) -> None:
     threading.Thread(target=watch, daemon=True, name="parent-watch").start()
 
 
-def _worker(problem: Problem, k: int, shared, max_states, count_cells, out, parent_pid: int) -> None:
+def _pack(b: Bookmark) -> tuple:
+    return (b.cost, b.side, b.word, b.vertex, b.vertices, b.down_key)
+
+
+def _unpack(k: int, payload: tuple) -> Bookmark:
+    cost, side, word, vertex, vertices, dk = payload
+    return Bookmark(robot=k, cost=cost, side=side, word=word, vertex=vertex, vertices=vertices, down_key=dk)
+
+
+def _worker(problem: Problem, k: int, channel, max_states, count_cells, parent_pid: int) -> None:
     die_with_parent(parent_pid)
-    search = _make_search(problem, k, shared, max_states, count_cells)
+    bound = SyncedBound(channel, 1)
+    search = _make_search(problem, k, bound, max_states, count_cells)
+    bound.every = _sync_every(search)
     try:
-        for b in search:
-            out.put(("b", k, (b.cost, b.side, b.word, b.vertex, b.vertices, b.down_key)))
-            if b.cost > shared.value:
-                break
+        _search_loop(search, bound, channel, _pack)
     finally:
         import resource  # POSIX only, as is this fork-only code path
 
         peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
-        out.put(("done", k, (search.stats, search.cell_counts, peak)))
+        channel.send(("done", (search.stats, search.cell_counts, peak)))
 
 
 def _processes(problem: Problem, matcher: _Matcher, max_states, count_cells) -> DecoupledOutcome:
@@ -229,36 +329,13 @@ def _processes(problem: Problem, matcher: _Matcher, max_states, count_cells) -> 
         return _threads(problem, matcher, max_states, count_cells)
     if numba_available():  # load the compiled kernel once, here: the forked workers inherit it
         warm_up()
-    shared = [ctx.RawValue("d", math.inf), ctx.RawValue("d", math.inf)]
-    q = ctx.Queue()
-    procs = [ctx.Process(target=_worker, args=(problem, k, shared[k], max_states, count_cells, q, os.getpid()),
+    ends = [ctx.Pipe(duplex=True) for _ in range(2)]
+    procs = [ctx.Process(target=_worker, args=(problem, k, ends[k][1], max_states, count_cells, os.getpid()),
                          daemon=True) for k in range(2)]
     for p in procs:
         p.start()
-    stats: list = [None, None]
-    counts: list = [None, None]
-    peaks: list = [0.0, 0.0]
-    done = 0
     try:
-        while done < 2:
-            try:
-                kind, k, payload = q.get(timeout=1.0)
-            except _queue.Empty:
-                dead = [i for i, p in enumerate(procs) if not p.is_alive() and stats[i] is None]
-                if dead and q.empty():
-                    raise RuntimeError(f"the search process of robot {dead[0] + 1} died "
-                                       f"(exit code {procs[dead[0]].exitcode}); try --workers serial")
-                continue
-            if kind == "done":
-                done += 1
-                stats[k], counts[k], peaks[k] = payload
-                continue
-            cost, side, word, vertex, vertices, dk = payload
-            if cost <= shared[k].value:
-                matcher.receive(Bookmark(robot=k, cost=cost, side=side, word=word, vertex=vertex,
-                                         vertices=vertices, down_key=dk))
-                for i in range(2):
-                    shared[i].value = matcher.bound(i)
+        done = _coordinate(matcher, [e[0] for e in ends], _unpack, lambda k: procs[k].is_alive())
     except BaseException:  # interrupted (Ctrl-C, SIGTERM) or failed: stop the workers now
         for p in procs:
             p.terminate()
@@ -268,6 +345,9 @@ def _processes(problem: Problem, matcher: _Matcher, max_states, count_cells) -> 
             p.join(timeout=5)
             if p.is_alive():
                 p.kill()
+    stats = [d[0] for d in done]
+    counts = [d[1] for d in done]
+    peaks = [d[2] for d in done]
     result = _outcome(matcher, stats, counts)
     result.worker_peak_mib = peaks
     return result
