@@ -14,6 +14,7 @@ from typer.testing import CliRunner
 
 from topocli.batch import worker
 from topocli.batch.sweep import run_sweep
+from topocli.batch.table import COLUMNS, TYPES, from_csv
 from topocli.cli import app
 
 REAL_RUN_CLI = worker.run_cli
@@ -40,6 +41,18 @@ def _crashing(argv: list[str]) -> int:
 def _rows(folder: Path) -> list[dict]:
     with open(folder / "results.csv", newline="") as f:
         return list(csv.DictReader(f))
+
+
+def _parquet_is_the_csv(folder: Path) -> list[dict]:
+    """results.parquet holds the CSV's rows with the columns' types; returns the typed rows."""
+    pq = pytest.importorskip("pyarrow.parquet")
+    table = pq.read_table(folder / "results.parquet")
+    assert table.column_names == list(COLUMNS)
+    kinds = {str: "string", int: "int64", float: "double", bool: "bool"}
+    assert [str(f.type) for f in table.schema] == [kinds[TYPES[c]] for c in COLUMNS]
+    typed = from_csv((folder / "results.csv").read_text(encoding="utf-8"))
+    assert table.to_pylist() == typed
+    return typed
 
 
 def test_run_folders_are_the_clis(sweep_file, tmp_path: Path) -> None:
@@ -76,6 +89,9 @@ def test_crashes_are_failed_jobs_and_resume_reruns_them(sweep_file, world_copy, 
     assert "SIGKILL" in by_world["kill.yaml"]["message"]
     assert "boom in the job" in by_world["raise.yaml"]["message"] and by_world["raise.yaml"]["exit_code"] == "1"
     assert all(by_world[w]["status"] == "failed" for w in ("exit.yaml", "kill.yaml", "raise.yaml"))
+    typed = {Path(r["world"]).name: r for r in _parquet_is_the_csv(out)}
+    assert typed["kill.yaml"]["exit_code"] == -signal.SIGKILL and typed["kill.yaml"]["cost"] is None
+    assert isinstance(typed["two_blocks.yaml"]["cost"], float) and typed["two_blocks.yaml"]["states"] > 0
     assert sorted(p.name for p in (out / "jobs").iterdir()) == [by_world["two_blocks.yaml"]["job_id"]]
     done = out / "jobs" / by_world["two_blocks.yaml"]["job_id"] / "manifest.json"
     stamp = done.stat().st_mtime_ns
@@ -127,5 +143,7 @@ def test_scen_rows_match_their_optimal_length(sweep_file, tmp_path: Path) -> Non
     report = run_sweep(path, out=tmp_path / "b", workers=2)
     rows = _rows(tmp_path / "b")
     assert [r["optimal_match"] for r in rows] == ["True", "False"]
+    typed = _parquet_is_the_csv(tmp_path / "b")
+    assert [r["optimal_match"] for r in typed] == [True, False] and typed[0]["scen_row"] == 0
     assert float(rows[0]["cost"]) == pytest.approx(float(good.split("\t")[-1]), rel=1e-6)
     assert report.exit_code == 4 and report.counts["scen_mismatched"] == 1

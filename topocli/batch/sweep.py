@@ -100,7 +100,7 @@ def execute_jobs(jobs: list[Job], jobs_dir: Path, executor: str, workers: int, c
 
             run_dask(client, queue, jobs_dir, done)
         else:
-            prewarm()
+            prewarm(grid_maps=any(j.world.lower().endswith(".map") or len(j.inputs) > 1 for j in queue))
             run_local([(j.id, j.argv, jobs_dir / j.id) for j in queue], workers, done)
         by_id = {j.id: j for j in queue}
         outcomes.update({o.job_id: o for o in finished})

@@ -1,7 +1,9 @@
 """The results table: one row per job, read back from its run folder.
 
-``results.csv`` is written with the standard library; ``results.parquet`` only when pyarrow is
-installed (it is not a dependency: the CSV holds the same rows).
+``results.csv`` is written with the standard library; ``results.parquet`` with pyarrow (the
+``parquet`` extra; without it only the CSV is written, which holds the same rows). Both have the
+columns and types of ``TYPES``: ``from_csv`` reads the CSV back into exactly the values that the
+Parquet file holds.
 """
 
 from __future__ import annotations
@@ -13,10 +15,15 @@ from pathlib import Path
 from typing import Any
 
 from topocli.batch.expand import Job
+from topocli.batch.folder import write_atomic
 
-COLUMNS = ("job_id", "command", "world", "options", "seed", "scen_file", "scen_row", "bucket", "status",
-           "exit_code", "cost", "optimal_length", "optimal_match", "states", "seconds", "peak_mib", "attempts",
-           "message", "path")
+TYPES: dict[str, type] = {
+    "job_id": str, "command": str, "world": str, "options": str, "seed": int, "scen_file": str, "scen_row": int,
+    "bucket": int, "status": str, "exit_code": int, "cost": float, "optimal_length": float, "optimal_match": bool,
+    "states": int, "seconds": float, "peak_mib": float, "attempts": int, "message": str, "path": str,
+}
+"""Column -> type of its values (every column may be empty: ``None``)."""
+COLUMNS = tuple(TYPES)
 MATCH_RTOL = 1e-6
 """Relative tolerance between a ``.scen`` row's optimal length and the cheapest class's cost."""
 
@@ -38,8 +45,10 @@ def cheapest_cost(plan: dict[str, Any]) -> float | None:
 
 
 def states(plan: dict[str, Any]) -> int | None:
-    """Expanded search states (``stats.expanded``, or their sum over per-search lists)."""
-    value = (plan.get("stats") or {}).get("expanded")
+    """Expanded search states (``stats.expanded`` of ``classes``, ``stats.states_expanded`` of
+    ``separate``, or their sum over per-search lists)."""
+    stats = plan.get("stats") if isinstance(plan.get("stats"), dict) else {}
+    value = stats.get("expanded", stats.get("states_expanded"))
     if isinstance(value, list):
         value = sum(v for v in value if isinstance(v, int))
     return value if isinstance(value, int) else None
@@ -63,7 +72,7 @@ def row(job: Job, outcome: dict[str, Any], run: Path) -> dict[str, Any]:
     shown = {k: v for k, v in job.options.items() if not (job.scen and k in ("start", "goal"))}
     return {
         "job_id": job.id, "command": " ".join(job.command), "world": job.world,
-        "options": json.dumps(shown, sort_keys=True), "seed": job.options.get("seed"),
+        "options": json.dumps(shown, sort_keys=True), "seed": _int(job.options.get("seed")),
         "scen_file": job.scen["file"] if job.scen else None, "scen_row": job.scen["row"] if job.scen else None,
         "bucket": job.scen["bucket"] if job.scen else None,
         "status": plan.get("status") if outcome.get("completed") else "failed",
@@ -72,6 +81,13 @@ def row(job: Job, outcome: dict[str, Any], run: Path) -> dict[str, Any]:
         "attempts": outcome.get("attempts"), "message": outcome.get("message") or None,
         "path": str(run) if outcome.get("completed") else None,
     }
+
+
+def _int(value: Any) -> int | None:
+    try:
+        return None if value is None or isinstance(value, bool) else int(value)
+    except (TypeError, ValueError):
+        return None
 
 
 def to_csv(rows: list[dict[str, Any]]) -> str:
@@ -84,12 +100,33 @@ def to_csv(rows: list[dict[str, Any]]) -> str:
     return buffer.getvalue()
 
 
+def _cell(text: str, kind: type) -> Any:
+    if text == "":
+        return None
+    if kind is bool:
+        return {"True": True, "False": False}[text]
+    return kind(text)
+
+
+def from_csv(text: str) -> list[dict[str, Any]]:
+    """The rows of a ``results.csv``, each value of its column's type (``None`` for an empty
+    cell; a text column's empty string reads as ``None`` too)."""
+    return [{k: _cell(r[k], TYPES[k]) for k in COLUMNS} for r in csv.DictReader(io.StringIO(text))]
+
+
 def to_parquet(rows: list[dict[str, Any]], path: Path) -> bool:
-    """Write ``path`` with pyarrow if it is installed; ``False`` (nothing written) otherwise."""
+    """Write ``path`` (atomically) with pyarrow if it is installed, with the columns and types of
+    ``TYPES``; ``False`` when it is not (and an older ``path`` is removed: it would be stale)."""
     try:
-        import pyarrow as pa  # lazy and optional
+        import pyarrow as pa  # lazy: optional extra, and only the end of a batch needs it
         import pyarrow.parquet as pq
     except ImportError:
+        path.unlink(missing_ok=True)
         return False
-    pq.write_table(pa.Table.from_pylist(rows), path)
+    arrow = {str: pa.string(), int: pa.int64(), float: pa.float64(), bool: pa.bool_()}
+    schema = pa.schema([(k, arrow[t]) for k, t in TYPES.items()])
+    clean = [{k: (None if r[k] == "" and TYPES[k] is str else r[k]) for k in COLUMNS} for r in rows]
+    sink = pa.BufferOutputStream()
+    pq.write_table(pa.Table.from_pylist(clean, schema=schema), sink)
+    write_atomic(path, sink.getvalue().to_pybytes())
     return True

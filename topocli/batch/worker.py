@@ -22,8 +22,9 @@ RESULT_CODES = frozenset({0, 3, 4, 5})
 
 @dataclass
 class Outcome:
-    """What running a job gave: exit code (``None``: killed), whether it wrote its run folder,
-    the failure message, wall seconds of the CLI call and the process's peak resident MiB."""
+    """What running a job gave: exit code (``-N``: killed by signal N; ``None``: lost on a Dask
+    cluster), whether it wrote its run folder, the failure message, wall seconds of the CLI call
+    and the job's peak resident MiB (its worker's peak since the job started)."""
 
     job_id: str
     exit_code: int | None
@@ -37,8 +38,20 @@ class Outcome:
         return asdict(self)
 
 
+def reset_peak() -> None:
+    """Restart this process's peak resident memory at its current size, so that ``peak_mib``
+    after a job is that job's peak, not the worker's (Linux: ``/proc/self/clear_refs``; elsewhere
+    the peak stays the process's)."""
+    try:
+        with open("/proc/self/clear_refs", "w") as f:
+            f.write("5")
+    except OSError:
+        pass
+
+
 def peak_mib() -> float:
-    """Peak resident memory of this process so far (``getrusage``; Linux reports KiB)."""
+    """Peak resident memory of this process since ``reset_peak`` (``getrusage``, which Linux
+    reports in KiB and resets with the peak)."""
     return round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0, 1)
 
 
@@ -65,6 +78,8 @@ def run_cli(argv: list[str]) -> int:
             code = 1
     finally:
         common.join_background(60.0)
+        # A worker runs many jobs: forget the finished import threads of this one.
+        common.BACKGROUND[:] = [t for t in common.BACKGROUND if t.is_alive()]
     return code
 
 
@@ -78,6 +93,7 @@ def run_job(job_id: str, argv: list[str], out: Path, capture: bool = True) -> Ou
     """Run one job with ``--out out`` and report its outcome (stdout and stderr captured when
     ``capture``; otherwise the caller has redirected them)."""
     buffer = io.StringIO()
+    reset_peak()
     t0 = time.perf_counter()
     if capture:
         with redirect_stderr(buffer), redirect_stdout(buffer):

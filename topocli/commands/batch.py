@@ -55,7 +55,8 @@ def batch(
         if r["status"] == "failed":
             typer.echo(f"  failed {r['job_id']} {r['command']} {r['world']}: {r['message']}", err=True)
     if not report.parquet:
-        typer.echo("  (results.parquet not written: pyarrow is not installed; results.csv has the rows)", err=True)
+        typer.echo("  (results.parquet not written: pyarrow is not installed (pip install 'topocli[parquet]'); "
+                   "results.csv has the rows)", err=True)
     if report.exit_code:
         raise typer.Exit(report.exit_code)
 
