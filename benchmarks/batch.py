@@ -2,9 +2,13 @@
 
 1. A 40-job sweep of small ``classes`` runs (the 40 bundled ``.scen`` rows, k = 1, 8-connected,
    no plot): one ``topocli`` process per job one after the other (how it was done by hand), the
-   local executor with one worker (jobs one after the other in forked children), and with
-   ``--workers N`` (default: the cores). Target: the local executor >= 1.7x faster than one after
-   the other on 2 cores.
+   local executor with one worker (its pool of long-lived forked workers, one job at a time), and
+   with ``--workers N`` (default: the cores). The batch process is warmed (imports, kernels) once
+   before both local rows, as ``topocli batch`` does once per batch, so the rows compare the jobs'
+   execution. Besides wall seconds: the jobs' own seconds measured inside the workers (their sum,
+   and per job) and the CPU seconds of the workers and of the batch process (user + sys; on a
+   loaded machine CPU is the fair measure). Target: ``--workers 2`` >= 1.7x faster than
+   ``--workers 1`` on 2 idle cores, and far faster than one process per job.
 2. Overhead per job on a Dask ``LocalCluster`` (processes, 2 workers, 1 thread each): the same
    40 jobs; overhead = (workers x wall - sum of the jobs' own CLI seconds) / jobs, i.e. the time
    per job not spent inside the CLI call (submission, transfer of inputs and run-folder files,
@@ -17,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import resource
 import shutil
 import subprocess
 import sys
@@ -28,6 +33,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from topocli.batch.expand import expand  # noqa: E402
+from topocli.batch.local import prewarm  # noqa: E402
 from topocli.batch.model import Sweep  # noqa: E402
 from topocli.batch.sweep import Progress, execute_jobs  # noqa: E402
 
@@ -35,21 +41,34 @@ SWEEP = Sweep.model_validate({"name": "bench", "jobs": [{"command": "classes", "
                                                          "options": {"k": 1, "connectivity": 8, "no_plot": True}}]})
 
 
-def _local(jobs, workers: int, tmp: Path) -> tuple[float, list]:
+def _cpu(who: int) -> float:
+    r = resource.getrusage(who)
+    return r.ru_utime + r.ru_stime
+
+
+def _timed(run) -> tuple[float, float, float]:  # noqa: ANN001 - a callable
+    """(wall s, CPU s of the reaped child processes, CPU s of this process) of ``run()``."""
+    c0, s0, t0 = _cpu(resource.RUSAGE_CHILDREN), _cpu(resource.RUSAGE_SELF), time.perf_counter()
+    run()
+    return time.perf_counter() - t0, _cpu(resource.RUSAGE_CHILDREN) - c0, _cpu(resource.RUSAGE_SELF) - s0
+
+
+def _local(jobs, workers: int, tmp: Path) -> tuple[tuple[float, float, float], list]:
     folder = tmp / f"local{workers}" / "jobs"
     folder.mkdir(parents=True)
-    t0 = time.perf_counter()
-    outcomes = execute_jobs(jobs, folder, "local", workers, None, 0, Progress(0))
-    return time.perf_counter() - t0, list(outcomes.values())
+    outcomes: dict = {}
+    times = _timed(lambda: outcomes.update(execute_jobs(jobs, folder, "local", workers, None, 0, Progress(0))))
+    return times, list(outcomes.values())
 
 
-def _processes(jobs, tmp: Path) -> float:
-    t0 = time.perf_counter()
-    for job in jobs:
-        subprocess.run([sys.executable, "-m", "topocli", *job.argv, "--out", str(tmp / "proc" / job.id)],
-                       check=False, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=ROOT,
-                       env={**os.environ, "PYTHONPATH": str(ROOT)})
-    return time.perf_counter() - t0
+def _processes(jobs, tmp: Path) -> tuple[float, float, float]:
+    def run() -> None:
+        for job in jobs:
+            subprocess.run([sys.executable, "-m", "topocli", *job.argv, "--out", str(tmp / "proc" / job.id)],
+                           check=False, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=ROOT,
+                           env={**os.environ, "PYTHONPATH": str(ROOT)})
+
+    return _timed(run)
 
 
 def _noop() -> int:
@@ -89,18 +108,25 @@ def main() -> None:
         rows = []
         if not args.skip_processes:
             rows.append(("one topocli process per job, one after the other", _processes(jobs, tmp), None))
+        warm = _timed(lambda: prewarm(grid_maps=True))[0]
         one, outcomes = _local(jobs, 1, tmp)
         rows.append(("local executor, --workers 1", one, outcomes))
         many, outcomes = _local(jobs, args.workers, tmp)
         rows.append((f"local executor, --workers {args.workers}", many, outcomes))
-        base = rows[0][1]
+        base = rows[0][1][0]
         print(f"{len(jobs)} classes jobs (k=1, 8-connected, no plot), {os.cpu_count()} cores, "
-              f"load average {load:.1f} at the start\n")
-        print("| how | wall s | jobs/s | speed-up vs first row | vs --workers 1 | failed |")
-        print("|---|---:|---:|---:|---:|---:|")
-        for name, wall, outs in rows:
-            failed = "" if outs is None else sum(1 for o in outs if not o.completed)
-            print(f"| {name} | {wall:.1f} | {len(jobs) / wall:.2f} | {base / wall:.2f}x | {one / wall:.2f}x | {failed} |")
+              f"load average {load:.1f} at the start; warming the batch process took {warm:.2f} s (once)\n")
+        print("| how | wall s | jobs/s | speed-up vs first row | vs --workers 1 | jobs' own s (sum) | "
+              "per job ms | CPU s workers | CPU s batch process | failed |")
+        print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+        for name, (wall, child_cpu, own_cpu), outs in rows:
+            failed = inside = per_job = ""
+            if outs is not None:
+                failed = sum(1 for o in outs if not o.completed)
+                inside_s = sum(o.seconds for o in outs)
+                inside, per_job = f"{inside_s:.2f}", f"{1000 * inside_s / len(outs):.0f}"
+            print(f"| {name} | {wall:.2f} | {len(jobs) / wall:.2f} | {base / wall:.2f}x | {one[0] / wall:.2f}x | "
+                  f"{inside} | {per_job} | {child_cpu:.2f} | {own_cpu:.2f} | {failed} |")
         if not args.skip_dask:
             wall, outs, trip = _dask(jobs, tmp)
             inside = sum(o.seconds for o in outs)
@@ -111,6 +137,7 @@ def main() -> None:
             print(f"| sum of the jobs' own CLI seconds | {inside:.2f} |")
             print(f"| overhead per job: (2 x wall - sum) / jobs | {overhead * 1000:.0f} ms |")
             print(f"| round trip of an empty task (median of 20) | {trip * 1000:.1f} ms |")
+            print(f"| local --workers {args.workers} wall / Dask wall | {many[0] / wall:.2f} |")
             print(f"| failed | {sum(1 for o in outs if not o.completed)} |")
     finally:
         shutil.rmtree(tmp, ignore_errors=True)

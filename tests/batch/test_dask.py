@@ -28,7 +28,9 @@ def test_local_and_dask_give_identical_plans(sweep_file, tmp_path: Path) -> None
 
     path = sweep_file(JOBS)
     local = run_sweep(path, out=tmp_path / "local", workers=2)
-    with LocalCluster(processes=True, n_workers=2, threads_per_worker=1, dashboard_address=None) as cluster:
+    # The cheapest real cluster: the scheduler in this process, one worker process (a nanny's
+    # child) running the three jobs; benchmarks/batch.py runs two workers.
+    with LocalCluster(processes=True, n_workers=1, threads_per_worker=1, dashboard_address=None) as cluster:
         remote = run_sweep(path, out=tmp_path / "dask", executor="dask", scheduler=cluster.scheduler_address)
     assert local.exit_code == remote.exit_code == 0
     assert len(local.jobs) == 3 and [j.id for j in local.jobs] == [j.id for j in remote.jobs]

@@ -147,3 +147,19 @@ def test_scen_rows_match_their_optimal_length(sweep_file, tmp_path: Path) -> Non
     assert [r["optimal_match"] for r in typed] == [True, False] and typed[0]["scen_row"] == 0
     assert float(rows[0]["cost"]) == pytest.approx(float(good.split("\t")[-1]), rel=1e-6)
     assert report.exit_code == 4 and report.counts["scen_mismatched"] == 1
+
+
+def test_progress_line(capsys: pytest.CaptureFixture[str]) -> None:
+    from topocli.batch.sweep import Progress
+    from topocli.batch.worker import Outcome
+
+    progress = Progress(4)
+    progress.active = True  # as on a terminal
+    progress.tick(Outcome("a", 0, True, "", 0.1, 1.0))
+    progress.tick(Outcome("b", 5, False, "boom", 0.1, 1.0))
+    progress.close()
+    err = capsys.readouterr().err
+    assert "1/4 done, 0 failed" in err and "2/4 done, 1 failed" in err and "s left" in err
+    quiet = Progress(4)  # stderr is not a terminal here: nothing is drawn
+    quiet.tick(Outcome("a", 0, True, "", 0.1, 1.0))
+    assert capsys.readouterr().err == ""

@@ -20,6 +20,7 @@ from typing import Any
 
 from topocli.batch.model import JobSpec, ScenSelect, Sweep
 from topocli.batch.scen import ScenRow, read_scen
+from topocli.batch.worker import click_app
 from topocli.errors import InputError
 
 NOT_BATCHABLE = frozenset({"signature", "validate", "schema", "batch"})
@@ -55,11 +56,7 @@ class Job:
 
 def cli_command(words: tuple[str, ...]):  # noqa: ANN201 - the click command
     """The click command that ``topocli <words>`` runs, or ``None``."""
-    import typer.main
-
-    from topocli.cli import app
-
-    node: Any = typer.main.get_command(app)
+    node: Any = click_app()
     for word in words:
         sub = getattr(node, "commands", {}).get(word)
         if sub is None:

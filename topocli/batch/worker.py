@@ -7,6 +7,7 @@ line writes. Executors call it in a worker process; whatever the job raises beco
 
 from __future__ import annotations
 
+import functools
 import io
 import resource
 import sys
@@ -15,6 +16,7 @@ import traceback
 from contextlib import redirect_stderr, redirect_stdout
 from dataclasses import asdict, dataclass
 from pathlib import Path
+from typing import Any
 
 RESULT_CODES = frozenset({0, 3, 4, 5})
 """Exit codes after which the CLI has written a complete run folder."""
@@ -55,15 +57,25 @@ def peak_mib() -> float:
     return round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0, 1)
 
 
+@functools.cache
+def click_app() -> Any:
+    """The click command tree of ``topocli.cli.app``, built once per process: typer rebuilds it
+    on every ``app(...)`` call, which was ~40% of a small job's time in a long-lived worker."""
+    import typer.main
+
+    from topocli.cli import app
+
+    return typer.main.get_command(app)
+
+
 def run_cli(argv: list[str]) -> int:
     """Run ``topocli <argv>`` in this process and return its exit code (1 for an exception)."""
     from topocli import runs
-    from topocli.cli import app
     from topocli.commands import common
 
     runs.INVOCATION[:] = ["topocli", *argv]
     try:
-        value = app(args=list(argv), prog_name="topocli", standalone_mode=False)
+        value = click_app().main(args=list(argv), prog_name="topocli", standalone_mode=False)
         code = value if isinstance(value, int) else 0
     except SystemExit as exc:
         code = exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
