@@ -35,13 +35,19 @@ def _read(path: Path) -> dict[str, Any]:
         return {}
 
 
+def _number(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
 def cheapest_cost(plan: dict[str, Any]) -> float | None:
-    """Cost of the cheapest class (``classes``), else the plan's own ``cost``."""
-    costs = [c.get("cost") for c in plan.get("classes") or [] if isinstance(c.get("cost"), (int, float))]
+    """Cost of the cheapest class (``classes``) or trajectory (``plan-trajectory``), else the
+    plan's own ``cost`` (``separate``); ``None`` for results without one (``tow``, ``explore``)."""
+    listed = [item for key in ("classes", "trajectories") for item in plan.get(key) or [] if isinstance(item, dict)]
+    costs = [item["cost"] for item in listed if _number(item.get("cost"))]
     if costs:
-        return min(costs)
+        return float(min(costs))
     cost = plan.get("cost")
-    return cost if isinstance(cost, (int, float)) and not isinstance(cost, bool) else None
+    return float(cost) if _number(cost) else None
 
 
 def states(plan: dict[str, Any]) -> int | None:
