@@ -144,14 +144,14 @@ class Pool:
         self.workers.append(worker)
         return worker
 
-    def give(self, worker: _Worker, task: Task) -> bool:
-        """Send ``task`` to ``worker``; ``False`` when the worker has already died."""
+    def give(self, worker: _Worker, task: Task) -> None:
+        """Send ``task`` to ``worker`` (a worker that has died meanwhile is noticed by ``wait``
+        on its process, and the task recorded as failed)."""
         worker.task = task
         try:
             worker.conn.send(task)
-            return True
-        except (BrokenPipeError, OSError):
-            return False
+        except OSError:
+            pass
 
     def finished(self, worker: _Worker) -> Outcome:
         """The outcome of ``worker``'s task, once its pipe is readable or its process has ended;
@@ -208,7 +208,7 @@ def run_local(tasks: Iterable[Task], workers: int, on_done: Callable[[Outcome], 
                     pool.remove(worker)
                 elif pending:
                     pool.give(worker, pending.popleft())
-            while pending and len(pool.workers) < workers:
+            while pending and len(pool.workers) < pool.size:
                 pool.give(pool.start(), pending.popleft())
             busy = {}
             for w in pool.workers:

@@ -1,8 +1,9 @@
 """One job through the CLI's own code path, in the calling process.
 
-``run_cli`` calls the typer application exactly as ``topocli`` does (``runs.INVOCATION`` is set,
-so the manifest's ``argv`` is the job's command line), so a job's run folder is what the command
-line writes. Executors call it in a worker process; whatever the job raises becomes an exit code.
+``run_cli`` calls the CLI's click command tree (``topocli.cli.app``, built once per process) as
+``topocli`` does (``runs.INVOCATION`` is set, so the manifest's ``argv`` is the job's command line),
+so a job's run folder is what the command line writes. Executors call it in long-lived worker
+processes that run many jobs; whatever a job raises becomes an exit code.
 """
 
 from __future__ import annotations
@@ -90,8 +91,12 @@ def run_cli(argv: list[str]) -> int:
             code = 1
     finally:
         common.join_background(60.0)
-        # A worker runs many jobs: forget the finished import threads of this one.
+        # A worker runs many jobs: forget the finished import threads of this one, and drop any
+        # figure a plot left open (the renderers close theirs; this keeps a leak from adding up).
         common.BACKGROUND[:] = [t for t in common.BACKGROUND if t.is_alive()]
+        pyplot = sys.modules.get("matplotlib.pyplot")
+        if pyplot is not None:
+            pyplot.close("all")
     return code
 
 
