@@ -15,10 +15,54 @@ The compiled code is cached on disk (``cache=True``), so only the first run pays
 from __future__ import annotations
 
 import heapq
+import sys
+import threading
+from contextlib import contextmanager
+from importlib.abc import MetaPathFinder
 
 import numpy as np
-from numba import njit, types
-from numba.typed import Dict, List
+
+
+class _NoScipyLinalgHere(MetaPathFinder):
+    """Refuses ``scipy.linalg`` to one thread while numba loads its array registries."""
+
+    def __init__(self) -> None:
+        self.thread = threading.get_ident()
+
+    def find_spec(self, name, path=None, target=None):  # noqa: ANN001, ANN201 - the finder protocol
+        if name == "scipy.linalg" and threading.get_ident() == self.thread:
+            raise ModuleNotFoundError("deferred while numba loads", name=name)
+        return None
+
+
+@contextmanager
+def _numba_blas_probe_skipped():
+    """Let numba's array registries load without importing ``scipy.linalg``.
+
+    ``numba.np.arraymath`` (loaded with the first cached kernel) probes for BLAS at import by
+    importing ``scipy.linalg.cython_blas``: about 0.85 s CPU of scipy's start-up, half the
+    kernel's load, for a result (``_HAVE_BLAS``) that only picks the inner product of numba's
+    ``np.correlate``/``np.convolve``, which no kernel here calls. ``np.dot`` and ``np.linalg``
+    in numba code are unaffected (they import scipy when they are compiled). Scoped to this
+    thread and to the import, and skipped when scipy.linalg is already loaded (nothing to save).
+    """
+    if "scipy.linalg" in sys.modules or "numba.np.arraymath" in sys.modules:
+        yield
+        return
+    finder = _NoScipyLinalgHere()
+    sys.meta_path.insert(0, finder)
+    try:
+        yield
+    finally:
+        sys.meta_path.remove(finder)
+        if sys.modules.get("scipy.linalg", 0) is None:
+            del sys.modules["scipy.linalg"]
+
+
+with _numba_blas_probe_skipped():
+    import numba.np.arraymath  # noqa: F401  (the registry that probes for BLAS; see above)
+    from numba import njit, types
+    from numba.typed import Dict, List
 
 
 _I64 = types.int64

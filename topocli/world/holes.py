@@ -13,7 +13,8 @@ adjacent to ``F``, a connected set), so its polygon needs no interior ring: the 
 ring of its cells is the exact region, apart from diagonal pinches, where the ring is
 that of the component's largest 4-connected piece (the rest stays blocked in the raster).
 
-Everything is array work (``scipy.ndimage`` labelling, one vectorized edge table for all
+Everything is array work (run-based labelling, ``topocli.world.labelling``, with
+``scipy.ndimage.label``'s numbering but not its 0.7 s import; one vectorized edge table for all
 rings); the only Python loop walks the ring edges once (it is a permutation cycle walk,
 which numpy cannot express, and costs about a microsecond per boundary edge).
 """
@@ -24,14 +25,11 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import ndimage
 
+from topocli.world.labelling import bounding_boxes, label
 from topocli.world.model import PolygonObstacle
 
 Point = tuple[float, float]
-
-_CROSS = np.array([[0, 1, 0], [1, 1, 1], [0, 1, 0]], dtype=bool)
-_SQUARE = np.ones((3, 3), dtype=bool)
 
 
 @dataclass(frozen=True)
@@ -111,10 +109,10 @@ def grid_holes(blocked: np.ndarray, origin: Point, res: float, min_area: float,
     """
     blocked = np.ascontiguousarray(blocked, dtype=bool)
     h, w = blocked.shape
-    free_labels, n_free = ndimage.label(~blocked, structure=_CROSS)
+    free_labels, n_free = label(~blocked, 4)
     f_label, how, note = _free_component(free_labels, n_free, origin, res, start)
     reachable = free_labels == f_label if f_label else np.zeros_like(blocked)
-    comp, n = ndimage.label(~reachable, structure=_SQUARE)
+    comp, n = label(~reachable, 8)
     if n == 0:
         return Holes([], 0, how, note, reachable)
     border = np.zeros(n + 1, dtype=bool)
@@ -130,7 +128,7 @@ def grid_holes(blocked: np.ndarray, origin: Point, res: float, min_area: float,
 
     # The largest 4-connected piece of each hole (by blocked cells; the first on ties).
     keep = big[comp]
-    pieces, n_pieces = ndimage.label(keep, structure=_CROSS)
+    pieces, n_pieces = label(keep, 4)
     piece_blocked = np.bincount(pieces[blocked], minlength=n_pieces + 1)
     piece_comp = np.zeros(n_pieces + 1, dtype=np.int64)
     piece_comp[pieces.ravel()] = comp.ravel()
@@ -147,7 +145,7 @@ def grid_holes(blocked: np.ndarray, origin: Point, res: float, min_area: float,
         filled = keep
     else:
         piece_mask = chosen[pieces]
-        gaps, n_gaps = ndimage.label(~piece_mask, structure=_CROSS)
+        gaps, n_gaps = label(~piece_mask, 4)
         open_gap = np.zeros(n_gaps + 1, dtype=bool)
         for edge in (gaps[0], gaps[-1], gaps[:, 0], gaps[:, -1]):
             open_gap[edge] = True
@@ -174,10 +172,8 @@ def _ref_points(comp: np.ndarray, blocked: np.ndarray, inside: np.ndarray,
     of all its blocked cells (the first in scan order on ties)."""
     # Offsets to each component's bounding box: the centroid is computed in box coordinates,
     # as the per-component code did, so that reference points stay where they were.
-    slices = ndimage.find_objects(comp)
-    r_off = np.array([0] + [s[0].start if s else 0 for s in slices], dtype=np.int64)
-    c_off = np.array([0] + [s[1].start if s else 0 for s in slices], dtype=np.int64)
-    size = len(slices) + 1
+    size = int(comp.max(initial=0)) + 1
+    r_off, c_off = bounding_boxes(comp, size - 1)
     wanted = np.zeros(size, dtype=bool)
     wanted[labels] = True
     flat = np.flatnonzero(blocked & wanted[comp])

@@ -62,7 +62,7 @@ def load_world(path: Path, *, min_obstacle_area: float | None = None,
                          hint="give the map_server YAML that names this image")
     text = read_text(path)
     # The grid readers are imported only for grid maps (lazy for start-up speed: they pull in
-    # scipy.ndimage, which a YAML or GeoJSON world never needs).
+    # the hole tracing, which a YAML or GeoJSON world never needs).
     if suffix == ".map" or text.lstrip().startswith("type "):
         from topocli.world.movingai import load_movingai
 
