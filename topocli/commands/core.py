@@ -20,8 +20,6 @@ from topocli.commands.common import (NO_PLOT_HELP, Progress, background, check_c
                                      interrupted, parse_point, plots_disabled, world_inputs)
 from topocli.errors import InputError, from_validation
 
-MAX_GRID_SIDE = 5000  # cells; search.classes.build_graph refuses finer grids the same way
-
 WORLD_ARG = typer.Argument(..., help="World file: YAML, GeoJSON, ROS map_server YAML (+PGM) or MovingAI .map")
 
 
@@ -89,7 +87,6 @@ def classes(
                                  resolution=resolution, connectivity=connectivity)
         except ValidationError as exc:
             raise from_validation(exc, option=True) from None
-        _preload(plot=not no_plot and not plots_disabled())
         world = load(world_file, min_area, p_start)
         if compiled_search_likely(world, req):
             background(_import_kernel)
@@ -104,15 +101,6 @@ def classes(
                      "min_obstacle_area": min_area, "plot": not no_plot})
 
 
-def _preload(plot: bool) -> None:
-    """When a plot will be drawn, import matplotlib in a background thread: it overlaps the
-    world's loading and the search (numpy and shapely release the GIL). Lazy, for start-up speed."""
-    if plot:
-        from topocli.plots.common import preload
-
-        background(preload)
-
-
 def _import_kernel() -> None:
     """Import the compiled search kernel (numba), in a background thread, while the grid is
     built; only when the search will most likely use it (a small search runs in Python)."""
@@ -123,7 +111,7 @@ def _import_kernel() -> None:
 
 
 def _plot_classes(result: Any, world: Any, path: Path) -> None:
-    from topocli.plots.classes import plot_classes  # lazy: matplotlib only when a plot is drawn
+    from topocli.plots.classes import plot_classes  # lazy: Pillow only when a plot is drawn
 
     plot_classes(result, world, path)
 
@@ -251,7 +239,7 @@ def validate(
     try:
         from topocli.world.endpoints import check_start_goal
         from topocli.world.geometry import check_obstacles, reference_points
-        from topocli.world.grid import occupancy_grid
+        from topocli.world.grid import check_resolution, occupancy_grid
 
         check_positive(resolution, "--resolution")
         check_positive(min_area, "--min-obstacle-area", allow_zero=True)
@@ -260,11 +248,7 @@ def validate(
         check_obstacles(world)
         p_start, p_goal = check_start_goal(world, p_start, p_goal, file=str(world_file), optional=True)
         res = resolution or world.default_resolution()
-        side = max(world.workspace.width, world.workspace.height) / res
-        if side > MAX_GRID_SIDE:  # the rule of classes' graph build, checked before allocating
-            raise InputError(f"resolution {res:g} makes a grid of more than {MAX_GRID_SIDE} cells a side",
-                             field="--resolution" if resolution else "grid.resolution",
-                             hint="choose a coarser resolution")
+        check_resolution(world, res, option=resolution is not None)  # the rule of classes' graph build
         radius = max((r.radius for r in world.robots), default=0.0)
         occ = occupancy_grid(world, res, radius)
         free = int((~occ.blocked).sum())

@@ -16,7 +16,7 @@ from topocli.search.graph import GridGraph, build_grid_graph
 from topocli.topology.homotopy import format_word, hurewicz, parse_word
 from topocli.verify import check_path, winding_check
 from topocli.world.geometry import check_obstacles
-from topocli.world.grid import occupancy_grid
+from topocli.world.grid import check_resolution, occupancy_grid
 from topocli.world.model import World
 
 Invariant = Literal["homotopy", "homology"]
@@ -171,11 +171,7 @@ def build_graph(world: World, resolution: float | None, connectivity: int | None
     check_obstacles(world)
     res = resolution or world.default_resolution()
     conn = connectivity or world.grid.connectivity
-    ws = world.workspace
-    if max(ws.width, ws.height) / res > 5000:
-        raise InputError(f"resolution {res:g} makes a grid of more than 5000 cells a side",
-                         field="--resolution" if resolution else "grid.resolution",
-                         hint="choose a coarser resolution")
+    check_resolution(world, res, option=resolution is not None)
     occ = occupancy_grid(world, res, robot_radius)
     try:
         return build_grid_graph(world, occ, conn)

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from topocli.errors import InputError
 from topocli.world.geometry import obstacle_shape
 from topocli.world.model import DiskObstacle, Raster, World
 
@@ -81,6 +82,34 @@ def _resample(raster: Raster, origin: tuple[float, float], resolution: float,
     r0, r1 = clip(y_lo, occ.shape[0]), clip(y_hi, occ.shape[0])
     total = (sat[r1][:, c1] - sat[r0][:, c1] - sat[r1][:, c0] + sat[r0][:, c0])
     return total > 0
+
+
+MAX_GRID_SIDE = 5000
+"""Most cells a grid may have along a side (finer grids are refused before allocating)."""
+MIN_GRID_SIDE = 2
+"""Fewest cells a grid needs along each side to plan on (a coarser cell sticks out of the workspace
+or holds start and goal alike)."""
+
+
+def check_resolution(world: World, resolution: float, option: bool) -> None:
+    """Refuse a grid cell size that gives more than ``MAX_GRID_SIDE`` cells along the longer side
+    of the workspace or fewer than ``MIN_GRID_SIDE`` along the shorter one.
+
+    ``option``: the size came from ``--resolution`` (else from the world's ``grid.resolution``);
+    the message names that field and the range of sizes that work for this workspace.
+    """
+    ws = world.workspace
+    long_side, short_side = max(ws.width, ws.height), min(ws.width, ws.height)
+    finest, coarsest = long_side / MAX_GRID_SIDE, short_side / MIN_GRID_SIDE
+    field = "--resolution" if option else "grid.resolution"
+    hint = (f"choose a resolution from {finest:.3g} to {coarsest:.3g} m for this {ws.width:g} x {ws.height:g} m "
+            "workspace")
+    if long_side / resolution > MAX_GRID_SIDE:
+        raise InputError(f"resolution {resolution:g} makes a grid of more than {MAX_GRID_SIDE} cells a side",
+                         field=field, hint=hint)
+    if short_side / resolution + 1e-9 < MIN_GRID_SIDE:
+        raise InputError(f"resolution {resolution:g} is too coarse to plan on: it leaves fewer than "
+                         f"{MIN_GRID_SIDE} cells along the workspace's {short_side:g} m side", field=field, hint=hint)
 
 
 def occupancy_grid(world: World, resolution: float, robot_radius: float = 0.0) -> Occupancy:
