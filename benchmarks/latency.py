@@ -5,6 +5,7 @@ times and prints the median, minimum and maximum wall time, with the target from
 The 300x300 raster case uses a seeded random MovingAI map written to a temporary folder.
 
 Usage: python benchmarks/latency.py [--runs N] [--no-bytecode-cache | --bytecode-cache] [--tree CHECKOUT]
+       [--only TEXT] [--skip TEXT]
 """
 
 from __future__ import annotations
@@ -85,6 +86,7 @@ def main() -> int:
     mode.add_argument("--no-bytecode-cache", action="store_true", help="set PYTHONDONTWRITEBYTECODE=1")
     mode.add_argument("--bytecode-cache", action="store_true", help="unset PYTHONDONTWRITEBYTECODE")
     ap.add_argument("--only", default=None, help="run only the cases whose label contains this text")
+    ap.add_argument("--skip", default=None, help="skip the cases whose label contains this text")
     ap.add_argument("--tree", type=Path, default=ROOT,
                     help="checkout whose topocli to time (e.g. an older one, for a before/after table)")
     opts = ap.parse_args()
@@ -103,7 +105,7 @@ def main() -> int:
     with tempfile.TemporaryDirectory(prefix="topocli-latency-") as tmpname:
         tmp = Path(tmpname)
         for label, args, target in cases(tmp):
-            if opts.only and opts.only not in label:
+            if (opts.only and opts.only not in label) or (opts.skip and opts.skip in label):
                 continue
             times, cpus, code, err = time_case(args, opts.runs, tmp, env, opts.tree.resolve())
             med = statistics.median(times)

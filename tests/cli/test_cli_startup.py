@@ -33,11 +33,51 @@ def imported_after(args: list[str]) -> set[str]:
     (["classes", "--help"], HEAVY),
     (["--help"], ("pydantic", "numpy")),
     (["validate", "maps/two_blocks.yaml"], HEAVY),
+    (["validate", "maps/real/movingai/den312d.map"], HEAVY),
 ])
 def test_startup_does_not_import_heavy_libraries(args, heavy):
     mods = imported_after(args)
     assert "topocli" in mods and "typer" in mods
     assert not mods & set(heavy), f"`topocli {' '.join(args)}` imported {sorted(mods & set(heavy))}"
+
+
+def submodules_after(args: list[str]) -> set[str]:
+    """Every module (dotted names) imported by running `topocli ARGS` in a fresh interpreter."""
+    code = ("import sys\nfrom topocli.__main__ import main\n"
+            "try:\n    main(sys.argv[1:])\nexcept SystemExit:\n    pass\n"
+            "sys.stderr.write('\\nMODULES ' + ' '.join(sorted(sys.modules)))\n")
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    r = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True, cwd=ROOT, env=env)
+    line = [ln for ln in r.stderr.splitlines() if ln.startswith("MODULES ")]
+    assert line, r.stderr
+    return set(line[-1].split()[1:])
+
+
+def test_a_grid_map_with_its_plot_loads_without_scipy_ndimage_or_matplotlib(tmp_path):
+    # holes are labelled in numpy (topocli.world.labelling) and the classes plot is drawn with
+    # Pillow: scipy.ndimage (0.7 s) and matplotlib (1.2 s) are not imported
+    rows = ["." * 40] * 10 + ["." * 10 + "@" * 8 + "." * 6 + "@" * 8 + "." * 8] * 12 + ["." * 40] * 18
+    grid = tmp_path / "two.map"
+    grid.write_text("type octile\nheight 40\nwidth 40\nmap\n" + "\n".join(rows) + "\n")
+    out = tmp_path / "run"
+    mods = submodules_after(["classes", str(grid), "-k", "3", "--start", "1.5,1.5", "--goal", "38.5,38.5",
+                             "--out", str(out)])
+    assert (out / "plan.json").is_file() and (out / "plot.png").stat().st_size > 5_000
+    assert not {m for m in mods if m.split(".")[0] in ("matplotlib", "cvxpy", "numba")}
+    assert "scipy.ndimage" not in mods
+
+
+def test_the_compiled_kernel_loads_without_scipy_linalg():
+    # numba's BLAS probe (an import of scipy.linalg, ~0.85 s) is skipped while the kernel loads;
+    # numba's np.dot still works afterwards
+    code = ("import sys, numpy as np\nimport topocli.search.fast\nfrom topocli.search.classes import warm_up\n"
+            "warm_up()\nassert 'scipy.linalg' not in sys.modules, 'scipy.linalg imported'\n"
+            "import numba\nf = numba.njit(lambda a, b: np.dot(a, b))\nassert f(np.ones(3), np.ones(3)) == 3.0\n"
+            "assert not any(getattr(m, 'thread', None) for m in sys.meta_path if type(m).__name__ == "
+            "'_NoScipyLinalgHere')\n")
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, env=env)
+    assert r.returncode == 0, r.stderr
 
 
 def test_a_small_search_runs_without_numba_or_matplotlib(tmp_path):

@@ -88,10 +88,13 @@ def world_inputs(world_file: Path) -> list[Path]:
     """
     files = [world_file]
     if world_file.suffix.lower() in (".yaml", ".yml") and world_file.is_file():
-        import yaml  # lazy: `topocli --help` must not pay for it
+        from topocli.world.reading import yaml_data  # lazy: `topocli --help` must not pay for yaml
 
         try:
-            data = yaml.safe_load(world_file.read_text(encoding="utf-8"))
+            text = world_file.read_text(encoding="utf-8")
+            if "image" not in text:  # not a map_server YAML: no need to parse it twice
+                return files
+            data = yaml_data(text)
         except Exception:  # noqa: BLE001 - the loader reports real problems (YAML errors, recursion...)
             return files
         if isinstance(data, dict) and isinstance(data.get("image"), str):

@@ -178,12 +178,18 @@ def _vector_blocked(world: World, origin: tuple[float, float], res: float, shape
         else:
             boxes = shapely.box(x_lo.ravel(), y_lo.ravel(), x_lo.ravel() + res, y_lo.ravel() + res)
             poly = obstacle_shape(ob)
+            shapely.prepare(poly)  # the predicates below test thousands of boxes against it
             if radius > 0:
                 hit = shapely.dwithin(boxes, poly, radius)
             else:
                 # A cell that only touches the polygon stays free: a path through cell centres
                 # keeps half a cell of clearance from it (and diagonals need all four cells free).
-                hit = shapely.intersects(boxes, poly) & ~shapely.touches(boxes, poly)
+                # ``touches`` (not sped up by preparing) is asked only of the boxes that meet the
+                # polygon without lying properly inside it: the boundary cells.
+                hit = shapely.intersects(boxes, poly)
+                edge = np.flatnonzero(hit)
+                edge = edge[~shapely.contains_properly(poly, boxes[edge])]
+                hit[edge] = ~shapely.touches(boxes[edge], poly)
             hit = hit.reshape(cols.shape)
         blocked[r0:r1, c0:c1] |= hit
     return blocked

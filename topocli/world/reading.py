@@ -39,9 +39,22 @@ def parse_json(path: Path, text: str) -> Any:
                          file=str(path), hint="fix the JSON syntax") from None
 
 
+def yaml_data(text: str) -> Any:
+    """``yaml.safe_load(text)``, parsed by libyaml when PyYAML has it (the same constructor, so
+    the same objects, 5-10x faster on a world of many vertices). On a syntax error the pure
+    Python parser runs again, so that messages (line, column, problem) are the same either way."""
+    loader = getattr(yaml, "CSafeLoader", None)
+    if loader is not None:
+        try:
+            return yaml.load(text, Loader=loader)  # noqa: S506 - CSafeLoader is the safe loader
+        except yaml.YAMLError:
+            pass
+    return yaml.safe_load(text)
+
+
 def parse_yaml(path: Path, text: str) -> Any:
     try:
-        return yaml.safe_load(text)
+        return yaml_data(text)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
