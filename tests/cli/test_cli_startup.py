@@ -53,9 +53,10 @@ def submodules_after(args: list[str]) -> set[str]:
     return set(line[-1].split()[1:])
 
 
-def test_a_grid_map_with_its_plot_loads_without_scipy_ndimage_or_matplotlib(tmp_path):
-    # holes are labelled in numpy (topocli.world.labelling) and the classes plot is drawn with
-    # Pillow: scipy.ndimage (0.7 s) and matplotlib (1.2 s) are not imported
+def test_a_small_grid_map_with_its_plot_needs_no_scipy_numba_or_matplotlib(tmp_path):
+    # holes are labelled in numpy (topocli.world.labelling), the small search's heuristic is the
+    # Python Dijkstra and the classes plot is drawn with Pillow: scipy.ndimage (0.7 s),
+    # scipy.sparse.csgraph (0.6 s) and matplotlib (1.2 s) are not imported
     rows = ["." * 40] * 10 + ["." * 10 + "@" * 8 + "." * 6 + "@" * 8 + "." * 8] * 12 + ["." * 40] * 18
     grid = tmp_path / "two.map"
     grid.write_text("type octile\nheight 40\nwidth 40\nmap\n" + "\n".join(rows) + "\n")
@@ -63,8 +64,7 @@ def test_a_grid_map_with_its_plot_loads_without_scipy_ndimage_or_matplotlib(tmp_
     mods = submodules_after(["classes", str(grid), "-k", "3", "--start", "1.5,1.5", "--goal", "38.5,38.5",
                              "--out", str(out)])
     assert (out / "plan.json").is_file() and (out / "plot.png").stat().st_size > 5_000
-    assert not {m for m in mods if m.split(".")[0] in ("matplotlib", "cvxpy", "numba")}
-    assert "scipy.ndimage" not in mods
+    assert not {m.split(".")[0] for m in mods} & {"matplotlib", "cvxpy", "numba", "scipy"}
 
 
 def test_the_compiled_kernel_loads_without_scipy_linalg():
@@ -85,7 +85,7 @@ def test_a_small_search_runs_without_numba_or_matplotlib(tmp_path):
     # 1.5 s CPU of importing numba and loading its cached kernels
     mods = imported_after(["classes", "maps/fig2_3.yaml", "-k", "3", "--no-plot", "--out", str(tmp_path / "run")])
     assert (tmp_path / "run" / "plan.json").is_file()
-    assert not mods & {"numba", "matplotlib", "cvxpy"}, sorted(mods & {"numba", "matplotlib", "cvxpy"})
+    assert not mods & {"numba", "matplotlib", "cvxpy", "scipy"}, sorted(mods & {"numba", "matplotlib", "cvxpy", "scipy"})
 
 
 def spawn(args: list[str], cwd: Path) -> subprocess.Popen:

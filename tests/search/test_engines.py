@@ -175,3 +175,26 @@ def test_a_start_signature_with_a_repeat_finds_nothing_under_no_repeat(engine):
     graph, s, g = _fig23()
     S = AugmentedSearch(graph, s, [g], k=3, start_letters=(1, 1), no_repeat=True, engine=engine)
     assert list(S) == [] and S.stats.exhausted and S.stats.expanded == 0
+
+
+@pytest.mark.parametrize("name,connectivity", [("maps/real/movingai/den312d.map", 8),
+                                               ("maps/real/movingai/maze-32-32-2.map", 4),
+                                               ("maps/fig2_3.yaml", 8), ("maps/corridor_disk_robot.yaml", 8)])
+def test_python_dijkstra_gives_scipy_s_floats_exactly(name, connectivity):
+    # the heuristic decides the expansion order, so plan.json stays byte-identical only if the
+    # Python Dijkstra of small grids and scipy's agree to the last bit
+    import numpy as np
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import dijkstra
+
+    from topocli.search.distances import python_distances
+
+    graph = build_graph(load_world(ROOT / name), None, connectivity, 0.0)
+    free = np.nonzero(graph.free)[0]
+    src, dst, cost = graph.edges()
+    m = csr_matrix((cost, (src, dst)), shape=(graph.n_cells, graph.n_cells))
+    for sources in ([int(free[3])], [int(free[-1]), int(free[len(free) // 2])]):
+        ours = python_distances(graph, sources)
+        ref = dijkstra(m, directed=True, indices=np.asarray(sources), min_only=True)
+        assert np.isfinite(ours).sum() > 50
+        np.testing.assert_array_equal(ours, ref)
