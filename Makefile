@@ -3,6 +3,7 @@ PY ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
+WARM := $(VENV)/.warm
 
 .PHONY: demo test test-slow bench latency schemas figures sweep clean-venv
 
@@ -11,32 +12,37 @@ $(STAMP): requirements.lock pyproject.toml
 	$(BIN)/python -m pip install -q --upgrade pip >/dev/null 2>&1 || true
 	$(BIN)/python -m pip install -q -r requirements.lock
 	$(BIN)/python -m pip install -q --no-deps -e .
-	@echo "compiling the search kernel once (numba, cached on disk)..."
-	$(BIN)/python -m topocli.search.fast
-	@echo "compiling topocli's bytecode once (start-up: an environment may forbid writing it at run time)..."
-	$(BIN)/python -m compileall -q topocli
 	touch $(STAMP)
 
-demo: $(STAMP)
+# Warm caches, redone when the sources change (numba keys its cache on the kernel's source file):
+# the search kernel compiled into numba's on-disk cache, and topocli's bytecode (an environment
+# may forbid writing it at run time, so every start would compile the project's modules).
+$(WARM): $(STAMP) topocli/search/fast.py $(wildcard topocli/*.py topocli/*/*.py)
+	@echo "compiling the search kernel (numba, cached on disk) and topocli's bytecode..."
+	$(BIN)/python -m topocli.search.fast
+	$(BIN)/python -m compileall -q topocli
+	touch $(WARM)
+
+demo: $(WARM)
 	$(BIN)/python -m topocli.demo
 
-test: $(STAMP)
+test: $(WARM)
 	$(BIN)/python -m pytest -q -p no:cacheprovider
 
-test-slow: $(STAMP)
+test-slow: $(WARM)
 	$(BIN)/python -m pytest -q -p no:cacheprovider -m slow
 
 # Whole-command wall times first (issue 10's targets), then every other benchmark's table.
 bench: latency
 	for b in benchmarks/*.py; do [ "$$b" = benchmarks/latency.py ] && continue; echo "== $$b"; $(BIN)/python $$b || exit 1; done
 
-latency: $(STAMP)
+latency: $(WARM)
 	@echo "== benchmarks/latency.py"
 	$(BIN)/python benchmarks/latency.py --runs 5
 
 # One target per batch folder, --out fixed: running it again resumes (complete jobs are skipped,
 # failed ones rerun). See the README section `batch`.
-sweep: $(STAMP)
+sweep: $(WARM)
 	$(BIN)/topocli batch maps/sweeps/movingai.yml --out runs/batch/movingai
 
 schemas: $(STAMP)
