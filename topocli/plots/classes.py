@@ -150,11 +150,11 @@ def _ray_end(p: np.ndarray, d: np.ndarray, world: World) -> np.ndarray:
 def _axes(draw, frame: _Frame, font) -> None:
     ws = frame.ws
     draw.rectangle((frame.left, frame.top, frame.left + frame.w, frame.top + frame.h), outline="black")
-    for x in nice_ticks(ws.xmin, ws.xmax):
+    for x in nice_ticks(ws.xmin, ws.xmax, max(2, min(6, frame.w // 80))):
         (px, py), = frame.px(np.array([[x, ws.ymin]]))
         draw.line([(px, py), (px, py + 4)], fill="black")
         draw.text((px, py + 6), f"{x:g}", fill="black", font=font, anchor="mt")
-    for y in nice_ticks(ws.ymin, ws.ymax):
+    for y in nice_ticks(ws.ymin, ws.ymax, max(2, min(6, frame.h // 80))):
         (px, py), = frame.px(np.array([[ws.xmin, y]]))
         draw.line([(px - 4, py), (px, py)], fill="black")
         draw.text((px - 6, py), f"{y:g}", fill="black", font=font, anchor="rm")
@@ -189,8 +189,9 @@ def plot_classes(result: ClassesResult, world: World, path: Path) -> None:
     draw.ellipse((sx - 4, sy - 4, sx + 4, sy + 4), fill="#2ca02c", outline="black")
     draw.polygon(_star(gx, gy, 7), fill="#d62728", outline="black")
     _axes(draw, frame, small)
-    draw.text((frame.left + frame.w / 2, 10), f"{result.world}: {len(result.classes)} cheapest "
-              f"{result.invariant} classes", fill="black", font=font, anchor="mt")
+    title = f"{result.world}: {len(result.classes)} cheapest {result.invariant} classes"
+    half = draw.textlength(title, font=font) / 2  # centred over the map, kept inside the image
+    draw.text((max(frame.left + frame.w / 2, half + 4), 10), title, fill="black", font=font, anchor="mt")
     x = frame.left + frame.w + MARGIN[2] + 8
     y = MARGIN[1]
     for i, c in enumerate(result.classes):
