@@ -33,6 +33,7 @@ def imported_after(args: list[str]) -> set[str]:
     (["classes", "--help"], HEAVY),
     (["--help"], ("pydantic", "numpy")),
     (["validate", "maps/two_blocks.yaml"], HEAVY),
+    (["validate", "maps/real/movingai/den312d.map"], HEAVY),
 ])
 def test_startup_does_not_import_heavy_libraries(args, heavy):
     mods = imported_after(args)
@@ -40,12 +41,51 @@ def test_startup_does_not_import_heavy_libraries(args, heavy):
     assert not mods & set(heavy), f"`topocli {' '.join(args)}` imported {sorted(mods & set(heavy))}"
 
 
+def submodules_after(args: list[str]) -> set[str]:
+    """Every module (dotted names) imported by running `topocli ARGS` in a fresh interpreter."""
+    code = ("import sys\nfrom topocli.__main__ import main\n"
+            "try:\n    main(sys.argv[1:])\nexcept SystemExit:\n    pass\n"
+            "sys.stderr.write('\\nMODULES ' + ' '.join(sorted(sys.modules)))\n")
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    r = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True, cwd=ROOT, env=env)
+    line = [ln for ln in r.stderr.splitlines() if ln.startswith("MODULES ")]
+    assert line, r.stderr
+    return set(line[-1].split()[1:])
+
+
+def test_a_small_grid_map_with_its_plot_needs_no_scipy_numba_or_matplotlib(tmp_path):
+    # holes are labelled in numpy (topocli.world.labelling), the small search's heuristic is the
+    # Python Dijkstra and the classes plot is drawn with Pillow: scipy.ndimage (0.7 s),
+    # scipy.sparse.csgraph (0.6 s) and matplotlib (1.2 s) are not imported
+    rows = ["." * 40] * 10 + ["." * 10 + "@" * 8 + "." * 6 + "@" * 8 + "." * 8] * 12 + ["." * 40] * 18
+    grid = tmp_path / "two.map"
+    grid.write_text("type octile\nheight 40\nwidth 40\nmap\n" + "\n".join(rows) + "\n")
+    out = tmp_path / "run"
+    mods = submodules_after(["classes", str(grid), "-k", "3", "--start", "1.5,1.5", "--goal", "38.5,38.5",
+                             "--out", str(out)])
+    assert (out / "plan.json").is_file() and (out / "plot.png").stat().st_size > 5_000
+    assert not {m.split(".")[0] for m in mods} & {"matplotlib", "cvxpy", "numba", "scipy"}
+
+
+def test_the_compiled_kernel_loads_without_scipy_linalg():
+    # numba's BLAS probe (an import of scipy.linalg, ~0.85 s) is skipped while the kernel loads;
+    # numba's np.dot still works afterwards
+    code = ("import sys, numpy as np\nimport topocli.search.fast\nfrom topocli.search.classes import warm_up\n"
+            "warm_up()\nassert 'scipy.linalg' not in sys.modules, 'scipy.linalg imported'\n"
+            "import numba\nf = numba.njit(lambda a, b: np.dot(a, b))\nassert f(np.ones(3), np.ones(3)) == 3.0\n"
+            "assert not any(getattr(m, 'thread', None) for m in sys.meta_path if type(m).__name__ == "
+            "'_NoScipyLinalgHere')\n")
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, env=env)
+    assert r.returncode == 0, r.stderr
+
+
 def test_a_small_search_runs_without_numba_or_matplotlib(tmp_path):
     # k x cells within engine.SMALL_SEARCH: the Python engine (identical results) beats the
     # 1.5 s CPU of importing numba and loading its cached kernels
     mods = imported_after(["classes", "maps/fig2_3.yaml", "-k", "3", "--no-plot", "--out", str(tmp_path / "run")])
     assert (tmp_path / "run" / "plan.json").is_file()
-    assert not mods & {"numba", "matplotlib", "cvxpy"}, sorted(mods & {"numba", "matplotlib", "cvxpy"})
+    assert not mods & {"numba", "matplotlib", "cvxpy", "scipy"}, sorted(mods & {"numba", "matplotlib", "cvxpy", "scipy"})
 
 
 def spawn(args: list[str], cwd: Path) -> subprocess.Popen:
