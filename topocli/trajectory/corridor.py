@@ -172,21 +172,41 @@ def regions_around(point_sets: list[np.ndarray], obstacles: list[ConvexObstacle]
 
 def _greedy_pieces(pts: np.ndarray, sep: _Separator, need: float) -> list[tuple[int, int]]:
     # Greedy is optimal for cutting a sequence into the fewest intervals with a hereditary property.
+    # A piece a..b is separable when, for every obstacle, some allowed direction has margin
+    # min_(a..b) u.s - h >= need. The running minimum only decreases, so once b fails every
+    # longer piece fails: the running minima are accumulated in doubling windows and the first
+    # failing b is found by bisection inside the window where it lies (the same pieces as
+    # extending one point at a time, with a margin test per bisection step, not per point).
     proj = pts @ sep.U.T  # (M, K)
     pieces: list[tuple[int, int]] = []
-    a = 0
     M = len(pts)
     n_obs = sep.H.shape[0]
+
+    def fails(smin: np.ndarray) -> bool:
+        return bool(n_obs) and not np.all(sep.margins(smin).max(axis=1) >= need)
+
+    a = 0
     while a < M - 1:
-        smin = proj[a].copy()
-        b = a
-        while b + 1 < M:
-            cand = np.minimum(smin, proj[b + 1])
-            if n_obs and not np.all(sep.margins(cand).max(axis=1) >= need):
+        start, width, carry = a, 32, None
+        while True:
+            hi = min(M, start + width)
+            block = proj[start:hi] if carry is None else np.vstack([carry[None], proj[start:hi]])
+            run = np.minimum.accumulate(block, axis=0)[(0 if carry is None else 1):]  # minima of a..start+i
+            if fails(run[-1]):
+                lo, up = 0, len(run) - 1  # run[up] fails
+                while lo < up:
+                    mid = (lo + up) // 2
+                    if fails(run[mid]):
+                        up = mid
+                    else:
+                        lo = mid + 1
+                b = start + lo - 1
                 break
-            smin = cand
-            b += 1
-        if b == a:
+            if hi == M:
+                b = M - 1
+                break
+            carry, start, width = run[-1], hi, 2 * width
+        if b <= a:
             raise ValueError(f"the guide path passes within {need:.3g} of an obstacle near "
                              f"({pts[a][0]:.3g}, {pts[a][1]:.3g})")
         pieces.append((a, b))

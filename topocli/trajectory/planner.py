@@ -45,7 +45,7 @@ from topocli.trajectory.model import (
 )
 from topocli.trajectory.obstacles import ConvexObstacle, convex_obstacles
 from topocli.trajectory.qp import Boundary, CorridorQP, QPSolution, Region
-from topocli.trajectory.timing import LbfgsMemory, initial_durations, refine_durations
+from topocli.trajectory.timing import TimingResult, initial_durations, refine_durations
 from topocli.world.geometry import path_clearance
 from topocli.world.model import Robot, World
 
@@ -282,7 +282,6 @@ class _GuidedRun:
     iterations: int = 0
     history: list[tuple[int, float]] | None = None
     converged: bool = False
-    memory: LbfgsMemory | None = None
 
 
 def _guided_start(ctx: Context, guide: np.ndarray, face_normals: list[np.ndarray] | None = None) -> _GuidedRun | None:
@@ -305,48 +304,59 @@ def _guided_start(ctx: Context, guide: np.ndarray, face_normals: list[np.ndarray
         raise _SegmentsError(f"{ns} segment(s) are more than this class's guide path can be cut into ({err})",
                              hint="use fewer --segments") from None
     qp = CorridorQP(corridor.regions, ctx.bc, req.degree, req.order, ctx.continuity)
-    best = qp.solve(initial_durations(corridor.piece_lengths(), req.tf, req.order), gradient=True)
+    best = qp.solve(initial_durations(corridor.piece_lengths(), req.tf, req.order), gradient=True, hessian=True)
     if best.status != "optimal" or best.control is None:
         return None
     return _GuidedRun(qp=qp, regions=corridor.regions, best=best, first=best.cost, normals=face_normals,
                       history=[(1, best.cost)])
 
 
+def _descend(ctx: Context, run: _GuidedRun, budget: int) -> TimingResult:
+    """Newton's time allocation in the run's current corridor, with at most ``budget`` QP evaluations."""
+    tr = refine_durations(run.qp.solve, run.best.durations, ctx.req.tf, budget, first=run.best, evals0=run.evals)
+    run.evals += tr.qp_solves
+    run.iterations += tr.iterations
+    if tr.best.status == "optimal" and tr.best.cost <= run.best.cost:
+        run.best = tr.best
+        run.history += [(e, c) for e, c in tr.history if c < run.history[-1][1]]
+    return tr
+
+
 def _improve(ctx: Context, run: _GuidedRun, budget: int) -> _GuidedRun:
     """Spend up to ``budget`` more QP evaluations on a corridor run.
 
-    Alternates (a) the time-allocation descent in the current corridor and (b) re-growing the
-    corridor around the trajectory's own control points: the old solution stays feasible for
-    the new regions, so the cost never increases, and the class is kept.
+    Alternates (a) Newton's time allocation in the current corridor, to convergence, and (b)
+    re-growing the corridor around the trajectory's own control points: the old solution stays
+    feasible for the new regions, so the cost never increases, and the class is kept. Stops when
+    a round (a + b) improves the cost by less than ``REGROW_TOL`` (relative).
     """
     req = ctx.req
     delta = ctx.radius + ctx.pad
     stop = run.evals + budget
     while run.evals < stop and not run.converged:
         before = run.best.cost
-        share = max(2, (stop - run.evals) // 2)
-        tr = refine_durations(run.qp.solve, run.best.durations, req.tf, min(share, stop - run.evals),
-                              first=run.best, evals0=run.evals, state=run.memory)
-        run.evals += tr.qp_solves
-        run.iterations += tr.iterations
-        run.memory = tr.memory
-        if tr.best.status == "optimal" and tr.best.cost < run.best.cost:
-            run.best = tr.best
-            run.history += [(e, c) for e, c in tr.history if c < run.history[-1][1]]
+        _descend(ctx, run, stop - run.evals)
         if run.evals >= stop:
             break
         grown = regions_around(list(run.best.control), ctx.obstacles, ctx.world.workspace, delta, run.normals)
         if grown is not None:
             gqp = CorridorQP(grown, ctx.bc, req.degree, req.order, ctx.continuity)
             gqp.seed_active(run.best.control)
-            cand = gqp.solve(run.best.durations, gradient=True)
+            cand = gqp.solve(run.best.durations, gradient=True, hessian=True)
             run.evals += 1
             if cand.status == "optimal" and cand.cost < run.best.cost:
                 run.best, run.regions, run.qp = cand, grown, gqp
                 run.history.append((run.evals, cand.cost))
-        if tr.converged and run.best.cost > before * (1 - 1e-6):
+        if run.best.cost > before * (1 - REGROW_TOL):
             run.converged = True
     return run
+
+
+#: A re-growth round (time allocation + new corridor) that gains less than this fraction ends a run.
+REGROW_TOL = 1e-5
+#: After the time allocation in both initial corridors, a corridor whose cost is within this
+#: fraction of the better one is re-grown too (re-growth changed the order in such cases).
+CLOSE_CALL = 0.1
 
 
 def _solution(run: _GuidedRun, name: str) -> ClassSolution:
@@ -373,11 +383,10 @@ def _solve_class(ctx: Context, guide: np.ndarray) -> ClassSolution | None:
     method = ctx.req.method
     if method == "guided":
         # Two corridors: max-margin lines in any direction, and lines restricted to the obstacles'
-        # faces (the cells of eq. 3.1.1); they lead to different local optima: keep the cheaper.
-        # Two corridors: max-margin lines in any direction, and lines restricted to the obstacles'
-        # faces (the cells of eq. 3.1.1); they lead to different local optima, and which is the
-        # better one shows only near convergence (a shorter trial picked the wrong one on Fig.
-        # 3.6). Each gets half of the class's QP budget, the cheaper one what the other left.
+        # faces (the cells of eq. 3.1.1); they lead to different local optima. Newton's time
+        # allocation converges in each initial corridor within a few QP evaluations (at most half
+        # of the class's budget each), which shows the better one; only that one is then improved
+        # by re-growing its corridor, with what the budget has left.
         budget = ctx.req.qp_budget
         trial = max(2, budget // 2)
         runs = []
@@ -389,16 +398,19 @@ def _solve_class(ctx: Context, guide: np.ndarray) -> ClassSolution | None:
                     raise
                 run = None
             if run is not None:
-                runs.append(_improve(ctx, run, trial - 1))
+                _descend(ctx, run, trial - 1)
+                runs.append(run)
         if not runs:
             return None
+        lead = min(rn.best.cost for rn in runs)
+        close = [rn for rn in runs if rn.best.cost <= lead * (1 + CLOSE_CALL)]
+        for i, rn in enumerate(close):
+            spent = sum(r.evals for r in runs)
+            _improve(ctx, rn, (budget - spent) // (len(close) - i))
         win = min(runs, key=lambda rn: rn.best.cost)
-        spent = sum(rn.evals for rn in runs)
-        trial_evals = win.evals
-        _improve(ctx, win, budget - spent)
         name = GUIDED_NAME + (" (face-restricted corridor)" if win.normals is not None else "")
         sol = _solution(win, name)
-        sol.solver.qp_solves = spent + win.evals - trial_evals  # both corridors' evaluations
+        sol.solver.qp_solves = sum(rn.evals for rn in runs)  # both corridors' evaluations
     elif method == "homotopy":
         sol = solve_homotopy(ctx, guide)
     else:

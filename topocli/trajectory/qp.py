@@ -9,8 +9,9 @@ the time-allocation loop (3.3.2) cheap.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
-from functools import lru_cache
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from functools import cached_property, lru_cache, partial
 
 import numpy as np
 import scipy.sparse as sp
@@ -53,6 +54,24 @@ class QPSolution:
     durations: np.ndarray
     solve_time: float
     gradient: np.ndarray | None = None  # dJ*/dT_j by the envelope theorem (when asked for)
+    hessian_of: Callable[[], np.ndarray] | None = field(default=None, repr=False)
+
+    @cached_property
+    def hessian(self) -> np.ndarray | None:
+        """``d2J*/dT_i dT_j`` at the solution's active set, computed when first read (a line
+        search reads it only at the points it accepts); None when the solve gave no KKT system."""
+        return None if self.hessian_of is None else self.hessian_of()
+
+
+@dataclass
+class _KKTPoint:
+    """The optimum of the equality-constrained QP of an active set, with what its derivatives need."""
+
+    x: np.ndarray
+    y_eq: np.ndarray  # multipliers of the (scaled) boundary and continuity rows
+    K: np.ndarray  # the KKT matrix (dense)
+    P: np.ndarray  # the full cost matrix (dense, Clarabel's 2x)
+    fac: np.ndarray  # per equality part: T_seg^-m over its row's scale
 
 
 def solve_corridor_qp(regions: list[Region], durations: np.ndarray, bc: Boundary, degree: int,
@@ -173,6 +192,13 @@ class CorridorQP:
         settings.tol_gap_rel = 1e-9
         settings.tol_feas = 1e-9
         self._settings = settings
+        # Dense parts for the KKT path: equality entries (values scale per part), region rows.
+        self._E_rows, self._E_cols, self._E_base, self._E_part = e_rows, e_cols, e_base, e_part
+        G = np.zeros((r0, nv))
+        if g_rows:
+            G[np.concatenate(g_rows), np.concatenate(g_cols)] = np.concatenate(g_vals)
+        self._G, self._h = G, self._b[n_eq:]
+        self._var_seg = np.repeat(np.arange(ns), bs)  # segment of each variable
         self.solves = 0
         self.kkt_solves = 0
         self._active: np.ndarray | None = None  # region rows active at the last solve
@@ -198,29 +224,36 @@ class CorridorQP:
         A = sp.csc_matrix((Adata, self._A_rows, self._A_indptr), shape=(self.n_eq + self.n_ineq, self.nv))
         return P, A, self._b
 
-    def solve(self, durations: np.ndarray, gradient: bool = False) -> QPSolution:
-        """Solve at ``durations``; with ``gradient`` also ``dJ*/dT`` (envelope theorem: only the
-        cost and the equality rows depend on the durations; the region rows do not).
+    def solve(self, durations: np.ndarray, gradient: bool = False, hessian: bool = False) -> QPSolution:
+        """Solve at ``durations``; with ``gradient`` also ``dJ*/dT``, with ``hessian`` also
+        ``d2J*/dT2`` (computed when the solution's ``hessian`` is first read; only the cost and the equality rows depend on the durations; the region
+        rows do not).
 
         First the KKT system of the equality-constrained QP whose equalities are the boundary and
         continuity rows plus the region rows active at the previous solve (warm start), repaired
         for a few rounds (add violated rows, drop rows with negative multipliers); its solution is
         accepted only when it satisfies every KKT condition of the full QP (feasible, multipliers
         of the active rows >= 0; the QP is strictly convex on its feasible set, so that point is
-        THE optimum). Otherwise, and at the first solve, Clarabel solves it and gives the active
-        set for the next one.
+        THE optimum). Otherwise, and at the first solve, Clarabel solves it; its active set is
+        then polished by the same KKT system (exact multipliers, and the matrix the Hessian needs)
+        and kept for the next solve.
+
+        The gradient is the envelope theorem's; the Hessian is its derivative at the solution's
+        active set (the sensitivity of the KKT solution, ``d(x, y)/dT = -K^-1 dK/dT (x, y)``, from
+        one more solve with the same KKT matrix and N_s right-hand sides). It is the Hessian of
+        ``J*`` wherever the active set does not change nearby (strict complementarity).
         """
         T = np.asarray(durations, dtype=float)
-        P, A, b = self.matrices(T)
         self.solves += 1
         t0 = time.perf_counter()
         # cold, Clarabel: from the equality-only optimum, adding violated rows converged in 2 of
         # 31 corridors on Fig. 3.6 within 12 rounds
-        found = self._active_set(P, A, b) if self._active is not None else None
-        if found is not None:
-            x, z_eq = found
+        pt = self._active_set(T) if self._active is not None else None
+        if pt is not None:
             self.kkt_solves += 1
+            x, z_eq = pt.x, pt.y_eq
         else:
+            P, A, b = self.matrices(T)
             try:
                 sol = self._clarabel.DefaultSolver(P, np.zeros(self.nv), A, b, self._cones, self._settings).solve()
             except Exception:  # noqa: BLE001 - a solver failure is a status, not a crash
@@ -236,68 +269,99 @@ class CorridorQP:
             # interior-point complementarity: on an active row the multiplier dominates the slack
             z_in, s_in = zz[self.n_eq:], np.asarray(sol.s)[self.n_eq:]
             self._active = np.flatnonzero(z_in > s_in)
+            pt = self._active_set(T, rounds=2)
+            if pt is not None:
+                x, z_eq = pt.x, pt.y_eq
         dt = time.perf_counter() - t0
         ctrl = x.reshape(self.ns, self.nb, 2)
         # per-segment cost x_j' Q(T_j) x_j (both coordinates)
         seg_cost = np.einsum("jkc,kl,jlc->j", ctrl, self.Q1, ctrl) * T ** (1 - 2 * self.r)
         cost = float(seg_cost.sum())
-        grad = None
-        if gradient:
-            eqs = self.eqs
+        grad = hess = None
+        if gradient or hessian:
             fac = self._factors(T)
-            part_val = (eqs.parts @ x) * fac * (-eqs.part_m / T[eqs.part_seg])
-            dres = np.bincount(eqs.part_seg, weights=part_val * z_eq[eqs.part_row], minlength=self.ns)
-            grad = (1 - 2 * self.r) / T * seg_cost + dres
-        return QPSolution("optimal", cost, ctrl, T, dt, grad)
+            grad = (1 - 2 * self.r) / T * seg_cost + z_eq @ self.eqs.residual_derivative(x, T, fac)
+            if hessian and pt is not None:
+                hess = partial(self._hessian, T, pt, seg_cost)
+        return QPSolution("optimal", cost, ctrl, T, dt, grad, hess)
+
+    def _hessian(self, T: np.ndarray, pt: _KKTPoint, seg_cost: np.ndarray) -> np.ndarray:
+        """``d2J*/dT2`` at a KKT point (see :meth:`solve`).
+
+        With ``g_i = dP/dT_i``-part + ``y' dE/dT_i x`` (envelope theorem), its total derivative is
+        the explicit second derivative (diagonal: segment i's cost and rows scale as powers of T_i)
+        plus ``v_i' dx/dT_j + (dE/dT_i x)' dy/dT_j`` with ``v_i = dP/dT_i x + dE/dT_i' y``; and
+        ``K d(x, y, mu)/dT_j = -(v_j, dE/dT_j x, 0)``. So ``H = diag - R' K^-1 R`` with the
+        columns of R stacking ``(v_j, dE/dT_j x, 0)``.
+        """
+        eqs, r, ns = self.eqs, self.r, self.ns
+        x, y, fac = pt.x, pt.y_eq, pt.fac
+        m, seg, row = eqs.part_m, eqs.part_seg, eqs.part_row
+        ax = eqs.parts @ x
+        explicit = (1 - 2 * r) * (-2 * r) / T ** 2 * seg_cost + np.bincount(
+            seg, weights=y[row] * fac * m * (m + 1) / T[seg] ** 2 * ax, minlength=ns)
+        u = (1 - 2 * r) / T[self._var_seg] * (pt.P @ x) + eqs.parts.T @ (y[row] * fac * (-m / T[seg]))
+        R = np.zeros((len(pt.K), ns))
+        R[np.arange(self.nv), self._var_seg] = u
+        R[self.nv: self.nv + self.n_eq] = eqs.residual_derivative(x, T, fac)
+        H = np.diag(explicit) - R.T @ np.linalg.solve(pt.K, R)
+        return 0.5 * (H + H.T)
 
     def seed_active(self, control: np.ndarray, tol: float = 1e-7) -> None:
         """Warm-start the next solve with the region rows that ``control`` (a solution of another
         corridor, e.g. the one these regions were re-grown around) meets with equality."""
         x = np.asarray(control, float).ravel()
-        _, A, b = self.matrices(np.ones(self.ns))  # the region rows do not depend on T
-        slack = b[self.n_eq:] - A[self.n_eq:] @ x
+        slack = self._h - self._G @ x  # the region rows do not depend on T
         self._active = np.flatnonzero(slack <= tol)
 
-    def _active_set(self, P: sp.csc_matrix, A: sp.csc_matrix, b: np.ndarray,
-                    rounds: int = 6, tol: float = 1e-9) -> tuple[np.ndarray, np.ndarray] | None:
+    def _dense(self, T: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Full dense cost matrix, equality rows and per-part factors at ``T`` (for the KKT path)."""
+        Pd = np.zeros((self.nv, self.nv))
+        vals = self._P_base * T[self._P_seg] ** (1 - 2 * self.r)
+        Pd[self._P_rows, self._P_cols] = vals
+        Pd[self._P_cols, self._P_rows] = vals
+        fac = self._factors(T)
+        E = np.zeros((self.n_eq, self.nv))
+        E[self._E_rows, self._E_cols] = self._E_base * fac[self._E_part]
+        return Pd, E, fac
+
+    def _active_set(self, T: np.ndarray, rounds: int = 6, tol: float = 1e-9) -> _KKTPoint | None:
         """The optimum from the KKT system of the warm-start active set, or None.
 
         Dense linear algebra (the system has a few hundred rows): one ``numpy.linalg.solve`` is
         about a tenth of a Clarabel solve here. ``None`` when a few repair rounds do not reach a
         point satisfying every KKT condition within ``tol`` (the caller then runs Clarabel).
         """
-        ne = self.n_eq
-        Pd = P.toarray()
-        Pd = Pd + np.triu(Pd, 1).T
-        Ad = A.toarray()
-        E, G = Ad[:ne], Ad[ne:]
-        be, h = b[:ne], b[ne:]
+        ne, nv = self.n_eq, self.nv
+        Pd, E, fac = self._dense(T)
+        G, h, be = self._G, self._h, self.eqs.b
         W = self._active
         scale = max(1.0, float(np.abs(Pd).max()))
         for _ in range(rounds):
             C = np.vstack([E, G[W]])
             m = len(C)
-            K = np.zeros((self.nv + m, self.nv + m))
-            K[: self.nv, : self.nv] = Pd
-            K[: self.nv, self.nv:] = C.T
-            K[self.nv:, : self.nv] = C
-            rhs = np.concatenate([np.zeros(self.nv), be, h[W]])
+            K = np.zeros((nv + m, nv + m))
+            K[:nv, :nv] = Pd
+            K[:nv, nv:] = C.T
+            K[nv:, :nv] = C
+            rhs = np.concatenate([np.zeros(nv), be, h[W]])
             try:
                 sol = np.linalg.solve(K, rhs)
             except np.linalg.LinAlgError:
                 return None
             if not np.all(np.isfinite(sol)) or np.abs(K @ sol - rhs).max() > tol * scale * 10:
                 return None
-            x, y = sol[: self.nv], sol[self.nv:]
+            x, y = sol[:nv], sol[nv:]
             mu = y[ne:]
             viol = G @ x - h
             add = np.flatnonzero(viol > tol)
             drop = mu < -tol * scale
             if not len(add) and not drop.any():
                 self._active = W
-                return x, y[:ne]
+                return _KKTPoint(x=x, y_eq=y[:ne], K=K, P=Pd, fac=fac)
             W = np.union1d(W[~drop], add)
         return None
+
 
 def _boundary_key(bc: Boundary) -> tuple:
     return tuple(None if v is None else tuple(float(c) for c in v)
@@ -323,11 +387,19 @@ class EqualitySystem:
     part_seg: np.ndarray
     part_m: np.ndarray
 
-    def residual_derivative(self, x: np.ndarray, T: np.ndarray) -> sp.csr_matrix:
-        """``d(A x - b)/dT`` as an (n_rows, N_s) matrix at ``x``: a part of order m changes by
-        ``-m / T_seg`` times its value (the row scaling does not matter where ``A x = b``)."""
-        vals = (self.parts @ x) * (-self.part_m / T[self.part_seg])
-        return sp.csr_matrix((vals, (self.part_row, self.part_seg)), shape=(self.A.shape[0], len(T)))
+    def residual_derivative(self, x: np.ndarray, T: np.ndarray, factors: np.ndarray | None = None) -> np.ndarray:
+        """``d(A(T) x)/dT`` as a dense (n_rows, N_s) array at a fixed ``x``.
+
+        The system is taken as built at unit durations: at ``T`` part p is ``factors_p`` times
+        its unit value (default ``T_seg^-m``; the corridor QP passes ``T_seg^-m`` over its row's
+        scale, held fixed), so its derivative is ``-m / T_seg`` times its value at ``T``, in
+        column ``seg``. (A row scale that changes with T does not matter where ``A x = b``.)
+        """
+        f = T[self.part_seg] ** (-self.part_m) if factors is None else factors
+        vals = (self.parts @ x) * f * (-self.part_m / T[self.part_seg])
+        out = np.zeros((self.A.shape[0], len(T)))
+        np.add.at(out, (self.part_row, self.part_seg), vals)
+        return out
 
 
 def equality_system(ns: int, p: int, T: np.ndarray, bc: Boundary, continuity: int) -> EqualitySystem:
