@@ -1,7 +1,9 @@
 """Benchmark of `plan-trajectory` on the thesis's Fig. 3.6 scene and the Fig. 3.8 series (n = 2..5).
 
-For each scene the K = 2^n cheapest non-looping homology classes are planned with `guided`;
-each class is then planned with `homotopy` (the homotopy class of the guided trajectory) and,
+For each scene the K = 2^n cheapest non-looping homology classes are planned with `guided`
+(first table: per class its QP evaluations, its cost before and after the time allocation and
+corridor re-growth, and the CPU seconds of its solve, corridors to verification); each class is
+then planned with `homotopy` (the homotopy class of the guided trajectory) and,
 for the scenes given with --miqp-scenes, with `miqp` (the same H class, warm-started). Prints one
 row per class: costs, QP evaluations, times, MIQP status and gap, and the ratio guided / miqp;
 then per scene the class counts found and verified, the library wall time of `--class all`, and
@@ -104,6 +106,29 @@ def whole_command(name: str, qp_budget: int, runs: int) -> tuple[float, float]:
     return statistics.median(walls), statistics.median(cpus)
 
 
+def _cpu() -> float:
+    r = resource.getrusage(resource.RUSAGE_SELF)
+    return r.ru_utime + r.ru_stime
+
+
+def guided_classes(w: World, qp_budget: int):  # noqa: ANN201
+    """Plan every class with `guided`; returns the result, its wall seconds, the search's CPU
+    seconds and per class (by its requested-class text) the CPU seconds of its solve."""
+    marks: list[tuple[str, float]] = []
+    t0, c0 = time.perf_counter(), _cpu()
+    g = plan_trajectory(w, TrajectoryRequest(class_spec="all", qp_budget=qp_budget),
+                        progress=lambda msg: marks.append((msg, _cpu())))
+    wall = time.perf_counter() - t0
+    per_class, last, search_cpu = {}, c0, None
+    for msg, c in marks:
+        if msg.startswith("guide search"):
+            search_cpu = c - c0
+        elif msg.startswith("class "):
+            per_class[msg.split(": cost")[0][len("class "):]] = c - last
+        last = c
+    return g, wall, search_cpu, per_class
+
+
 def _fmt(v: float | None, spec: str = ".4g") -> str:
     return "-" if v is None else format(v, spec)
 
@@ -124,6 +149,18 @@ def main() -> None:
         print("wrote", ", ".join(f"fig3_8_n{n}.yaml" for n in SERIES_SEEDS))
         return
     miqp_scenes = set() if args.miqp_scenes == "none" else set(args.miqp_scenes.split(","))
+    runs = {}
+    head = f"{'scene':10} {'H':18} {'QPs':>4} {'J before':>9} {'J after':>9} {'cpu[s]':>7}"
+    print(head)
+    print("-" * len(head))
+    for name in args.scenes.split(","):
+        runs[name] = guided_classes(_world(name), args.qp_budget)
+        g, _, search_cpu, per_class = runs[name]
+        for tr in g.trajectories:
+            print(f"{name:10} {str(tr.H).replace(' ', ''):18} {tr.solver.qp_solves:4d} {tr.cost_initial:9.5g} "
+                  f"{tr.cost:9.5g} {_fmt(per_class.get(str(tr.requested)), '7.3f')}", flush=True)
+        print(f"{name:10} {'(guide search)':18} {'':4} {'':9} {'':9} {_fmt(search_cpu, '7.3f')}")
+    print()
     header = (f"{'scene':10} {'H':18} {'guided J':>9} {'QPs':>4} {'t[s]':>5} {'homot J':>9} {'t[s]':>5} "
               f"{'miqp J':>9} {'gap':>7} {'status':>9} {'t[s]':>5} {'g/miqp':>6}")
     print(header)
@@ -133,9 +170,7 @@ def main() -> None:
     for name in args.scenes.split(","):
         w = _world(name)
         n = len(w.obstacles)
-        t0 = time.perf_counter()
-        g = plan_trajectory(w, TrajectoryRequest(class_spec="all", qp_budget=args.qp_budget))
-        t_all = time.perf_counter() - t0
+        g, t_all = runs[name][:2]
         n_ok = sum(t.verification.ok for t in g.trajectories)
         per_class = t_all / max(1, len(g.trajectories) + len(g.failed))
         h_ok = m_ok = 0

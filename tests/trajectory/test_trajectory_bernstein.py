@@ -106,3 +106,34 @@ def test_warm_kkt_solves_equal_fresh_clarabel_solves() -> None:
     seeded.seed_active(warm.control)
     again = seeded.solve(warm.durations)
     assert seeded.kkt_solves == 1 and again.cost == pytest.approx(warm.cost, rel=1e-7)
+
+
+def test_duration_hessian_matches_finite_differences_of_the_gradient() -> None:
+    # d2J*/dT2 from the KKT sensitivity (one more solve with the same KKT matrix) against central
+    # differences of the envelope-theorem gradient, for acceleration and jerk costs.
+    regions, bc, T = _l_corridor()
+    for deg, r, cont in ((7, 2, 2), (8, 2, 1), (9, 3, 3)):
+        qp = CorridorQP(regions, bc, deg, r, cont)
+        H = qp.solve(T, gradient=True, hessian=True).hessian
+        assert H is not None and np.allclose(H, H.T)
+        h = 1e-5
+        fd = np.column_stack([(qp.solve(T + h * e, gradient=True).gradient
+                               - qp.solve(T - h * e, gradient=True).gradient) / (2 * h) for e in np.eye(4)])
+        assert np.abs(H - fd).max() <= 1e-4 * np.abs(fd).max()
+
+
+def test_newton_time_allocation_converges_in_few_evaluations() -> None:
+    # Newton with the exact Hessian reaches (at least) the L-BFGS optimum of the same corridor
+    # with a fraction of its QP evaluations, and keeps sum T = t_f and T >= t_min.
+    from topocli.trajectory.timing import project_durations, refine_durations, refine_durations_lbfgs
+
+    regions, bc, T = _l_corridor()
+    newton = refine_durations(CorridorQP(regions, bc, 7, 2, 2).solve, T, 10.0, 40)
+    lbfgs = refine_durations_lbfgs(CorridorQP(regions, bc, 7, 2, 2).solve, T, 10.0, 40)
+    assert newton.converged and newton.qp_solves <= 10
+    assert newton.best.cost <= lbfgs.best.cost * (1 + 1e-7)
+    assert newton.qp_solves < lbfgs.qp_solves
+    assert newton.best.durations.sum() == pytest.approx(10.0)
+    P = project_durations(np.array([5.0, -1.0, 4.0, 3.0]), 10.0, 0.1)
+    assert P.sum() == pytest.approx(10.0) and P.min() >= 0.1 - 1e-12
+    assert np.allclose(project_durations(np.array([2.0, 3.0, 5.0]), 10.0, 0.1), [2.0, 3.0, 5.0])

@@ -83,3 +83,42 @@ def test_nonconvex_obstacles_hulls() -> None:
         {"type": "polygon", "points": ell}, {"type": "polygon", "points": [[4.5, 4.5], [5.5, 4.5], [5, 5.5]]}]})
     with pytest.raises(InputError, match="convex hulls"):
         plan_trajectory(clash, TrajectoryRequest(class_spec="all"))
+
+
+# Costs of the guided method on Fig. 3.6 before Newton's time allocation (L-BFGS, 135 QP
+# evaluations in all): the Newton refinement must reach each of them (within 2e-6, the
+# tolerance of its stopping rule) with fewer evaluations.
+FIG36_LBFGS_COSTS = {(0, 0): 2.2393026, (1, 1): 2.3167894, (0, 1): 5.8694622, (1, 0): 6.3848660}
+
+
+def test_guided_costs_and_qp_counts_on_fig36(fig36_all) -> None:
+    for t in fig36_all.trajectories:
+        assert t.cost <= FIG36_LBFGS_COSTS[tuple(t.H)] * (1 + 2e-6)
+    assert sum(t.solver.qp_solves for t in fig36_all.trajectories) <= 100
+
+
+def test_greedy_cut_equals_one_point_at_a_time() -> None:
+    from topocli.trajectory.corridor import _greedy_pieces, _Separator, densify
+    from topocli.trajectory.obstacles import convex_obstacles
+
+    w = _world("fig3_6.yaml")
+    obs, _ = convex_obstacles(w)
+    guides = [densify(np.array(g), 0.025) for g in ([[1.0, 1.0], [1.5, 6.0], [4.0, 9.5], [9.0, 9.0]],
+                                                     [[1.0, 1.0], [9.5, 2.0], [9.0, 9.0]])]
+
+    def reference(pts, sep, need):
+        proj, pieces, a = pts @ sep.U.T, [], 0
+        while a < len(pts) - 1:
+            smin, b = proj[a].copy(), a
+            while b + 1 < len(pts) and np.all(sep.margins(np.minimum(smin, proj[b + 1])).max(axis=1) >= need):
+                smin, b = np.minimum(smin, proj[b + 1]), b + 1
+            pieces.append((a, b))
+            a = b
+        return pieces
+
+    for normals in (None, [ob.outward_normals() for ob in obs]):
+        sep = _Separator(obs, face_normals=normals)
+        for guide in guides:
+            for need in (0.0, 0.05):
+                cut = _greedy_pieces(guide, sep, need)
+                assert cut == reference(guide, sep, need) and len(cut) >= 2

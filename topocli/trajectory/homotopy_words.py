@@ -20,7 +20,7 @@ from topocli.trajectory.cells import Arrangement, Letter, build_arrangement, pat
 from topocli.trajectory.context import ClassSolution, Context
 from topocli.trajectory.model import SolverInfo
 from topocli.trajectory.qp import CorridorQP, QPSolution
-from topocli.trajectory.timing import refine_durations
+from topocli.trajectory.timing import refine_durations_lbfgs
 
 Word = tuple[Letter, ...]
 
@@ -139,7 +139,7 @@ def solve_homotopy(ctx: "Context", guide: np.ndarray) -> "ClassSolution | None":
         share = (budget - solves) // (len(top) - idx)
         if share < 2:
             break
-        tr = refine_durations(qp.solve, sol.durations, req.tf, share, first=sol, evals0=solves)
+        tr = refine_durations_lbfgs(qp.solve, sol.durations, req.tf, share, first=sol, evals0=solves)
         solves += tr.qp_solves
         iterations += tr.iterations
         history += [(e, c) for e, c in tr.history if c < history[-1][1]]

@@ -341,7 +341,7 @@ def _improve(ctx: Context, run: _GuidedRun, budget: int) -> _GuidedRun:
         grown = regions_around(list(run.best.control), ctx.obstacles, ctx.world.workspace, delta, run.normals)
         if grown is not None:
             gqp = CorridorQP(grown, ctx.bc, req.degree, req.order, ctx.continuity)
-            gqp.seed_active(run.best.control)
+            gqp.seed_active(run.best.control, parent=run.qp)
             cand = gqp.solve(run.best.durations, gradient=True, hessian=True)
             run.evals += 1
             if cand.status == "optimal" and cand.cost < run.best.cost:

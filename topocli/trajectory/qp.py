@@ -54,7 +54,7 @@ class QPSolution:
     durations: np.ndarray
     solve_time: float
     gradient: np.ndarray | None = None  # dJ*/dT_j by the envelope theorem (when asked for)
-    hessian_of: Callable[[], np.ndarray] | None = field(default=None, repr=False)
+    hessian_of: Callable[[], np.ndarray | None] | None = field(default=None, repr=False)
 
     @cached_property
     def hessian(self) -> np.ndarray | None:
@@ -101,6 +101,10 @@ def solve_corridor_qp(regions: list[Region], durations: np.ndarray, bc: Boundary
         ``status`` is ``optimal``, ``infeasible`` or ``error``.
     """
     return CorridorQP(regions, bc, degree, r, continuity).solve(durations, gradient)
+
+
+#: Most repair rounds (KKT solves) of the warm-started active set before Clarabel takes over.
+ROUNDS = 14
 
 
 class CorridorQP:
@@ -285,7 +289,7 @@ class CorridorQP:
                 hess = partial(self._hessian, T, pt, seg_cost)
         return QPSolution("optimal", cost, ctrl, T, dt, grad, hess)
 
-    def _hessian(self, T: np.ndarray, pt: _KKTPoint, seg_cost: np.ndarray) -> np.ndarray:
+    def _hessian(self, T: np.ndarray, pt: _KKTPoint, seg_cost: np.ndarray) -> np.ndarray | None:
         """``d2J*/dT2`` at a KKT point (see :meth:`solve`).
 
         With ``g_i = dP/dT_i``-part + ``y' dE/dT_i x`` (envelope theorem), its total derivative is
@@ -304,15 +308,25 @@ class CorridorQP:
         R = np.zeros((len(pt.K), ns))
         R[np.arange(self.nv), self._var_seg] = u
         R[self.nv: self.nv + self.n_eq] = eqs.residual_derivative(x, T, fac)
-        H = np.diag(explicit) - R.T @ np.linalg.solve(pt.K, R)
+        try:
+            H = np.diag(explicit) - R.T @ np.linalg.solve(pt.K, R)
+        except np.linalg.LinAlgError:  # a degenerate active set: no unique sensitivity
+            return None
         return 0.5 * (H + H.T)
 
-    def seed_active(self, control: np.ndarray, tol: float = 1e-7) -> None:
+    def seed_active(self, control: np.ndarray, tol: float = 1e-7, parent: "CorridorQP | None" = None) -> None:
         """Warm-start the next solve with the region rows that ``control`` (a solution of another
-        corridor, e.g. the one these regions were re-grown around) meets with equality."""
+        corridor, e.g. the one these regions were re-grown around) meets with equality, and with
+        ``parent``'s active rows: a re-grown corridor has one row per (segment, control point,
+        obstacle or workspace side) in the same order, and its optimum is near the parent's, so
+        the same rows tend to be active (re-grown regions are max-margin, so ``control`` itself
+        is rarely tight on them)."""
         x = np.asarray(control, float).ravel()
         slack = self._h - self._G @ x  # the region rows do not depend on T
-        self._active = np.flatnonzero(slack <= tol)
+        W = np.flatnonzero(slack <= tol)
+        if parent is not None and parent._active is not None and parent.n_ineq == self.n_ineq:
+            W = np.union1d(W, parent._active)
+        self._active = W
 
     def _dense(self, T: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Full dense cost matrix, equality rows and per-part factors at ``T`` (for the KKT path)."""
@@ -325,7 +339,7 @@ class CorridorQP:
         E[self._E_rows, self._E_cols] = self._E_base * fac[self._E_part]
         return Pd, E, fac
 
-    def _active_set(self, T: np.ndarray, rounds: int = 6, tol: float = 1e-9) -> _KKTPoint | None:
+    def _active_set(self, T: np.ndarray, rounds: int = ROUNDS, tol: float = 1e-9) -> _KKTPoint | None:
         """The optimum from the KKT system of the warm-start active set, or None.
 
         Dense linear algebra (the system has a few hundred rows): one ``numpy.linalg.solve`` is
@@ -337,6 +351,8 @@ class CorridorQP:
         G, h, be = self._G, self._h, self.eqs.b
         W = self._active
         scale = max(1.0, float(np.abs(Pd).max()))
+        seen: set[bytes] = set()
+        careful = False
         for _ in range(rounds):
             C = np.vstack([E, G[W]])
             m = len(C)
@@ -348,7 +364,10 @@ class CorridorQP:
             try:
                 sol = np.linalg.solve(K, rhs)
             except np.linalg.LinAlgError:
-                return None
+                # Dependent active rows (e.g. a junction on the face two cells share: both cells'
+                # rows on it plus continuity): the least-squares solution has the unique x and one
+                # choice of multipliers; a negative one is then dropped, which removes the dependency.
+                sol = np.linalg.lstsq(K, rhs, rcond=None)[0]
             if not np.all(np.isfinite(sol)) or np.abs(K @ sol - rhs).max() > tol * scale * 10:
                 return None
             x, y = sol[:nv], sol[nv:]
@@ -359,7 +378,17 @@ class CorridorQP:
             if not len(add) and not drop.any():
                 self._active = W
                 return _KKTPoint(x=x, y_eq=y[:ne], K=K, P=Pd, fac=fac)
-            W = np.union1d(W[~drop], add)
+            key = W.tobytes()
+            if key in seen:  # cycling between sets: from now on one change per round
+                careful = True
+            seen.add(key)
+            if careful:
+                if drop.any():
+                    W = np.delete(W, int(np.argmin(mu)))
+                else:
+                    W = np.union1d(W, [add[int(np.argmax(viol[add]))]])
+            else:
+                W = np.union1d(W[~drop], add)
         return None
 
 

@@ -20,6 +20,10 @@ import numpy as np
 from topocli.trajectory.qp import QPSolution
 
 
+#: Largest relative change of a duration in one step (see :func:`_newton_step`).
+MAX_STEP = 0.5
+
+
 @dataclass
 class TimingResult:
     """The best solution found and the anytime history ``[(evaluation, cost), ...]``."""
@@ -29,6 +33,22 @@ class TimingResult:
     iterations: int = 0
     qp_solves: int = 0
     converged: bool = False
+
+
+@dataclass
+class LbfgsMemory:
+    """L-BFGS correction pairs and the last accepted step length, carried between calls."""
+
+    S: list[np.ndarray] = field(default_factory=list)
+    Y: list[np.ndarray] = field(default_factory=list)
+    step: float | None = None
+
+
+@dataclass
+class LbfgsResult(TimingResult):
+    """:class:`TimingResult` plus the L-BFGS memory that continues it."""
+
+    memory: LbfgsMemory | None = None
 
 
 def smoothstep(tau: np.ndarray, r: int) -> np.ndarray:
@@ -77,13 +97,11 @@ def initial_durations(lengths: np.ndarray, tf: float, r: int, min_fraction: floa
 
 def refine_durations(solve: Callable[..., QPSolution], durations0: np.ndarray, tf: float,
                      max_evals: int, min_fraction: float = 0.02, rel_tol: float = 1e-7,
-                     first: QPSolution | None = None, evals0: int = 0, max_step: float = 0.3) -> TimingResult:
+                     first: QPSolution | None = None, evals0: int = 0, max_step: float = MAX_STEP) -> TimingResult:
     """Improve the durations of a fixed-corridor QP by Newton's method on ``sum T = t_f``.
 
-    The Newton step solves ``min g'd + d'Hd/2`` over ``sum d = 0`` (the Hessian's eigenvalues on
-    that subspace floored at a small positive value, so a non-convex spot still gives a descent
-    step), shortened to keep every duration above its lower bound, then an Armijo backtracking
-    line search. Written here rather than with ``scipy.optimize``: the evaluation budget must be
+    The Newton step solves ``min g'd + d'Hd/2`` over ``sum d = 0`` (see :func:`_newton_step`),
+    then an Armijo backtracking line search along its projection onto ``{sum T = t_f, T >= tmin}``. Written here rather than with ``scipy.optimize``: the evaluation budget must be
     exact (each evaluation is a QP) and importing scipy.optimize costs more than the descent.
 
     Parameters
@@ -107,7 +125,7 @@ def refine_durations(solve: Callable[..., QPSolution], durations0: np.ndarray, t
     evals0
         Evaluation count at entry (the history numbers continue from it).
     max_step
-        Steepest-descent steps (no Hessian) change a duration by at most this fraction.
+        A step changes a duration by at most this fraction of it (trust region).
 
     Returns
     -------
@@ -128,23 +146,21 @@ def refine_durations(solve: Callable[..., QPSolution], durations0: np.ndarray, t
     if n < 2:
         res.converged = True
         return res
-    # orthonormal basis of {d : sum d = 0}
-    Z = np.linalg.svd(np.eye(n) - 1.0 / n)[0][:, : n - 1]
     while res.qp_solves < max_evals:
         sol = res.best
         f = sol.cost
-        d = _newton_step(sol.gradient, sol.hessian, Z, T, max_step)
-        slope = float(sol.gradient @ d)
-        if not slope < -2 * rel_tol * abs(f):
+        d = _newton_step(sol.gradient, sol.hessian, T, tmin, max_step)
+        if not float(sol.gradient @ d) < -2 * rel_tol * abs(f):
             res.converged = True
             break
-        neg = d < 0
-        t = min(1.0, 0.95 * float(np.min((T[neg] - tmin) / -d[neg]))) if neg.any() else 1.0
+        t = 1.0
         accepted = False
         while res.qp_solves < max_evals and t > 1e-6:
-            trial = solve(T + t * d, gradient=True, hessian=True)
+            Tt = project_durations(T + t * d, tf, tmin)
+            trial = solve(Tt, gradient=True, hessian=True)
             res.qp_solves += 1
-            if trial.status == "optimal" and trial.gradient is not None and trial.cost <= f + 1e-4 * t * slope:
+            if trial.status == "optimal" and trial.gradient is not None and \
+                    trial.cost <= f + 1e-4 * float(sol.gradient @ (Tt - T)):
                 accepted = True
                 break
             t *= 0.3
@@ -161,14 +177,181 @@ def refine_durations(solve: Callable[..., QPSolution], durations0: np.ndarray, t
     return res
 
 
-def _newton_step(g: np.ndarray, H: np.ndarray | None, Z: np.ndarray, T: np.ndarray,
-                 max_step: float) -> np.ndarray:
-    """The (modified) Newton step on ``sum d = 0``; steepest descent when there is no Hessian."""
-    gz = Z.T @ g
-    if H is not None and np.all(np.isfinite(H)):
-        w, U = np.linalg.eigh(Z.T @ H @ Z)
-        floor = 1e-8 * max(float(np.abs(w).max()), 1e-300)
-        w = np.where(w > floor, w, np.maximum(np.abs(w), floor))  # keep the step a descent one
-        return -(Z @ (U @ ((U.T @ gz) / w)))
-    d = -(Z @ gz)
-    return d * (max_step / max(float(np.max(np.abs(d) / T)), 1e-300))
+def project_durations(T: np.ndarray, tf: float, tmin: float) -> np.ndarray:
+    """The closest durations to ``T`` with ``sum = tf`` and each ``>= tmin`` (Euclidean projection
+    onto a shifted simplex, by sorting)."""
+    y = np.asarray(T, float) - tmin
+    z = tf - len(y) * tmin
+    u = np.sort(y)[::-1]
+    css = np.cumsum(u) - z
+    k = np.arange(1, len(y) + 1)
+    rho = int(np.flatnonzero(u - css / k > 0)[-1])
+    return np.maximum(y - css[rho] / (rho + 1), 0.0) + tmin
+
+
+def _newton_step(g: np.ndarray, H: np.ndarray | None, T: np.ndarray, tmin: float, max_step: float) -> np.ndarray:
+    """The (modified) projected Newton step on ``sum d = 0``; steepest descent without a Hessian.
+
+    Durations at their lower bound that the step would shorten are held fixed and the step is
+    recomputed for the others (Bertsekas' projected Newton); the Hessian's eigenvalues on the
+    subspace are floored at a small positive value (so a non-convex spot still gives a descent
+    step); the step then changes no duration by more than ``max_step`` of it (a trust region:
+    the model is only good while the active set of the QP stays the same).
+    """
+    n = len(T)
+    fixed = np.zeros(n, dtype=bool)
+    d = np.zeros(n)
+    at_bound = T <= tmin * (1 + 1e-6)
+    for _ in range(n):
+        free = ~fixed
+        k = int(free.sum())
+        d = np.zeros(n)
+        if k < 2:
+            return d
+        Z = np.linalg.svd(np.eye(k) - 1.0 / k)[0][:, : k - 1]  # orthonormal basis of sum = 0
+        gz = Z.T @ g[free]
+        if H is not None and np.all(np.isfinite(H)):
+            w, U = np.linalg.eigh(Z.T @ H[np.ix_(free, free)] @ Z)
+            floor = 1e-8 * max(float(np.abs(w).max()), 1e-300)
+            w = np.where(w > floor, w, np.maximum(np.abs(w), floor))  # keep the step a descent one
+            d[free] = -(Z @ (U @ ((U.T @ gz) / w)))
+        else:
+            d[free] = -(Z @ gz)
+        newly = free & at_bound & (d < 0)
+        if not newly.any():
+            break
+        fixed |= newly
+    return d * min(1.0, max_step / max(float(np.max(np.abs(d) / T)), 1e-300))
+
+
+def refine_durations_lbfgs(solve: Callable[..., QPSolution], durations0: np.ndarray, tf: float,
+                     max_evals: int, min_fraction: float = 0.02, rel_tol: float = 1e-7,
+                     first: QPSolution | None = None, evals0: int = 0, max_step: float = 0.3,
+                     memory: int = 6, state: LbfgsMemory | None = None) -> "LbfgsResult":
+    """Improve the durations of a fixed-corridor QP by L-BFGS in softmax coordinates (gradient only).
+
+    The homotopy method's refinement: its cell corridors have degenerate active sets (a junction
+    on the face two cells share) where the Hessian is not defined, and its optima put some
+    durations at their lower bound, which the softmax coordinates approach smoothly; there the
+    Newton refinement (:func:`refine_durations`) was measured worse at the same budget.
+
+    ``T = tmin + (t_f - N tmin) softmax(z)``, the exact gradient dJ*/dT mapped to z, an Armijo
+    backtracking line search. Written here rather than with ``scipy.optimize.minimize``: the
+    evaluation budget must be exact (each evaluation is a QP) and importing scipy.optimize
+    costs more than the whole descent.
+
+    Parameters
+    ----------
+    solve
+        Maps durations and ``gradient=True`` to the QP solution with ``dJ*/dT``.
+    durations0
+        Initial durations (positive, summing to ``tf``).
+    tf
+        Final time.
+    max_evals
+        Budget of QP evaluations (including the initial one unless ``first`` is given).
+    min_fraction
+        Lower bound on each duration as a fraction of ``tf / N_s``.
+    rel_tol
+        Stop when an accepted step improves the cost by less than this fraction.
+    first
+        The solution at ``durations0`` with its gradient, when the caller has it already.
+    evals0
+        Evaluation count at entry (the history numbers continue from it).
+    max_step
+        Largest change of a log-duration in a first (steepest-descent) step.
+    memory
+        Number of L-BFGS correction pairs kept.
+    state
+        The memory of an earlier call on the same (or a re-grown) corridor, to continue from.
+
+    Returns
+    -------
+    TimingResult
+        ``converged`` is true when the descent stopped by itself (no more progress), false when
+        the budget ended it; ``memory`` continues it.
+    """
+    T = np.asarray(durations0, dtype=float) * (tf / float(np.sum(durations0)))
+    res = LbfgsResult(best=first if first is not None else solve(T, gradient=True))
+    if first is None:
+        res.qp_solves = 1
+    if res.best.status != "optimal" or res.best.gradient is None:
+        return res
+    res.history.append((evals0 + res.qp_solves, res.best.cost))
+    n = len(T)
+    tmin = min_fraction * tf / n
+    if n < 2 or res.qp_solves >= max_evals or not np.all(T > tmin):
+        return res
+    span = tf - n * tmin
+    z = np.log(np.maximum(T - tmin, 1e-12 * tf) / span)
+
+    def durations(zz: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        e = np.exp(zz - zz.max())
+        sig = e / e.sum()
+        return tmin + span * sig, sig
+
+    def grad_z(sol: QPSolution, sig: np.ndarray) -> np.ndarray:
+        g = sol.gradient
+        return span * sig * (g - float(sig @ g))
+
+    g = grad_z(res.best, durations(z)[1])
+    f = res.best.cost
+    mem = state if state is not None else LbfgsMemory()
+    res.memory = mem
+    S, Y = mem.S, mem.Y
+    while res.qp_solves < max_evals:
+        d = -_two_loop(g, S, Y)
+        if float(d @ g) >= 0:  # not a descent direction: restart from steepest descent
+            S.clear()
+            Y.clear()
+            d = -g
+        if not S:  # first step (or restart): move the log-durations by at most max_step
+            d *= min(max_step, mem.step or max_step) / max(float(np.abs(d).max()), 1e-300)
+        t = 1.0
+        accepted = False
+        while res.qp_solves < max_evals and t > 1e-4:
+            zt = z + t * d
+            Tt, sig = durations(zt)
+            sol = solve(Tt, gradient=True)
+            res.qp_solves += 1
+            if sol.status == "optimal" and sol.gradient is not None and sol.cost <= f + 1e-4 * t * float(d @ g):
+                accepted = True
+                break
+            t *= 0.3
+        if not accepted:
+            res.converged = t <= 1e-4
+            break
+        gt = grad_z(sol, sig)
+        s_k, y_k = zt - z, gt - g
+        if float(s_k @ y_k) > 1e-12 * float(np.linalg.norm(s_k) * np.linalg.norm(y_k)):
+            S.append(s_k)
+            Y.append(y_k)
+            if len(S) > memory:
+                S.pop(0)
+                Y.pop(0)
+        mem.step = float(np.abs(s_k).max())
+        rel = (f - sol.cost) / max(abs(f), 1e-300)
+        z, g, f = zt, gt, sol.cost
+        res.best = sol
+        res.history.append((evals0 + res.qp_solves, sol.cost))
+        res.iterations += 1
+        if rel < rel_tol:
+            res.converged = True
+            break
+    return res
+
+
+def _two_loop(g: np.ndarray, S: list[np.ndarray], Y: list[np.ndarray]) -> np.ndarray:
+    """The L-BFGS product ``H g`` (two-loop recursion, initial scaling s'y / y'y)."""
+    q = g.copy()
+    alphas = []
+    for s, y in zip(reversed(S), reversed(Y)):
+        a = float(s @ q) / float(y @ s)
+        alphas.append(a)
+        q -= a * y
+    if S:
+        q *= float(S[-1] @ Y[-1]) / float(Y[-1] @ Y[-1])
+    for (s, y), a in zip(zip(S, Y), reversed(alphas)):
+        b = float(y @ q) / float(y @ s)
+        q += (a - b) * s
+    return q
