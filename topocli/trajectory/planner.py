@@ -376,7 +376,7 @@ def _guided(ctx: Context, guide: np.ndarray, budget: int,
     return _solution(_improve(ctx, run, budget - 1), GUIDED_NAME)
 
 
-GUIDED_NAME = "clarabel (corridor QP) + time-allocation descent + corridor re-growth"
+GUIDED_NAME = "clarabel (corridor QP, KKT warm starts) + Newton time allocation + corridor re-growth"
 
 
 def _solve_class(ctx: Context, guide: np.ndarray) -> ClassSolution | None:

@@ -72,6 +72,8 @@ class _KKTPoint:
     K: np.ndarray  # the KKT matrix (dense)
     P: np.ndarray  # the full cost matrix (dense, Clarabel's 2x)
     fac: np.ndarray  # per equality part: T_seg^-m over its row's scale
+    W: np.ndarray  # the active region rows
+    mu: np.ndarray  # their multipliers
 
 
 def solve_corridor_qp(regions: list[Region], durations: np.ndarray, bc: Boundary, degree: int,
@@ -206,6 +208,7 @@ class CorridorQP:
         self.solves = 0
         self.kkt_solves = 0
         self._active: np.ndarray | None = None  # region rows active at the last solve
+        self._sensitivity: tuple | None = None  # (T, KKT point, dx/dT, dmu/dT) of the last Hessian
 
     def _factors(self, T: np.ndarray) -> np.ndarray:
         """Per equality part: ``T_seg^-m`` divided by its row's scale (largest entry at T)."""
@@ -230,8 +233,8 @@ class CorridorQP:
 
     def solve(self, durations: np.ndarray, gradient: bool = False, hessian: bool = False) -> QPSolution:
         """Solve at ``durations``; with ``gradient`` also ``dJ*/dT``, with ``hessian`` also
-        ``d2J*/dT2`` (computed when the solution's ``hessian`` is first read; only the cost and the equality rows depend on the durations; the region
-        rows do not).
+        ``d2J*/dT2`` (computed when the solution's ``hessian`` is first read). Only the cost and
+        the equality rows depend on the durations; the region rows do not.
 
         First the KKT system of the equality-constrained QP whose equalities are the boundary and
         continuity rows plus the region rows active at the previous solve (warm start), repaired
@@ -250,8 +253,8 @@ class CorridorQP:
         T = np.asarray(durations, dtype=float)
         self.solves += 1
         t0 = time.perf_counter()
-        # cold, Clarabel: from the equality-only optimum, adding violated rows converged in 2 of
-        # 31 corridors on Fig. 3.6 within 12 rounds
+        # cold, Clarabel: from the equality-only optimum, the repair converged in 22 of 28
+        # corridors on Fig. 3.6 but needed up to 30 rounds, more CPU than one Clarabel solve
         pt = self._active_set(T) if self._active is not None else None
         if pt is not None:
             self.kkt_solves += 1
@@ -309,10 +312,27 @@ class CorridorQP:
         R[np.arange(self.nv), self._var_seg] = u
         R[self.nv: self.nv + self.n_eq] = eqs.residual_derivative(x, T, fac)
         try:
-            H = np.diag(explicit) - R.T @ np.linalg.solve(pt.K, R)
+            D = -np.linalg.solve(pt.K, R)  # d(x, y, mu)/dT
         except np.linalg.LinAlgError:  # a degenerate active set: no unique sensitivity
             return None
+        self._sensitivity = (T, pt, D[: self.nv], D[self.nv + self.n_eq:])
+        H = np.diag(explicit) + R.T @ D
         return 0.5 * (H + H.T)
+
+    def _predicted_active(self, T: np.ndarray) -> np.ndarray | None:
+        """The active set at ``T`` predicted to first order from the last Hessian's sensitivity
+        (rows whose multiplier stays >= 0, plus rows the predicted x violates), when that Hessian
+        was taken at the current active set; a warm start only (the KKT test decides)."""
+        if self._sensitivity is None:
+            return None
+        T0, pt, dx, dmu = self._sensitivity
+        if self._active is None or not np.array_equal(pt.W, self._active):
+            return None
+        step = T - T0
+        x = pt.x + dx @ step
+        mu = pt.mu + dmu @ step
+        violated = np.flatnonzero(self._G @ x - self._h > 1e-9)
+        return np.union1d(pt.W[mu >= 0], violated)
 
     def seed_active(self, control: np.ndarray, tol: float = 1e-7, parent: "CorridorQP | None" = None) -> None:
         """Warm-start the next solve with the region rows that ``control`` (a solution of another
@@ -349,7 +369,8 @@ class CorridorQP:
         ne, nv = self.n_eq, self.nv
         Pd, E, fac = self._dense(T)
         G, h, be = self._G, self._h, self.eqs.b
-        W = self._active
+        predicted = self._predicted_active(T)
+        W = self._active if predicted is None else predicted
         scale = max(1.0, float(np.abs(Pd).max()))
         seen: set[bytes] = set()
         careful = False
@@ -377,7 +398,7 @@ class CorridorQP:
             drop = mu < -tol * scale
             if not len(add) and not drop.any():
                 self._active = W
-                return _KKTPoint(x=x, y_eq=y[:ne], K=K, P=Pd, fac=fac)
+                return _KKTPoint(x=x, y_eq=y[:ne], K=K, P=Pd, fac=fac, W=W, mu=mu)
             key = W.tobytes()
             if key in seen:  # cycling between sets: from now on one change per round
                 careful = True

@@ -2,7 +2,8 @@
 
 With ``t_f`` fixed, the durations are first set from the guide (:func:`initial_durations`: the
 rest-to-rest minimum-effort timing of a point moving along the guide's arc length), then
-improved by Newton's method on the QP's optimal cost ``J*(T)`` restricted to ``sum T = t_f``,
+improved by Newton's method (guided; homotopy: L-BFGS, see :func:`refine_durations_lbfgs`) on
+the QP's optimal cost ``J*(T)`` restricted to ``sum T = t_f``,
 with its exact gradient (envelope theorem) and Hessian (sensitivity of the KKT system, see
 ``CorridorQP.solve``), as in minimum-snap time allocation: a handful of QP evaluations per
 corridor instead of a derivative-free or quasi-Newton search. A budget of QP evaluations, not a
@@ -225,9 +226,9 @@ def _newton_step(g: np.ndarray, H: np.ndarray | None, T: np.ndarray, tmin: float
 
 
 def refine_durations_lbfgs(solve: Callable[..., QPSolution], durations0: np.ndarray, tf: float,
-                     max_evals: int, min_fraction: float = 0.02, rel_tol: float = 1e-7,
-                     first: QPSolution | None = None, evals0: int = 0, max_step: float = 0.3,
-                     memory: int = 6, state: LbfgsMemory | None = None) -> "LbfgsResult":
+                           max_evals: int, min_fraction: float = 0.02, rel_tol: float = 1e-7,
+                           first: QPSolution | None = None, evals0: int = 0, max_step: float = 0.3,
+                           memory: int = 6, state: LbfgsMemory | None = None) -> "LbfgsResult":
     """Improve the durations of a fixed-corridor QP by L-BFGS in softmax coordinates (gradient only).
 
     The homotopy method's refinement: its cell corridors have degenerate active sets (a junction
@@ -242,22 +243,12 @@ def refine_durations_lbfgs(solve: Callable[..., QPSolution], durations0: np.ndar
 
     Parameters
     ----------
-    solve
-        Maps durations and ``gradient=True`` to the QP solution with ``dJ*/dT``.
-    durations0
-        Initial durations (positive, summing to ``tf``).
-    tf
-        Final time.
-    max_evals
-        Budget of QP evaluations (including the initial one unless ``first`` is given).
-    min_fraction
-        Lower bound on each duration as a fraction of ``tf / N_s``.
+    solve, durations0, tf, max_evals, min_fraction, evals0
+        As for :func:`refine_durations` (``solve`` is called with ``gradient=True`` only).
     rel_tol
         Stop when an accepted step improves the cost by less than this fraction.
     first
         The solution at ``durations0`` with its gradient, when the caller has it already.
-    evals0
-        Evaluation count at entry (the history numbers continue from it).
     max_step
         Largest change of a log-duration in a first (steepest-descent) step.
     memory
@@ -267,9 +258,8 @@ def refine_durations_lbfgs(solve: Callable[..., QPSolution], durations0: np.ndar
 
     Returns
     -------
-    TimingResult
-        ``converged`` is true when the descent stopped by itself (no more progress), false when
-        the budget ended it; ``memory`` continues it.
+    LbfgsResult
+        As :func:`refine_durations`'s result; ``memory`` continues it.
     """
     T = np.asarray(durations0, dtype=float) * (tf / float(np.sum(durations0)))
     res = LbfgsResult(best=first if first is not None else solve(T, gradient=True))
