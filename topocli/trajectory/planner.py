@@ -355,7 +355,9 @@ def _improve(ctx: Context, run: _GuidedRun, budget: int) -> _GuidedRun:
 #: A re-growth round (time allocation + new corridor) that gains less than this fraction ends a run.
 REGROW_TOL = 1e-5
 #: After the time allocation in both initial corridors, a corridor whose cost is within this
-#: fraction of the better one is re-grown too (re-growth changed the order in such cases).
+#: fraction of the better one is re-grown too. Measured on Fig. 3.6 and Fig. 3.8 n = 2-4 (32
+#: classes): re-growing every corridor gave the same costs as 0.1 (to 6 digits) with 22 % more QP
+#: evaluations; 0.02 left three classes up to 0.5 % dearer, re-growing only the cheaper one five.
 CLOSE_CALL = 0.1
 
 
@@ -385,8 +387,8 @@ def _solve_class(ctx: Context, guide: np.ndarray) -> ClassSolution | None:
         # Two corridors: max-margin lines in any direction, and lines restricted to the obstacles'
         # faces (the cells of eq. 3.1.1); they lead to different local optima. Newton's time
         # allocation converges in each initial corridor within a few QP evaluations (at most half
-        # of the class's budget each), which shows the better one; only that one is then improved
-        # by re-growing its corridor, with what the budget has left.
+        # of the class's budget each); the corridors within CLOSE_CALL of the cheaper one are then
+        # improved by re-growing them, sharing what the budget has left.
         budget = ctx.req.qp_budget
         trial = max(2, budget // 2)
         runs = []

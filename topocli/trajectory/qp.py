@@ -242,8 +242,8 @@ class CorridorQP:
         accepted only when it satisfies every KKT condition of the full QP (feasible, multipliers
         of the active rows >= 0; the QP is strictly convex on its feasible set, so that point is
         THE optimum). Otherwise, and at the first solve, Clarabel solves it; its active set is
-        then polished by the same KKT system (exact multipliers, and the matrix the Hessian needs)
-        and kept for the next solve.
+        kept for the next solve and, when a Hessian is asked for, polished by the same KKT system
+        (exact multipliers, and the matrix the Hessian needs).
 
         The gradient is the envelope theorem's; the Hessian is its derivative at the solution's
         active set (the sensitivity of the KKT solution, ``d(x, y)/dT = -K^-1 dK/dT (x, y)``, from
@@ -255,7 +255,7 @@ class CorridorQP:
         t0 = time.perf_counter()
         # cold, Clarabel: from the equality-only optimum, the repair converged in 22 of 28
         # corridors on Fig. 3.6 but needed up to 30 rounds, more CPU than one Clarabel solve
-        pt = self._active_set(T) if self._active is not None else None
+        pt = self._active_set(T, lstsq=hessian) if self._active is not None else None
         if pt is not None:
             self.kkt_solves += 1
             x, z_eq = pt.x, pt.y_eq
@@ -276,9 +276,10 @@ class CorridorQP:
             # interior-point complementarity: on an active row the multiplier dominates the slack
             z_in, s_in = zz[self.n_eq:], np.asarray(sol.s)[self.n_eq:]
             self._active = np.flatnonzero(z_in > s_in)
-            pt = self._active_set(T, rounds=2)
-            if pt is not None:
-                x, z_eq = pt.x, pt.y_eq
+            if hessian:  # the Hessian needs the KKT matrix (the gradient only Clarabel's multipliers)
+                pt = self._active_set(T, rounds=2)
+                if pt is not None:
+                    x, z_eq = pt.x, pt.y_eq
         dt = time.perf_counter() - t0
         ctrl = x.reshape(self.ns, self.nb, 2)
         # per-segment cost x_j' Q(T_j) x_j (both coordinates)
@@ -359,7 +360,8 @@ class CorridorQP:
         E[self._E_rows, self._E_cols] = self._E_base * fac[self._E_part]
         return Pd, E, fac
 
-    def _active_set(self, T: np.ndarray, rounds: int = ROUNDS, tol: float = 1e-9) -> _KKTPoint | None:
+    def _active_set(self, T: np.ndarray, rounds: int = ROUNDS, tol: float = 1e-9,
+                    lstsq: bool = True) -> _KKTPoint | None:
         """The optimum from the KKT system of the warm-start active set, or None.
 
         Dense linear algebra (the system has a few hundred rows): one ``numpy.linalg.solve`` is
@@ -373,7 +375,7 @@ class CorridorQP:
         W = self._active if predicted is None else predicted
         scale = max(1.0, float(np.abs(Pd).max()))
         seen: set[bytes] = set()
-        careful = False
+        careful = singular = False
         for _ in range(rounds):
             C = np.vstack([E, G[W]])
             m = len(C)
@@ -387,7 +389,12 @@ class CorridorQP:
             except np.linalg.LinAlgError:
                 # Dependent active rows (e.g. a junction on the face two cells share: both cells'
                 # rows on it plus continuity): the least-squares solution has the unique x and one
-                # choice of multipliers; a negative one is then dropped, which removes the dependency.
+                # choice of multipliers; a negative one is then dropped, which removes the
+                # dependency. Once per call, and only for the Newton refinement (``lstsq``): an SVD
+                # costs about ten LU solves, more than Clarabel's fallback saves the L-BFGS path.
+                if singular or not lstsq:
+                    return None
+                singular = True
                 sol = np.linalg.lstsq(K, rhs, rcond=None)[0]
             if not np.all(np.isfinite(sol)) or np.abs(K @ sol - rhs).max() > tol * scale * 10:
                 return None
