@@ -21,7 +21,7 @@ import numpy as np
 from topocli.explore.obstacles import ObstacleTracker
 from topocli.explore.quotient import goal_tails
 from topocli.explore.space import View
-from topocli.search.engine import AugmentedSearch, Bound, FoundClass, vector_letters
+from topocli.search.engine import AugmentedSearch, Bound, FlatLetters, FoundClass
 from topocli.search.fast import grid_distances
 from topocli.search.graph import GridGraph, build_grid_graph
 from topocli.world.grid import Occupancy
@@ -37,7 +37,7 @@ class CycleGraph:
     goals: np.ndarray              # goal vertices
     comps: np.ndarray              # unknown component (0-based) of each goal
     modulo: np.ndarray             # per component: compare modulo all-ones
-    goal_letters: dict[int, tuple[int, ...]]
+    goal_letters: FlatLetters      # each goal's tail (the piece into its component) as letters
     heuristic: np.ndarray          # grid distance to the nearest goal (every group's search shares it)
 
 
@@ -54,7 +54,7 @@ def planning_graph(view: View, tracker: ObstacleTracker, workspace: Workspace,
     goal_v = np.flatnonzero(view.goal_comp.ravel() >= 0)
     comps = view.goal_comp.ravel()[goal_v] - 1
     tails = goal_tails(view, graph.rays, goal_v)
-    letters = {int(goal_v[i]): vector_letters(tails[i].tolist()) for i in np.flatnonzero(tails.any(axis=1))}
+    letters = FlatLetters.from_vectors(goal_v, tails, graph.n_cells)
     mask, offs, costs = graph.kernel_arrays()[:3]
     h = grid_distances(mask, offs, costs, goal_v.astype(np.int64)) if len(goal_v) else np.zeros(graph.n_cells)
     return CycleGraph(graph=graph, ids=[ob.ident for ob in tracked], goals=goal_v, comps=comps,

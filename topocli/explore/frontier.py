@@ -103,7 +103,7 @@ class FrontierExplorer:
         best_cell = np.full((n_robots, n + 1), -1, dtype=np.int64)
         dists = []
         for r, (row, col) in enumerate(cells):
-            d = distances_from(graph, row * view.nx + col)
+            d = distances_from(graph, row * view.nx + col, fr_cells)
             dists.append(d)
             dc = d[fr_cells]
             order = np.lexsort((fr_cells, dc))

@@ -81,6 +81,41 @@ def _may_cross(rays: RaySet, P: np.ndarray, Q: np.ndarray) -> np.ndarray:
     return np.searchsorted(lines, hi + slack, side="right") > np.searchsorted(lines, lo - slack, side="left")
 
 
+@njit(cache=True)
+def _mark_paths(pred, starts):
+    """Nodes on the tree paths from ``starts`` (cell indices, -1 skipped) up to their roots:
+    the only tree edges whose crossings a tail can use."""
+    on = np.zeros(pred.shape[0], np.bool_)
+    for s in starts:
+        u = s
+        while u >= 0 and not on[u]:
+            on[u] = True
+            u = pred[u]
+    return on
+
+
+@njit(cache=True)
+def _sum_tails(tails, u_cells, anc, pred, node_ptr, node_letters):
+    """Subtract, for every goal i, the letters of the crossing tree edges on the path from its
+    u cell up to the root (the tree runs root -> u; the piece runs u -> root)."""
+    for i in range(u_cells.shape[0]):
+        u = u_cells[i]
+        if u < 0:
+            continue
+        w = anc[u]
+        while w >= 0:
+            for k in range(node_ptr[w], node_ptr[w + 1]):
+                x = node_letters[k]
+                if x > 0:
+                    tails[i, x - 1] -= 1
+                else:
+                    tails[i, -x - 1] += 1
+            p = pred[w]
+            w = anc[p] if p >= 0 else -1
+
+
+
+
 def goal_tails(view: View, rays: RaySet, goal_vertices: np.ndarray) -> np.ndarray:
     """H (one row of ``rays.n`` counts per goal vertex) of the piece v -> f -> u -> c.
 
@@ -111,30 +146,33 @@ def goal_tails(view: View, rays: RaySet, goal_vertices: np.ndarray) -> np.ndarra
         r2, c2 = np.clip(fr + dr, 0, ny - 1), np.clip(fc + dc, 0, nx - 1)
         ok = (u_cells < 0) & (view.comp_labels[r2, c2] == comp)
         u_cells[ok] = r2[ok] * nx + c2[ok]
-    # One exact crossing computation for every segment involved: the tree edges that may cross
-    # a ray, then v -> f and f -> u (short straight segments through known free cells: f is the
-    # frontier cell nearest v, u beside it).
-    kids = order[pred[order] >= 0]
+    # Exact crossings only where a tail can use them: the tree edges on the paths from the u
+    # cells to the roots that may cross a ray's line, and the short straight pieces v -> f and
+    # f -> u (through known free cells: f is the frontier cell nearest v, u beside it).
+    kids = np.flatnonzero(_mark_paths(pred, u_cells) & (pred >= 0))
     kids = kids[_may_cross(rays, view.xy(pred[kids]), view.xy(kids))] if len(kids) else kids
     m, g = len(kids), len(goal_vertices)
     P = np.concatenate([pred[kids], goal_vertices, f_cells])
     Q = np.concatenate([kids, f_cells, u_cells])
+    may = np.ones(len(P), dtype=bool)
+    may[m:] = _may_cross(rays, view.xy(P[m:]), view.xy(Q[m:]))
+    sel = np.flatnonzero(may)
+    seg, letter = rays.edge_crossings(view.xy(P[sel]), view.xy(Q[sel]))
+    seg = sel[seg]
+    tree = seg < m
+    # Letters of the tree edge into each crossing node, as CSR over cell indices (in the order
+    # along the edge pred -> node).
+    nodes = kids[seg[tree]]
     crosses = np.zeros(pred.shape[0], np.bool_)
-    edge_letters: dict[int, tuple[int, ...]] = {}
-    for i, word in rays.edge_letters(view.xy(P), view.xy(Q)).items():
-        if i < m:
-            edge_letters[int(kids[i])] = word
-            crosses[kids[i]] = True
-            continue
-        row = (i - m) % g
-        for x in word:
-            tails[row, abs(x) - 1] += 1 if x > 0 else -1
+    crosses[nodes] = True
+    counts = np.bincount(nodes, minlength=pred.shape[0])
+    node_ptr = np.zeros(pred.shape[0] + 1, np.int64)
+    np.cumsum(counts, out=node_ptr[1:])
+    node_letters = letter[tree][np.argsort(nodes, kind="stable")]
+    # The straight pieces: v -> f and f -> u add their letters to the goal's row.
+    rows = (seg[~tree] - m) % g
+    lt = letter[~tree]
+    np.add.at(tails, (rows, np.abs(lt) - 1), np.where(lt > 0, 1, -1))
     anc = _crossing_ancestor(order, pred, crosses)
-    for i in np.flatnonzero(anc[u_cells] >= 0).tolist():
-        w = int(anc[u_cells[i]])
-        while w >= 0:
-            # The tree path runs root -> u; the piece we need runs u -> root: subtract.
-            for x in edge_letters[w]:
-                tails[i, abs(x) - 1] -= 1 if x > 0 else -1
-            w = int(anc[pred[w]]) if pred[w] >= 0 else -1
+    _sum_tails(tails, u_cells, anc, pred, node_ptr, node_letters)
     return tails

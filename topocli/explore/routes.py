@@ -7,14 +7,19 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from topocli.search.fast import grid_distances
+from topocli.search.fast import grid_distances, grid_distances_until
 from topocli.search.graph import GridGraph
 
 
-def distances_from(graph: GridGraph, source: int) -> np.ndarray:
-    """Grid distance (m) from ``source`` to every cell (inf where unreachable)."""
+def distances_from(graph: GridGraph, source: int, targets=None) -> np.ndarray:
+    """Grid distance (m) from ``source`` to every cell (inf where unreachable); with
+    ``targets``, exact for the targets and every cell nearer than the farthest of them (the
+    search stops there), which is all ``descend`` needs to reach a target."""
     mask, offs, costs = graph.kernel_arrays()[:3]
-    return grid_distances(mask, offs, costs, np.asarray([source], dtype=np.int64))
+    src = np.asarray([source], dtype=np.int64)
+    if targets is None:
+        return grid_distances(mask, offs, costs, src)
+    return grid_distances_until(mask, offs, costs, src, np.asarray(targets, dtype=np.int64))
 
 
 def descend(graph: GridGraph, dist: np.ndarray, target: int) -> list[int]:

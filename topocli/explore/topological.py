@@ -204,6 +204,8 @@ class TopologicalExplorer:
         for g in self.groups:
             start = graph.vertex_at(g.route.points[0])
             dist = None
+            away = [c for c in (graph.vertex_at((float(positions[r][0]), float(positions[r][1])))
+                                for r in g.members) if c is not None and c != start]
             for r in g.members:
                 here = (float(positions[r][0]), float(positions[r][1]))
                 cell = graph.vertex_at(here)
@@ -212,7 +214,7 @@ class TopologicalExplorer:
                     routes[r] = route_along(graph, here, tail, goal=g.route.goal)
                     continue
                 if dist is None:
-                    dist = distances_from(graph, start)
+                    dist = distances_from(graph, start, away)
                 if not np.isfinite(dist[cell]):
                     routes[r] = Route(points=[here])
                     continue

@@ -138,6 +138,42 @@ def vector_letters(vector: Sequence[int]) -> tuple[int, ...]:
     return tuple(((j + 1) if a > 0 else -(j + 1)) for j, a in enumerate(vector) for _ in range(abs(int(a))))
 
 
+@dataclass(frozen=True)
+class FlatLetters:
+    """Letters per vertex as flat arrays, the layout the compiled engine reads: vertex v has
+    ``vals[ptr[idx[v]]:ptr[idx[v] + 1]]`` (``idx[v] == -1``: none). Given as ``goal_letters`` it
+    saves building and flattening a dict per search when many searches share the goals."""
+
+    idx: np.ndarray
+    ptr: np.ndarray
+    vals: np.ndarray
+
+    @classmethod
+    def from_vectors(cls, vertices: np.ndarray, vectors: np.ndarray, n_cells: int) -> "FlatLetters":
+        """The letters ``vector_letters(vectors[i])`` of each ``vertices[i]`` (rows of zeros are
+        left out), built with array operations."""
+        vectors = np.asarray(vectors, dtype=np.int64).reshape(len(vertices), -1)
+        rows, cols = np.nonzero(vectors)
+        counts = np.abs(vectors[rows, cols])
+        vals = np.repeat(np.where(vectors[rows, cols] > 0, cols + 1, -(cols + 1)), counts).astype(np.int64)
+        used = np.flatnonzero(vectors.any(axis=1))
+        per_row = np.bincount(rows, weights=counts, minlength=len(vertices)).astype(np.int64)[used]
+        ptr = np.zeros(len(used) + 1, dtype=np.int64)
+        np.cumsum(per_row, out=ptr[1:])
+        idx = np.full(n_cells, -1, dtype=np.int64)
+        idx[np.asarray(vertices, dtype=np.int64)[used]] = np.arange(len(used), dtype=np.int64)
+        return cls(idx=idx, ptr=ptr, vals=vals)
+
+    def as_dict(self) -> dict[int, tuple[int, ...]]:
+        """``{vertex: letters}`` (vertices with no letters left out)."""
+        verts = np.flatnonzero(self.idx >= 0)
+        rows = self.idx[verts]
+        vals = self.vals.tolist()
+        ptr = self.ptr.tolist()
+        return {int(v): tuple(vals[ptr[r]:ptr[r + 1]]) for v, r in zip(verts.tolist(), rows.tolist())
+                if ptr[r + 1] > ptr[r]}
+
+
 #: ``engine="auto"`` runs a pruned search (each cell expanded at most k times) with k x cells
 #: at most this in Python: at most that many expansions, about 100,000 per second in Python,
 #: against about 1.5 s CPU of importing numba and loading the cached kernels (measured on the
@@ -170,7 +206,8 @@ class AugmentedSearch:
     k
         Stop after this many classes (None: until the bound, budget or graph is exhausted).
     start_letters, goal_letters
-        Letters before the start cell, and per goal vertex after it.
+        Letters before the start cell, and per goal vertex after it (a mapping, or
+        :class:`FlatLetters` shared by many searches).
     class_key, goal_groups, group_modulo_ones
         What makes a class (see the module docstring).
     bound
@@ -187,7 +224,8 @@ class AugmentedSearch:
 
     def __init__(self, graph: GridGraph, start: int, goals: Sequence[int], *, invariant: str = "homotopy",
                  k: int | None = None, start_letters: Sequence[int] = (),
-                 goal_letters: Mapping[int, Sequence[int]] | None = None, class_key: str = "signature",
+                 goal_letters: Mapping[int, Sequence[int]] | FlatLetters | None = None,
+                 class_key: str = "signature",
                  goal_groups: Sequence[int] | None = None, group_modulo_ones: Sequence[bool] | None = None,
                  bound: float | Bound = math.inf, max_states: int | None = None, no_repeat: bool = False,
                  exclude: frozenset = frozenset(), target=None, prune: bool = True,
@@ -208,7 +246,9 @@ class AugmentedSearch:
         self.invariant = invariant
         self.k = k
         self.start_letters = tuple(int(x) for x in start_letters)
-        self.goal_letters = {int(v): tuple(int(x) for x in t) for v, t in (goal_letters or {}).items() if t}
+        self._flat_goal_letters = goal_letters if isinstance(goal_letters, FlatLetters) else None
+        self._goal_letters = (None if self._flat_goal_letters is not None else
+                              {int(v): tuple(int(x) for x in t) for v, t in (goal_letters or {}).items() if t})
         self.class_key = class_key
         self.group_of: dict[int, int] = {}
         self.modulo_ones: list[bool] = []
@@ -242,6 +282,14 @@ class AugmentedSearch:
         self.cell_counts: list[int] | np.ndarray | None = None
         if engine == "compiled" and word_heuristic is not None:
             raise ValueError("the compiled engine takes no word_heuristic (use engine='python')")
+
+    @property
+    def goal_letters(self) -> dict[int, tuple[int, ...]]:
+        """Letters after each goal vertex (``{vertex: letters}``, built on first use when given
+        as :class:`FlatLetters`)."""
+        if self._goal_letters is None:
+            self._goal_letters = self._flat_goal_letters.as_dict()  # type: ignore[union-attr]
+        return self._goal_letters
 
     # -- helpers shared by both engines -------------------------------------------------------
     def _as_id(self, sig) -> int:
@@ -466,7 +514,9 @@ class AugmentedSearch:
         graph = self.graph
         N = graph.n_cells
         mask, offs, costs, let_idx, let_ptr, let_vals = graph.kernel_arrays()
-        tail_idx, tail_ptr, tail_vals = fast.flat_letters(self.goal_letters, N)
+        flat = self._flat_goal_letters
+        tail_idx, tail_ptr, tail_vals = ((flat.idx, flat.ptr, flat.vals) if flat is not None
+                                         else fast.flat_letters(self.goal_letters, N))
         is_goal = np.zeros(N, dtype=np.bool_)
         is_goal[np.asarray(self.goals, dtype=np.int64)] = True
         group_of = np.zeros(N, dtype=np.int64)

@@ -400,6 +400,43 @@ def grid_distances(mask, offs, costs, sources):
     return dist
 
 
+@njit(cache=True, nogil=True)
+def grid_distances_until(mask, offs, costs, sources, targets):
+    """``grid_distances`` that stops once every ``targets`` cell is settled (or the graph is
+    exhausted): exact distances for the targets and every cell nearer than the farthest of
+    them; farther cells keep a tentative value (at least their distance) or inf."""
+    N = mask.shape[0]
+    dist = np.full(N, np.inf)
+    want = np.zeros(N, dtype=np.bool_)
+    left = 0
+    for t in targets:
+        if not want[t]:
+            want[t] = True
+            left += 1
+    heap = [(0.0, np.int64(0))]
+    heap.pop()
+    for s in sources:
+        dist[s] = 0.0
+        heap.append((0.0, np.int64(s)))
+    heapq.heapify(heap)
+    while len(heap) > 0 and left > 0:
+        d, v = heapq.heappop(heap)
+        if d > dist[v]:
+            continue
+        if want[v]:
+            want[v] = False
+            left -= 1
+        m = mask[v]
+        for k in range(8):
+            if (m >> k) & 1:
+                u = v + offs[k]
+                nd = d + costs[k]
+                if nd < dist[u]:
+                    dist[u] = nd
+                    heapq.heappush(heap, (nd, u))
+    return dist
+
+
 def flat_letters(mapping: dict[int, tuple[int, ...]], size: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """A dict key -> letters as (index per key or -1, ptr, values) arrays."""
     idx = np.full(size, -1, dtype=np.int64)
