@@ -112,7 +112,15 @@ def replay_scan(blocked, logodds, state, x0, y0, res, px, py, angles, max_range,
         if rng < 0:
             continue
         stop = rng + eps if hit else rng
-        m = _beam_cells(x0, y0, res, px, py, dx, dy, stop, nx, ny, cols, rows, touts)
+        if use_truth:
+            # The walk to ``stop`` is the walk to max_range cut after its first cell leaving at
+            # or beyond ``stop`` (the cells do not depend on where the walk ends): reuse it.
+            k = 0
+            while k < m and touts[k] < stop:
+                k += 1
+            m = min(k + 1, m)
+        else:
+            m = _beam_cells(x0, y0, res, px, py, dx, dy, stop, nx, ny, cols, rows, touts)
         for i in range(m):
             last = touts[i] >= stop
             v = logodds[rows[i], cols[i]] + (l_occ if (last and hit) else l_free)

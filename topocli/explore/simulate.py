@@ -189,13 +189,16 @@ def simulate(explorer: Explorer, truth: Truth, starts: np.ndarray, known: np.nda
             view = build_view(amap.state, dropped, radius_cells, truth.origin, res, cfg.min_unknown_cells)
             newly = _drop_failed(view, arrivals, radius_cells)
             if newly is not None:
+                grew = False
                 for v, mask in newly:
                     cells = int((mask & ~dropped).sum())
                     if cells:
                         drops.append({"iteration": t, "at": tuple(float(c) for c in view.xy(v)),
                                       "cells": cells})
-                    dropped |= mask
-                view = build_view(amap.state, dropped, radius_cells, truth.origin, res, cfg.min_unknown_cells)
+                        dropped |= mask
+                        grew = True
+                if grew:  # else the view would come out the same
+                    view = build_view(amap.state, dropped, radius_cells, truth.origin, res, cfg.min_unknown_cells)
             if not view.goals.any():
                 status, reason = _end(cov, cfg.coverage, "no unknown cell is next to a cell the robots can reach")
                 break

@@ -105,9 +105,13 @@ class View:
                 depth = ndimage.distance_transform_edt(np.pad(self.target, 1, constant_values=False))[1:-1, 1:-1]
                 flat = self.comp_labels.ravel()
                 cells = np.flatnonzero(flat)
-                order = cells[np.lexsort((cells, -depth.ravel()[cells], flat[cells]))]
-                _, first = np.unique(flat[order], return_index=True)
-                best = order[first]
+                lab, dep = flat[cells], depth.ravel()[cells]
+                deepest = np.concatenate([[-np.inf], np.asarray(
+                    ndimage.maximum(depth, self.comp_labels, np.arange(1, n + 1)), dtype=float).reshape(-1)])
+                # The deepest cell of each component, the lowest index among equals (cells ascend).
+                top = cells[dep == deepest[lab]]
+                _, first = np.unique(flat[top], return_index=True)
+                best = top[first]
                 cand[1:, 0], cand[1:, 1] = best // nx, best % nx
             self._candidate = cand
         return self._candidate
