@@ -49,12 +49,14 @@ STUDY = [
     # "explores the entire environment": run until no goal is left instead of 99 % coverage.
     ("4.4.1, to no goal left", PK, "topological", "`--coverage 1`", {"coverage": 1.0}, THESIS_441),
     ("4.4.1, to no goal left", PK, "frontier", "`--coverage 1`", {"coverage": 1.0}, THESIS_441),
-    # A shorter, narrower laser (the thesis does not give its sensor): does the ratio move?
+    # A shorter, narrower laser (the thesis does not give its sensor): does the order change?
     ("4.4.1, 2.5 m / 180 deg laser", PK, "topological", "", {"range": 2.5, "fov": 180.0}, THESIS_441),
     ("4.4.1, 2.5 m / 180 deg laser", PK, "frontier", "coordinated", {"range": 2.5, "fov": 180.0}, THESIS_441),
-    # Groups re-plan less often: every 20 iterations at most on map changes.
-    ("4.4.1, `--replan-interval 20`", PK, "topological", "", {"replan_interval": 20}, THESIS_441),
-    ("4.4.1, `--replan-interval 20`", PK, "frontier", "coordinated", {"replan_interval": 20}, THESIS_441),
+    # Diagnostic, not the baseline: one goal cell per frontier, so a team sent to the one
+    # frontier drives there together (Fig. 4.4(a)) instead of each robot to its nearest cell.
+    ("4.4.1, 4 robots", PK, "frontier", "`--shared-frontier-target`", {"shared_frontier_target": True}, THESIS_441),
+    ("4.4.1, 4 robots", PK, "frontier", "`--shared-frontier-target --no-coordinate`",
+     {"shared_frontier_target": True, "coordinate": False}, THESIS_441),
 ]
 
 

@@ -44,6 +44,9 @@ def explore(
     gain_scale: float = typer.Option(1.0, "--gain-scale", help="explore_lite: weight of the frontier size"),
     coordinate: bool = typer.Option(True, "--coordinate/--no-coordinate",
                                     help="frontier baseline: lower a frontier's utility once a robot is sent near it"),
+    shared_target: bool = typer.Option(False, "--shared-frontier-target",
+                                       help="frontier baseline, a diagnostic: one goal cell per frontier (robots sent "
+                                            "to one frontier drive there together), not each robot's nearest cell"),
     animate: bool = typer.Option(False, "--animate", help="also write explore.gif"),
     frame_every: int = typer.Option(10, "--frame-every", help="iterations per GIF frame"),
     no_plot: bool = typer.Option(False, "--no-plot", help="no plots, snapshots or GIF"),
@@ -59,7 +62,7 @@ def explore(
                "replan_interval": replan_interval, "resolution": resolution, "min_obstacle_area": min_area,
                "c": c, "R": R, "D": D, "max_classes": max_classes, "min_frontier_size": min_frontier_size,
                "potential_scale": potential_scale, "gain_scale": gain_scale, "coordinate": coordinate,
-               "animate": animate,
+               "shared_frontier_target": shared_target, "animate": animate,
                "frame_every": frame_every}
 
     def compute():

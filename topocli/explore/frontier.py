@@ -40,6 +40,10 @@ class FrontierParams:
     gain_scale: float = 1.0
     sensor_range: float = 5.6
     coordinate: bool = True          # False: every robot on its own, as single-robot explore_lite
+    # True: one goal cell per frontier (the first robot sent there picks it, later ones follow),
+    # so a team sent to one frontier drives there together, as Fig. 4.4(a) shows; a diagnostic
+    # of the 4.4.1 study (benchmarks/explore.py --study), not the baseline.
+    shared_target: bool = False
 
 
 def frontiers(view: View, min_size: float) -> tuple[np.ndarray, int, np.ndarray]:
@@ -117,6 +121,7 @@ class FrontierExplorer:
         routes: dict[int, Route] = {}
         idle: list[int] = []
         todo = set(range(n_robots))
+        shared: dict[int, int] = {}
         while todo:
             best = None
             for r in sorted(todo):
@@ -132,6 +137,10 @@ class FrontierExplorer:
             _, r, f = best
             todo.discard(r)
             target = int(best_cell[r, f])
+            if p.shared_target:
+                target = shared.setdefault(f, target)
+                if not np.isfinite(dists[r][target]):
+                    target = int(best_cell[r, f])
             path = descend(graph, dists[r], target)
             routes[r] = route_along(graph, tuple(map(float, positions[r])), path, goal=target)
             tx, ty = view.xy(target)

@@ -40,6 +40,7 @@ class ExploreRequest(BaseModel):
     potential_scale: float = Field(3.0, ge=0)
     gain_scale: float = Field(1.0, ge=0)
     coordinate: bool = True
+    shared_frontier_target: bool = False
     snapshots: int = Field(6, ge=0)
     animate: bool = False
     frame_every: int = Field(10, ge=1)

@@ -172,7 +172,8 @@ def solve(world: World, req: ExploreRequest, known_polygon=None,
         else:
             explorer = FrontierExplorer(world.workspace, FrontierParams(
                 min_frontier_size=req.min_frontier_size, potential_scale=req.potential_scale,
-                gain_scale=req.gain_scale, sensor_range=req.range, coordinate=req.coordinate))
+                gain_scale=req.gain_scale, sensor_range=req.range, coordinate=req.coordinate,
+                shared_target=req.shared_frontier_target))
         cb = (lambda t, c, _n=name: progress(_n, t, c)) if progress else None
         rec = simulate(explorer, truth, team.starts, known, cfg, progress=cb)
         records[name] = rec
