@@ -47,7 +47,8 @@ Options beyond the shared contract
     ``"exact"`` (grid distance to the nearest goal), ``"euclid"`` and ``"none"``;
     ``word_heuristic(vertex, signature_id) -> float`` raises it per state (admissible, need not
     be consistent; Python engine only); ``count_cells`` keeps ``s.cell_counts`` (expansions per
-    cell, for plots). ``target`` and ``exclude`` are signatures (h-word or H vector tuples) or
+    cell, for plots). ``goal_letters`` may be a :class:`FlatLetters` (flat arrays, shared by
+    many searches over the same goals). ``target`` and ``exclude`` are signatures (h-word or H vector tuples) or
     ids in ``s.table``. ``engine``: ``"python"``, ``"compiled"`` or ``"auto"`` (compiled when
     numba is importable and no ``word_heuristic`` is given, except for a small pruned search,
     see ``SMALL_SEARCH``).
