@@ -1,5 +1,6 @@
 """`topocli separate WORLD`: two robots carry a cable into a configuration that separates the red
-objects from the blue ones (thesis chapter 6.1-6.4). Reads the world (the one place with file
+objects from the blue ones (thesis chapter 6.1-6.4); with ``--teams`` several cable-robot teams
+carry many objects into their baskets (6.6, ``topocli.teams.solve``). Reads the world (the one place with file
 I/O), calls ``topocli.separate.solve.solve`` and writes the run folder via ``common.execute``."""
 
 from __future__ import annotations
@@ -36,7 +37,12 @@ def separate(
     workers: str = typer.Option("processes", "--workers", help="decoupled: processes | threads | serial"),
     simulate: bool = typer.Option(False, "--simulate", help="simulate the plan: cable dynamics, floating disks, "
                                   "contacts, re-planning as the objects move (thesis 6.5.2)"),
-    animate: bool = typer.Option(False, "--animate", help="with --simulate: also write animation.gif"),
+    animate: bool = typer.Option(False, "--animate", help="with --simulate or --teams: also write animation.gif"),
+    teams: bool = typer.Option(False, "--teams", help="many objects, several cable-robot teams and their baskets: "
+                               "sequential manipulation and transport (thesis 6.6)"),
+    margin: float = typer.Option(1.0, "--margin", help="--teams: delta, the margin around the objects' box, m"),
+    classes: int = typer.Option(30, "--classes", help="--teams: classes searched per robot and round"),
+    max_rounds: int = typer.Option(500, "--max-rounds", help="--teams: rounds before the run stops"),
     segments: int = typer.Option(40, "--segments", help="--simulate: rigid segments of the cable"),
     dt: float = typer.Option(1e-3, "--dt", help="--simulate: time step, s"),
     t_max: Optional[float] = typer.Option(None, "--t-max", help="--simulate: simulated seconds "
@@ -61,6 +67,15 @@ def separate(
     # SIGTERM ends the run like Ctrl-C: the search processes are stopped and no partial run
     # folder is left (the default action would kill this process with its clean-up undone).
     previous = signal.signal(signal.SIGTERM, _interrupt)
+    if teams:
+        try:
+            execute("separate", lambda: _teams_compute(world_file, margin, classes, max_rounds, speed, animate, simulate),
+                    inputs=world_inputs(world_file), out=out, json_out=json_out,
+                    options={"teams": True, "margin": margin, "classes": classes, "max_rounds": max_rounds,
+                             "speed": speed, "animate": animate})
+        finally:
+            signal.signal(signal.SIGTERM, previous)
+        return
 
     def compute():
         from topocli.separate.models import SeparateRequest
@@ -119,6 +134,60 @@ def separate(
         signal.signal(signal.SIGTERM, previous)
 
 
+def _teams_compute(world_file: Path, margin: float, classes: int, max_rounds: int, speed: float, animate: bool,
+                   simulate: bool):
+    """`separate --teams`: check the options, load the world, solve, and name the run's files."""
+    import sys
+
+    from pydantic import ValidationError
+
+    from topocli.teams.models import TeamsRequest
+    from topocli.teams.solve import solve
+    from topocli.world.load import load_world
+
+    if simulate:
+        raise InputError("--teams runs its own transport model", field="--simulate", hint="drop --simulate")
+    check_positive(margin, "--margin")
+    check_positive(speed, "--speed")
+    check_count(classes, "--classes")
+    check_count(max_rounds, "--max-rounds")
+    try:
+        req = TeamsRequest(margin=margin, classes=classes, max_rounds=max_rounds, speed=speed)
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        raise InputError(err["msg"], field="--" + str(err["loc"][0]).replace("_", "-")) from None
+    world = load_world(world_file)
+    tty = sys.stderr.isatty()
+
+    def progress(rnd: int, done: int, total: int) -> None:
+        if tty:
+            sys.stderr.write(f"\r  round {rnd}: {done}/{total} objects delivered   ")
+            sys.stderr.flush()
+
+    try:
+        result = solve(world, req, progress=progress)
+    except InputError as err:
+        raise err.with_file(str(world_file)) from None
+    finally:
+        if tty:
+            sys.stderr.write("\r" + " " * 60 + "\r")
+
+    def render(path: Path) -> None:
+        from topocli.plots.teams import plot_teams
+
+        plot_teams(result, world, path)
+
+    files = {"plot.png": render}
+    if animate:
+        def gif(path: Path) -> None:
+            from topocli.plots.teams import animate_teams
+
+            animate_teams(result, world, path)
+
+        files["animation.gif"] = gif
+    return result, files
+
+
 def _simulate_options(values: dict):
     """``SimulateOptions`` from the CLI values; a non-positive or out-of-range value is an
     ``InputError`` naming its flag."""
@@ -175,5 +244,7 @@ def schemas() -> dict[str, type[BaseModel]]:
     """The result models of `separate` (and of `separate --simulate`), for `topocli schema`."""
     from topocli.separate.models import SeparateResult
     from topocli.separate.sim_models import SimulatedSeparateResult
+    from topocli.teams.models import TeamsResult
 
-    return {"separate-result": SeparateResult, "separate-simulate-result": SimulatedSeparateResult}
+    return {"separate-result": SeparateResult, "separate-simulate-result": SimulatedSeparateResult,
+            "separate-teams-result": TeamsResult}

@@ -1,5 +1,6 @@
 """GeoJSON worlds: a FeatureCollection whose features carry a ``role`` (workspace, obstacle,
-start, goal, cable); world settings sit in the collection's (or the workspace's) properties."""
+start, goal, cable, basket); world settings sit in the collection's (or the workspace's) properties,
+and so do the cable-robot ``teams`` of `separate --teams` (same form as in a YAML world)."""
 
 from __future__ import annotations
 
@@ -11,12 +12,12 @@ from pydantic import ValidationError
 
 from topocli.errors import InputError, from_validation
 from topocli.world.geometry import check_obstacles
-from topocli.world.model import DiskObstacle, Grid, PolygonObstacle, Robot, World, Workspace
+from topocli.world.model import Basket, DiskObstacle, Grid, PolygonObstacle, Robot, World, Workspace
 from topocli.world.reading import position, positions
 
 Point = tuple[float, float]
 
-_GEOJSON_WORLD_KEYS = ("ray_direction", "resolution", "connectivity", "name")
+_GEOJSON_WORLD_KEYS = ("ray_direction", "resolution", "connectivity", "name", "teams")
 
 
 def _feature_props(feat: dict[str, Any]) -> dict[str, Any]:
@@ -53,6 +54,7 @@ def load_geojson(path: Path, data: Any) -> World:
     robots: dict[str, dict[str, Any]] = {}
     robot_fields: dict[str, str] = {}
     cable: list[Point] | None = None
+    baskets: list[Basket] = []
 
     for i, feat in enumerate(feats):
         fp = f"features.{i}"
@@ -130,6 +132,16 @@ def load_geojson(path: Path, data: Any) -> World:
                     raise InputError(f"robot {rid!r} is given two radii", file=file,
                                      field=f"{fp}.properties.radius", hint="give the radius once, on its start")
                 rec["radius"] = props["radius"]
+        elif role == "basket":
+            if gtype != "Polygon":
+                raise InputError(f"a basket must be a Polygon, got {gtype}", file=file,
+                                 field=f"{fp}.geometry.type", hint="give the basket's outline as a Polygon")
+            ring = _ring(coords, path, cfield)
+            try:
+                baskets.append(Basket(id=str(props.get("id", f"basket{len(baskets) + 1}")),
+                                      kind=props.get("kind"), polygon=ring[:-1]))
+            except ValidationError as exc:
+                raise from_validation(exc, file=str(path), what="world", prefix=f"{fp}.properties") from None
         elif role == "cable":
             if gtype != "LineString":
                 raise InputError(f"a cable must be a LineString, got {gtype}", file=file,
@@ -139,7 +151,7 @@ def load_geojson(path: Path, data: Any) -> World:
             cable = positions(coords, path, cfield, min_count=2)
         else:
             raise InputError(f"unknown role {role!r}", file=file, field=f"{fp}.properties.role",
-                             hint="role is one of workspace, obstacle, start, goal, cable")
+                             hint="role is one of workspace, obstacle, start, goal, cable, basket")
 
     if workspace is None:
         raise InputError("no workspace", file=file, field="features",
@@ -154,7 +166,7 @@ def load_geojson(path: Path, data: Any) -> World:
                                   prefix=f"{robot_fields[rid]}.properties") from None
 
     kwargs: dict[str, Any] = {"workspace": workspace, "obstacles": obstacles, "robots": robot_models,
-                              "cable": cable, "name": path.stem}
+                              "cable": cable, "name": path.stem, "baskets": baskets}
     grid: dict[str, Any] = {}
     where: dict[str, str] = {}
     for key, (value, field) in settings.items():

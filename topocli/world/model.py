@@ -134,6 +134,33 @@ class ExploreSection(_Strict):
         None, description="initially known region: a polygon [[x, y], ...], or rings (outer, then holes)")
 
 
+class Basket(_Strict):
+    """A basket of `separate --teams` (thesis 6.6): a simple polygon that collects one colour."""
+
+    id: str
+    kind: Literal["red", "blue"]
+    polygon: list[Point] = Field(..., min_length=3, description="the basket's outline, either orientation")
+
+    @field_validator("polygon")
+    @classmethod
+    def _drop_closing_point(cls, pts: list[Point]) -> list[Point]:
+        if len(pts) > 3 and tuple(pts[0]) == tuple(pts[-1]):
+            pts = pts[:-1]
+        if len(pts) < 3:
+            raise ValueError("a basket polygon needs at least three distinct points")
+        return pts
+
+
+class Team(_Strict):
+    """A cable-robot team of `separate --teams`: two robots, the cable between them and the pair
+    of baskets it serves (red first, then blue)."""
+
+    id: str
+    robots: tuple[Point, Point] = Field(..., description="start positions of the team's two robots")
+    cable_length: Finite = Field(..., gt=0, description="length of the cable between the robots, m")
+    baskets: tuple[str, str] = Field(..., description="[red basket id, blue basket id]")
+
+
 class World(_Strict):
     """A planning world."""
 
@@ -145,6 +172,8 @@ class World(_Strict):
     grid: Grid = Field(default_factory=Grid)
     cable: list[Point] | None = Field(None, description="initial cable polyline (for `separate`)")
     explore: ExploreSection | None = Field(None, description="settings for `explore` (ignored by the other commands)")
+    baskets: list[Basket] = Field(default_factory=list, description="baskets of `separate --teams`")
+    teams: list[Team] = Field(default_factory=list, description="cable-robot teams of `separate --teams`")
 
     _raster: Raster | None = PrivateAttr(default=None)
     _notes: list[str] = PrivateAttr(default_factory=list)
@@ -166,7 +195,38 @@ class World(_Strict):
             if ob.id in seen:
                 raise ValueError(f"obstacle id {ob.id!r} is used twice")
             seen.add(ob.id)
+        self._team_ids()
         return self
+
+    def _team_ids(self) -> None:
+        """Basket and team ids are unique and every team's baskets resolve, red then blue, one
+        team per basket (the thesis assigns each team its own pair)."""
+        kinds: dict[str, str] = {}
+        for b in self.baskets:
+            if b.id in kinds:
+                raise ValueError(f"basket id {b.id!r} is used twice")
+            kinds[b.id] = b.kind
+        pairs = min(sum(k == "red" for k in kinds.values()), sum(k == "blue" for k in kinds.values()))
+        if len(self.teams) > pairs:
+            raise ValueError(f"{len(self.teams)} teams but {pairs} red/blue basket pair(s): add baskets or "
+                             f"remove teams")
+        owner: dict[str, str] = {}
+        team_ids: set[str] = set()
+        for t in self.teams:
+            if t.id in team_ids:
+                raise ValueError(f"team id {t.id!r} is used twice")
+            team_ids.add(t.id)
+            for want, bid in zip(("red", "blue"), t.baskets):
+                if bid not in kinds:
+                    raise ValueError(f"team {t.id!r}: basket {bid!r} does not exist (baskets: "
+                                     f"{', '.join(sorted(kinds)) or 'none'})")
+                if kinds[bid] != want:
+                    raise ValueError(f"team {t.id!r}: basket {bid!r} is {kinds[bid]}, but a team's baskets "
+                                     f"are [red basket, blue basket]")
+                if bid in owner:
+                    raise ValueError(f"basket {bid!r} is used by teams {owner[bid]!r} and {t.id!r}: give each "
+                                     f"team its own pair")
+                owner[bid] = t.id
 
     @property
     def raster(self) -> Raster | None:

@@ -1,0 +1,100 @@
+"""Request and result of `topocli separate WORLD --teams` (plan.json ``topocli.separate-teams/1``)."""
+
+from __future__ import annotations
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from topocli.result import ResultBase, measured
+
+Point = tuple[float, float]
+SCHEMA = "topocli.separate-teams/1"
+
+
+class TeamsRequest(BaseModel):
+    """Options of `separate --teams` (the CLI flags map one to one)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    margin: float = Field(1.0, gt=0, description="delta of 6.6.1: margin around the objects' box, m")
+    classes: int = Field(30, ge=1, le=1000, description="classes searched per robot and round (decoupled)")
+    speed: float = Field(1.0, gt=0, description="the robots' speed, m/s")
+    clearance: float = Field(0.1, ge=0, description="cable clearance from object disks on the coarse grid, m")
+    max_rounds: int = Field(500, ge=1, description="rounds after which the run stops (status truncated)")
+
+
+class ObjectOutcome(BaseModel):
+    """Where one object ended: ``basket`` is the id of the basket holding it, or None (left)."""
+
+    id: str
+    kind: str
+    final: Point
+    basket: str | None
+
+
+class LeftObject(BaseModel):
+    id: str
+    kind: str
+    reason: str
+
+
+class RoundRecord(BaseModel):
+    """One manipulation of one team: the 6.6.1 workspace, the chosen pair (eq. 6.6.2) and the
+    transport, in world coordinates."""
+
+    round: int
+    workspace: tuple[float, float, float, float] = Field(..., description="xmin, ymin, xmax, ymax")
+    colour: str
+    basket: str
+    enclosed: list[str]
+    cost_left: float = Field(..., description="c_l: the left robot's coarse-grid path cost, m")
+    cost_right: float
+    delta: float = Field(..., description="Delta: underestimated workspace-to-basket distance, m")
+    efficiency: float = Field(..., description="eq. 6.6.2 of the chosen pair")
+    left_path: list[Point]
+    right_path: list[Point]
+    transit: list[list[Point]] = Field(..., description="both robots' way to the start cell s")
+    transport: list[list[Point]] = Field(..., description="both robots' way from g_l, g_r to the basket")
+    path_length: float = Field(..., description="both robots together, this round, m")
+    time: float = Field(..., description="simulated seconds of this round for this team")
+
+
+class TeamOutcome(BaseModel):
+    id: str
+    side: str = Field(..., description="bottom | right | top | left: where its baskets are (the frame's -y)")
+    rounds: int
+    delivered: dict[str, int] = Field(..., description="basket id -> objects delivered")
+    wrong_colour: int = Field(..., description="objects delivered to a basket of the other colour (must be 0)")
+    path_length: float = Field(..., description="both robots, all rounds, m")
+    time: float = Field(..., description="simulated seconds this team was busy")
+    history: list[RoundRecord]
+
+
+class Totals(BaseModel):
+    objects: int
+    delivered: int
+    left: int
+    wrong_colour: int
+    rounds: int
+    simulated_time: float = Field(..., description="sum over rounds of the slowest team's round, s")
+    path_length: float
+
+
+class TeamsStats(BaseModel):
+    states_expanded: int = 0
+    classes_found: int = 0
+    pairs_evaluated: int = 0
+    transport_model: str = "kinematic"
+    round_planning_seconds: list[float] = measured(default_factory=list,
+                                                   description="wall seconds of each round's planning")
+    max_round_planning_seconds: float = measured(0.0, description="slowest round's planning")
+
+
+class TeamsResult(ResultBase):
+    """plan.json of `separate --teams`."""
+
+    world: str
+    objects: list[ObjectOutcome]
+    teams: list[TeamOutcome]
+    totals: Totals
+    left: list[LeftObject]
+    stats: TeamsStats = Field(default_factory=TeamsStats)

@@ -1,0 +1,205 @@
+"""`solve(world, request)`: sequential manipulation of many objects by several cable-robot teams
+(thesis 6.6). Each round every team with objects in its workspace (6.6.1) plans on its coarse
+grid (Fig. 6.20): the k cheapest classes of each robot's path from s to g_l and g_r, then the pair
+maximising eq. 6.6.2; the enclosed objects are pulled to the basket of their colour (``transport``).
+Rounds repeat until no object is left or no team can take one (the rest are reported with why);
+``verify`` then checks the outcome with code of its own."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+from topocli.teams.choice import choose_pair
+from topocli.teams.coarse_grid import build_coarse_grid, class_search
+from topocli.teams.frame import SIDES, Frame, side_of
+from topocli.teams.models import (SCHEMA, LeftObject, ObjectOutcome, RoundRecord, TeamOutcome, TeamsRequest,
+                                  TeamsResult, TeamsStats, Totals)
+from topocli.teams.transport import basket_slots, delta_to, mouth, polyline_length, pull_hits, transport_paths
+from topocli.teams.validate import check_teams_world
+from topocli.teams.verify import verify_teams
+from topocli.teams.workspace import TeamSpec, objects_box, owners, team_workspaces
+from topocli.world.model import World
+
+
+def _pts(a: np.ndarray) -> list[tuple[float, float]]:
+    return [(round(float(x), 9) + 0.0, round(float(y), 9) + 0.0) for x, y in np.asarray(a).reshape(-1, 2)]
+
+
+def team_specs(world: World, centres: np.ndarray, radii: np.ndarray, margin: float) -> list[TeamSpec]:
+    """Each team's frame (from the side of the objects' box its baskets lie beyond) and order."""
+    baskets = {b.id: b for b in world.baskets}
+    box = objects_box(centres, radii, margin) if len(centres) else (0.0, 0.0, 1.0, 1.0)
+    specs = []
+    for t in world.teams:
+        pts = np.array([p for bid in t.baskets for p in baskets[bid].polygon], dtype=float)
+        mid = pts.mean(axis=0)
+        frame = Frame(SIDES[side_of((float(mid[0]), float(mid[1])), box)])
+        specs.append(TeamSpec(id=t.id, frame=frame, cable_length=t.cable_length,
+                              basket_x=float(frame.to_frame(mid)[0])))
+    return specs
+
+
+def solve(world: World, request: TeamsRequest | None = None,
+          progress: Callable[[int, int, int], None] | None = None) -> TeamsResult:
+    """Plan and carry out the sequential manipulation of every object of ``world``.
+
+    Parameters
+    ----------
+    world
+        A world with red/blue disk objects, ``baskets`` and ``teams``.
+    request
+        Options (margin delta, classes per robot, speed, clearance, round budget).
+    progress
+        ``progress(round, delivered, total)`` after every round (the CLI's progress line).
+
+    Returns
+    -------
+    TeamsResult
+        Status ``complete`` (every object in a basket of its colour), ``stalled`` (some left, with
+        reasons) or ``truncated`` (round budget); verified by ``verify.verify_teams``.
+    """
+    req = request or TeamsRequest()
+    check_teams_world(world, req.margin)
+    obs = list(world.obstacles)
+    n = len(obs)
+    centres = np.array([ob.center for ob in obs], dtype=float).reshape(-1, 2)
+    radii = np.array([ob.radius for ob in obs], dtype=float)
+    kinds = [str(ob.kind) for ob in obs]
+    specs = team_specs(world, centres, radii, req.margin)
+    baskets = {b.id: b for b in world.baskets}
+    slots = {bid: basket_slots(baskets[bid].polygon, float(radii.max()) if n else 0.5, specs[k].frame)
+             for k, t in enumerate(world.teams) for bid in t.baskets}
+    used = {bid: 0 for bid in slots}
+    final = centres.copy()
+    where: list[str | None] = [None] * n
+    robots = [np.array(t.robots, dtype=float) for t in world.teams]
+    history: list[list[RoundRecord]] = [[] for _ in world.teams]
+    stats = TeamsStats()
+    sim_time = 0.0
+    stop_reason = "done"
+    last_owner = np.full(n, -1)
+    no_pair: set[int] = set()
+    rounds = 0
+    for rnd in range(1, req.max_rounds + 2):
+        rem = np.array([i for i in range(n) if where[i] is None], dtype=int)
+        if len(rem) == 0:
+            break
+        if rnd > req.max_rounds:
+            stop_reason = "rounds"
+            break
+        t0 = time.perf_counter()
+        boxes = team_workspaces(centres[rem], radii[rem], specs, req.margin)
+        own = owners(centres[rem], boxes)
+        last_owner[:] = -1
+        last_owner[rem] = own
+        no_pair = set()
+        plans = []
+        for k, (t, spec, rect) in enumerate(zip(world.teams, specs, boxes)):
+            mine = rem[own == k]
+            if rect is None or len(mine) == 0:
+                continue
+            fr = spec.frame
+            rect_f = fr.rect_to_frame(rect)
+            grid = build_coarse_grid(rect_f, fr.to_frame(centres[mine]), fr.to_frame(centres[rem]), radii[rem],
+                                     req.clearance)
+            gl, gr = grid.goals
+            left, e1 = class_search(grid, grid.start, gl, req.classes)
+            right, e2 = class_search(grid, grid.start, gr, req.classes)
+            stats.states_expanded += e1 + e2
+            stats.classes_found += len(left) + len(right)
+            delta = {"red": delta_to(rect, baskets[t.baskets[0]].polygon),
+                     "blue": delta_to(rect, baskets[t.baskets[1]].polygon)}
+            capacity = {c: len(slots[bid]) - used[bid] for c, bid in zip(("red", "blue"), t.baskets)}
+            ranked, evaluated = choose_pair(left, right, [kinds[i] for i in mine], delta, capacity, t.cable_length)
+            stats.pairs_evaluated += evaluated
+            near = fr.to_frame(centres[rem])
+            index = {int(o): j for j, o in enumerate(rem)}
+            choice = next((c for c in ranked if not pull_hits(
+                np.vstack([grid.centres(left[c.a].cells)[::-1], grid.centres(right[c.b].cells)[1:]]), near,
+                radii[rem], {index[int(mine[i])] for i in c.enclosed})), None)
+            if choice is None:
+                no_pair.update(int(i) for i in mine)
+                continue
+            plans.append((k, rect, grid, left[choice.a], right[choice.b], choice, [int(mine[i]) for i in choice.enclosed],
+                          delta[choice.colour]))
+        stats.round_planning_seconds.append(time.perf_counter() - t0)
+        if not plans:
+            stop_reason = "stuck"
+            break
+        rounds = rnd
+        longest = 0.0
+        for k, rect, grid, pl, pr, choice, objs, delta in plans:
+            t = world.teams[k]
+            fr = specs[k].frame
+            bid = t.baskets[0] if choice.colour == "red" else t.baskets[1]
+            lf, rf = grid.centres(pl.cells), grid.centres(pr.cells)
+            rect_f = fr.rect_to_frame(rect)
+            # To s by the point below it on the workspace's bottom edge (outside every object's box).
+            via = fr.to_world(np.array([[lf[0][0], rect_f[1]], lf[0]]))
+            transit = [np.vstack([robots[k][0], via]), np.vstack([robots[k][1], via])]
+            m_l, m_r, top = mouth(baskets[bid].polygon, fr)
+            lane_y = min(rect_f[1], top)
+            tl, tr = transport_paths(lf[-1], rf[-1], lane_y, m_l, m_r)
+            for i in objs:
+                final[i] = slots[bid][used[bid]]
+                used[bid] += 1
+                where[i] = bid
+            lens = [polyline_length(p) for p in transit], [pl.cost, pr.cost], [polyline_length(tl), polyline_length(tr)]
+            t_round = sum(max(pair) for pair in lens) / req.speed
+            longest = max(longest, t_round)
+            robots[k] = fr.to_world(np.array([m_l, m_r]))
+            history[k].append(RoundRecord(
+                round=rnd, workspace=tuple(round(v, 9) + 0.0 for v in rect), colour=choice.colour, basket=bid,
+                enclosed=[obs[i].id for i in objs], cost_left=round(pl.cost, 9), cost_right=round(pr.cost, 9),
+                delta=round(delta, 9), efficiency=round(choice.efficiency, 9), left_path=_pts(fr.to_world(lf)),
+                right_path=_pts(fr.to_world(rf)), transit=[_pts(p) for p in transit],
+                transport=[_pts(fr.to_world(tl)), _pts(fr.to_world(tr))],
+                path_length=round(sum(sum(pair) for pair in lens), 9), time=round(t_round, 9)))
+        sim_time += longest
+        if progress is not None:
+            progress(rnd, sum(w is not None for w in where), n)
+    stats.max_round_planning_seconds = max(stats.round_planning_seconds, default=0.0)
+    left_objs = []
+    for i in range(n):
+        if where[i] is not None:
+            continue
+        if stop_reason == "rounds":
+            why = f"the round budget ({req.max_rounds}, --max-rounds) ran out"
+        elif last_owner[i] < 0:
+            why = "in no team's workspace (6.6.1) when no team could take an object any more"
+        else:
+            team = world.teams[int(last_owner[i])].id
+            full = [bid for bid in world.teams[int(last_owner[i])].baskets
+                    if baskets[bid].kind == kinds[i] and used[bid] >= len(slots[bid])]
+            why = (f"in team {team!r}'s workspace, but its {kinds[i]} basket {full[0]!r} is full" if full else
+                   f"in team {team!r}'s workspace, but no embedded one-colour pair among the {req.classes} "
+                   f"classes per robot encloses it (raise --classes)")
+        left_objs.append(LeftObject(id=obs[i].id, kind=kinds[i], reason=why))
+    kind_of = {ob.id: str(ob.kind) for ob in obs}
+    teams_out = []
+    for k, t in enumerate(world.teams):
+        hist = history[k]
+        delivered = {bid: sum(len(r.enclosed) for r in hist if r.basket == bid) for bid in t.baskets}
+        wrong = sum(1 for r in hist for oid in r.enclosed if baskets[r.basket].kind != kind_of[oid])
+        teams_out.append(TeamOutcome(
+            id=t.id, side=next(s for s, v in SIDES.items() if v == specs[k].frame.turns), rounds=len(hist),
+            delivered=delivered, wrong_colour=wrong, path_length=round(sum(r.path_length for r in hist), 9),
+            time=round(sum(r.time for r in hist), 9), history=hist))
+    objects = [ObjectOutcome(id=obs[i].id, kind=kinds[i], final=(round(float(final[i, 0]), 9) + 0.0,
+                                                                  round(float(final[i, 1]), 9) + 0.0),
+                             basket=where[i]) for i in range(n)]
+    totals = Totals(objects=n, delivered=sum(w is not None for w in where), left=len(left_objs),
+                    wrong_colour=sum(t.wrong_colour for t in teams_out), rounds=rounds,
+                    simulated_time=round(sim_time, 9), path_length=round(sum(t.path_length for t in teams_out), 9))
+    status = "complete" if not left_objs else ("truncated" if stop_reason == "rounds" else "stalled")
+    notes = ["transport is kinematic (docs/DESIGN.md, separate --teams): the enclosed disks are carried with the "
+             "cable and packed into the basket; contacts during transport are not integrated"]
+    if left_objs:
+        notes.append(f"{len(left_objs)} object(s) left: see 'left'")
+    result = TeamsResult(schema=SCHEMA, status=status, notes=notes, world=world.name, objects=objects,
+                         teams=teams_out, totals=totals, left=left_objs, stats=stats,
+                         verification=verify_teams(world, objects, teams_out, left_objs))
+    return result.finalize()  # type: ignore[return-value]

@@ -1,0 +1,193 @@
+"""Independent checks of a `separate --teams` result, from its coordinates alone (shapely and
+``topocli.topology``; nothing of the planner's coarse grid, pair choice or transport is used).
+
+Each round is replayed on the objects where they were then (not yet delivered: where they
+started; delivered: where they ended): the cable -tau_l ⊔ tau_r is rebuilt from the two paths,
+its H-signature recomputed against every object's ray, and the region it closes with the
+workspace's bottom edge tested point by point.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from shapely.geometry import LineString, MultiPoint, Point, Polygon, box
+from shapely.ops import unary_union
+
+from topocli.result import Check, Verification
+from topocli.teams.models import LeftObject, ObjectOutcome, TeamOutcome
+from topocli.topology.homology import h_signature_rays
+from topocli.topology.rays import RaySet
+from topocli.world.model import World
+
+#: The reference rays' direction (away from the baskets) of a team on each side.
+UP = {"bottom": (0.0, 1.0), "right": (-1.0, 0.0), "top": (0.0, -1.0), "left": (1.0, 0.0)}
+TOL = 1e-6
+
+
+def _check(name: str, problems: list[str], ok_detail: str) -> Check:
+    return Check(name=name, passed=not problems, detail=ok_detail if not problems else
+                 "; ".join(problems[:5]) + (f" (+{len(problems) - 5} more)" if len(problems) > 5 else ""))
+
+
+def ray_classes(cable: np.ndarray, centres: np.ndarray, up: tuple[float, float]) -> list[int]:
+    """H component of the cable against each centre's ray along ``up`` (one ray per object, so
+    objects on a common line need no perturbation)."""
+    return [h_signature_rays(cable, RaySet(points=c.reshape(1, 2), direction=up))[0] for c in centres]
+
+
+def pair_sweep(paths: list[list[tuple[float, float]]]):
+    """Region swept by a cable held straight between two robots walking their paths in step
+    (waypoint k of one with waypoint k of the other)."""
+    a, b = np.asarray(paths[0], dtype=float), np.asarray(paths[1], dtype=float)
+    parts = [MultiPoint([tuple(a[k]), tuple(b[k]), tuple(a[k + 1]), tuple(b[k + 1])]).convex_hull.buffer(TOL)
+             for k in range(min(len(a), len(b)) - 1)]
+    return unary_union(parts)
+
+
+def translation_sweep(cable: np.ndarray, shift: np.ndarray):
+    """Region swept by the polyline ``cable`` translated along ``shift`` (exact: the hulls of
+    each segment with its translate)."""
+    parts = [MultiPoint([tuple(p), tuple(q), tuple(p + shift), tuple(q + shift)]).convex_hull.buffer(TOL)
+             for p, q in zip(cable[:-1], cable[1:])]
+    return unary_union(parts)
+
+
+def verify_teams(world: World, objects: list[ObjectOutcome], teams: list[TeamOutcome],
+                 left: list[LeftObject]) -> Verification:
+    """Verification of the outcome (see the module docstring for what is recomputed)."""
+    ids = [ob.id for ob in world.obstacles]
+    start = {ob.id: np.asarray(ob.center, dtype=float) for ob in world.obstacles}
+    radius = {ob.id: float(ob.radius) for ob in world.obstacles}
+    kind = {ob.id: str(ob.kind) for ob in world.obstacles}
+    bpoly = {b.id: Polygon(b.polygon) for b in world.baskets}
+    bkind = {b.id: b.kind for b in world.baskets}
+    cable_len = {t.id: t.cable_length for t in world.teams}
+    out = {o.id: o for o in objects}
+    left_ids = {o.id for o in left}
+
+    acc, inb, wrong_p, over, cls, colour, inws, length, clear, contact, sweep = ([] for _ in range(11))
+    # Every object delivered or listed as left, not both.
+    for oid in ids:
+        o = out.get(oid)
+        if o is None:
+            acc.append(f"{oid} missing from objects")
+        elif (o.basket is None) == (oid not in left_ids):
+            acc.append(f"{oid}: basket {o.basket!r} but {'listed' if oid in left_ids else 'not listed'} as left")
+    delivered_round: dict[str, int] = {}
+    for t in teams:
+        for r in t.history:
+            for oid in r.enclosed:
+                if oid in delivered_round:
+                    acc.append(f"{oid} delivered twice")
+                delivered_round[oid] = r.round
+    # Final positions against the baskets.
+    wrong = 0
+    for oid, o in out.items():
+        disk = Point(o.final).buffer(radius[oid], 32)
+        if o.basket is not None:
+            if o.basket not in bpoly or not bpoly[o.basket].buffer(TOL).contains(disk):
+                inb.append(f"{oid} is not inside basket {o.basket!r}")
+            if delivered_round.get(oid) is None:
+                inb.append(f"{oid} is in basket {o.basket!r} but no round carried it")
+        elif float(np.hypot(*(np.asarray(o.final) - start[oid]))) > TOL:
+            inb.append(f"{oid} is left but moved")
+        for bid, poly in bpoly.items():
+            if bkind[bid] != kind[oid] and poly.intersects(disk):
+                wrong += 1
+                wrong_p.append(f"{oid} ({kind[oid]}) ends in {bkind[bid]} basket {bid!r}")
+    if sum(t.wrong_colour for t in teams) != wrong:
+        wrong_p.append(f"teams report {sum(t.wrong_colour for t in teams)} wrong-colour deliveries, recount {wrong}")
+    fin = np.array([out[i].final for i in ids], dtype=float).reshape(-1, 2)
+    rad = np.array([radius[i] for i in ids])
+    if len(ids) > 1:
+        d = np.hypot(fin[:, None, 0] - fin[None, :, 0], fin[:, None, 1] - fin[None, :, 1])
+        bad = np.argwhere(np.triu(d < rad[:, None] + rad[None, :] - TOL, 1))
+        over += [f"{ids[a]} overlaps {ids[b]}" for a, b in bad[:10]]
+
+    n_rounds = max((r.round for t in teams for r in t.history), default=0)
+    for rnd in range(1, n_rounds + 1):
+        def position(oid: str) -> np.ndarray:
+            dr = delivered_round.get(oid)
+            return np.asarray(out[oid].final) if dr is not None and dr < rnd else start[oid]
+
+        remaining = [i for i in ids if delivered_round.get(i, math.inf) >= rnd]
+        rc = np.array([start[i] for i in remaining]).reshape(-1, 2)
+        regions, spaces = [], []
+        for t in teams:
+            for r in (r for r in t.history if r.round == rnd):
+                tag = f"round {rnd} team {t.id}"
+                lp, rp = np.asarray(r.left_path), np.asarray(r.right_path)
+                cable = np.vstack([lp[::-1], rp[1:]])
+                x0, y0, x1, y1 = r.workspace
+                ws = box(x0, y0, x1, y1)
+                spaces.append((t.id, ws))
+                # H-signature of -tau_l ⊔ tau_r from the rays, and the region it closes.
+                h = ray_classes(cable, rc, UP[t.side])
+                by_ray = {remaining[j] for j, v in enumerate(h) if v == 1}
+                odd = [remaining[j] for j, v in enumerate(h) if v not in (0, 1)]
+                up = np.asarray(UP[t.side])
+                base = np.array([cable[-1] - up * 1e3, cable[0] - up * 1e3])  # closed below the workspace
+                loop = Polygon(np.vstack([cable, base])).buffer(0)
+                foot = loop.intersection(ws)
+                by_poly = {oid for oid, c in zip(remaining, rc) if foot.contains(Point(c))}
+                if by_ray != set(r.enclosed) or odd:
+                    cls.append(f"{tag}: rays give {sorted(by_ray)}{' and ' + str(odd) if odd else ''}, the round "
+                               f"says {sorted(r.enclosed)}")
+                if by_poly != set(r.enclosed):
+                    cls.append(f"{tag}: the cable's region holds {sorted(by_poly)}, the round says {sorted(r.enclosed)}")
+                kinds = {kind[o] for o in r.enclosed}
+                if kinds != {r.colour} or bkind.get(r.basket) != r.colour:
+                    colour.append(f"{tag}: encloses {sorted(kinds)} for a {bkind.get(r.basket)} basket")
+                # The team stays in its workspace, whose side respects sqrt(2) l <= L.
+                if not ws.buffer(TOL).covers(LineString(cable)):
+                    inws.append(f"{tag}: the cable leaves the workspace")
+                if max(x1 - x0, y1 - y0) * math.sqrt(2.0) > cable_len[t.id] + TOL:
+                    inws.append(f"{tag}: workspace side exceeds L / sqrt(2)")
+                if LineString(cable).length > cable_len[t.id] + TOL:
+                    length.append(f"{tag}: the cable needs {LineString(cable).length:.3f} m of {cable_len[t.id]:g}")
+                line = LineString(cable)
+                for oid, c in zip(remaining, rc):
+                    if line.distance(Point(c)) < radius[oid] - TOL:
+                        clear.append(f"{tag}: the cable cuts object {oid}")
+                # What the team sweeps this round: transit, the loop pulled down, transport to the basket.
+                transit = pair_sweep(r.transit)
+                tl = np.asarray(r.transport[0])
+                pull = translation_sweep(cable, tl[1] - tl[0])
+                carry = unary_union([pair_sweep(r.transport),
+                                     MultiPoint([tuple(p) for path in r.transport for p in path[1:]]
+                                                + list(bpoly[r.basket].exterior.coords)).convex_hull])
+                regions.append((t.id, unary_union([transit, foot, pull, carry])))
+                moving = unary_union([transit, pull, carry])
+                for oid in ids:
+                    if oid in r.enclosed or (delivered_round.get(oid, math.inf) < rnd and out[oid].basket == r.basket):
+                        continue
+                    disk = Point(position(oid)).buffer(radius[oid] - TOL, 16)
+                    if moving.intersects(disk):
+                        sweep.append(f"{tag}: transit or transport sweeps object {oid}")
+        for a in range(len(regions)):
+            for b in range(a + 1, len(regions)):
+                if regions[a][1].intersects(regions[b][1]):
+                    contact.append(f"round {rnd}: teams {regions[a][0]} and {regions[b][0]} may touch cables")
+        for a in range(len(spaces)):
+            for b in range(a + 1, len(spaces)):
+                if spaces[a][1].intersection(spaces[b][1]).area > TOL:
+                    inws.append(f"round {rnd}: workspaces of {spaces[a][0]} and {spaces[b][0]} overlap")
+
+    checks = [
+        _check("objects_accounted", acc, f"{len(ids)} objects: each delivered once or listed as left"),
+        _check("final_in_basket_of_colour", inb, "every delivered disk lies inside its basket; left ones did not move"),
+        _check("wrong_colour_deliveries_zero", wrong_p, "no disk ends in a basket of the other colour"),
+        _check("final_no_overlap", over, "no two final disks overlap"),
+        _check("enclosure_classes", cls, "each round's enclosed set equals the cable's H = 1 components "
+                                         "(topology.rays) and the objects in its region (shapely)"),
+        _check("one_colour_per_round", colour, "each round encloses one colour, for the basket of that colour"),
+        _check("teams_in_workspaces", inws, "cables inside their workspaces; sides <= L / sqrt(2); no overlap"),
+        _check("cable_length", length, "every cable fits along its two paths"),
+        _check("cable_clear_of_objects", clear, "no cable passes through an object disk"),
+        _check("no_cable_cable_contact", contact, "the regions teams sweep in one round are disjoint"),
+        _check("transport_clear", sweep, "transit and transport sweep no object but the carried ones"),
+    ]
+    return Verification.of(checks, method="replayed from the result's coordinates: H-signatures by "
+                                          "topocli.topology.rays, regions and distances by shapely")

@@ -1,0 +1,158 @@
+"""The workspace of each cable-robot team (thesis 6.6.1, eq. 6.6.1).
+
+W is the smallest axis-parallel box holding every remaining object, grown by the margin delta.
+In a team's frame (its baskets below, see ``frame``) its workspace is the box
+``[x_j, x_j + l_x] x [y_b, y_b + l_y]`` with ``sqrt(2) l <= L_j`` (so the robots are never
+farther apart than the cable is long), ``y_b`` the bottom of W and ``x_j`` from the leftmost
+object of the band ``y_b <= y <= y_b + l`` (less the margin; a second team on the same side
+starts right of the first). Workspaces of different teams are then shrunk until no two overlap:
+each overlap is removed by the cut that loses the least area, never moving a team's base side
+(the one facing its baskets).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from topocli.teams.frame import Frame
+
+Rect = tuple[float, float, float, float]  # xmin, ymin, xmax, ymax
+
+
+@dataclass(frozen=True)
+class TeamSpec:
+    """What the workspace rule needs of a team: its frame, cable length and the frame x of its
+    baskets (orders teams on one side)."""
+
+    id: str
+    frame: Frame
+    cable_length: float
+    basket_x: float
+
+
+def objects_box(centres: np.ndarray, radii: np.ndarray, margin: float) -> Rect:
+    """W: the box of the object disks grown by ``margin`` (world coordinates)."""
+    lo = (centres - radii[:, None]).min(axis=0) - margin
+    hi = (centres + radii[:, None]).max(axis=0) + margin
+    return (float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1]))
+
+
+def side_length(cable_length: float) -> float:
+    """The largest square side l with sqrt(2) l <= L (eq. 6.6.1's bound)."""
+    return cable_length / math.sqrt(2.0)
+
+
+def overlap_area(a: Rect, b: Rect) -> float:
+    """Area of the intersection of two boxes (0 when they only touch)."""
+    w = min(a[2], b[2]) - max(a[0], b[0])
+    h = min(a[3], b[3]) - max(a[1], b[1])
+    return w * h if w > 0 and h > 0 else 0.0
+
+
+def _base_side(frame: Frame) -> int:
+    """Index into (xmin, ymin, xmax, ymax) of the world side that is the frame's bottom."""
+    return {0: 1, 1: 0, 2: 3, 3: 2}[frame.turns % 4]
+
+
+def _cuts(a: Rect, b: Rect, base: int) -> list[tuple[float, int, Rect]]:
+    """Ways to shrink ``a`` so that it no longer overlaps ``b``: (area lost, side, new box)."""
+    out = []
+    area = (a[2] - a[0]) * (a[3] - a[1])
+    for side in range(4):
+        if side == base:
+            continue
+        new = list(a)
+        if side == 0:
+            new[0] = b[2]
+        elif side == 1:
+            new[1] = b[3]
+        elif side == 2:
+            new[2] = b[0]
+        else:
+            new[3] = b[1]
+        if new[2] > new[0] and new[3] > new[1] and new[side] != a[side]:
+            r = (new[0], new[1], new[2], new[3])
+            if (side in (0, 1) and new[side] > a[side]) or (side in (2, 3) and new[side] < a[side]):
+                out.append((area - (r[2] - r[0]) * (r[3] - r[1]), side, r))
+    return out
+
+
+def separate_boxes(boxes: list[Rect | None], bases: list[int]) -> list[Rect | None]:
+    """Shrink boxes until no two overlap (each overlap removed by the cheapest cut of either box;
+    a box that cannot be cut free is dropped: None)."""
+    boxes = list(boxes)
+    for _ in range(4 * len(boxes) ** 2 + 1):
+        changed = False
+        for i in range(len(boxes)):
+            for j in range(i + 1, len(boxes)):
+                a, b = boxes[i], boxes[j]
+                if a is None or b is None or overlap_area(a, b) == 0.0:
+                    continue
+                options = [(lost, 0, side, r) for lost, side, r in _cuts(a, b, bases[i])]
+                options += [(lost, 1, side, r) for lost, side, r in _cuts(b, a, bases[j])]
+                if not options:
+                    boxes[j] = None
+                else:
+                    _, which, _, r = min(options)
+                    boxes[i if which == 0 else j] = r
+                changed = True
+        if not changed:
+            return boxes
+    raise RuntimeError("workspace separation did not settle")  # a bug: each cut removes an overlap
+
+
+def team_workspaces(centres: np.ndarray, radii: np.ndarray, teams: list[TeamSpec], margin: float
+                    ) -> list[Rect | None]:
+    """The 6.6.1 workspace of every team in world coordinates (None: nothing in its band).
+
+    Parameters
+    ----------
+    centres, radii
+        The remaining objects (world coordinates).
+    teams
+        The teams, in the world's order.
+    margin
+        delta.
+    """
+    if len(centres) == 0:
+        return [None] * len(teams)
+    box = objects_box(centres, radii, margin)
+    boxes: list[Rect | None] = [None] * len(teams)
+    by_side: dict[int, list[int]] = {}
+    for k, t in enumerate(teams):
+        by_side.setdefault(t.frame.turns % 4, []).append(k)
+    for turns, members in sorted(by_side.items()):
+        frame = teams[members[0]].frame
+        fb = frame.rect_to_frame(box)
+        fc = frame.to_frame(centres)
+        edge = fb[0]
+        for k in sorted(members, key=lambda k: (teams[k].basket_x, k)):
+            t = teams[k]
+            size = side_length(t.cable_length)
+            top = min(fb[1] + size, fb[3])
+            band = (fc[:, 1] >= fb[1]) & (fc[:, 1] <= top) & (fc[:, 0] - radii >= edge)
+            if not band.any():
+                continue
+            x0 = max(edge, float((fc[band, 0] - radii[band]).min()) - margin)
+            x1 = min(x0 + size, fb[2])
+            if x1 <= x0:
+                continue
+            boxes[k] = frame.rect_to_world((x0, fb[1], x1, top))
+            edge = x1
+    return separate_boxes(boxes, [_base_side(t.frame) for t in teams])
+
+
+def owners(centres: np.ndarray, boxes: list[Rect | None]) -> np.ndarray:
+    """Index of the workspace holding each object centre (first one on a shared edge), -1 none."""
+    own = np.full(len(centres), -1, dtype=int)
+    for k in reversed(range(len(boxes))):
+        b = boxes[k]
+        if b is None:
+            continue
+        inside = ((centres[:, 0] >= b[0]) & (centres[:, 0] <= b[2]) & (centres[:, 1] >= b[1])
+                  & (centres[:, 1] <= b[3]))
+        own[inside] = k
+    return own
