@@ -16,6 +16,7 @@ CASES = {
     "plan-trajectory": ["plan-trajectory", "maps/trajectory/fig3_6.yaml", "--class", "all"],
     "separate": ["separate", "maps/separate/grid30.yaml"],
     "separate --simulate": ["separate", "maps/separate/fig6_17.yaml", "--simulate"],
+    "separate --teams": ["separate", "maps/separate/teams_small.yaml", "--teams"],
     "tow ground": ["tow", "ground", "maps/tow/two_robots_parallel.yaml"],
     "tow aerial": ["tow", "aerial", "maps/tow/aerial_n1.yaml"],
     "explore": ["explore", "maps/explore/fig4_1b.yaml", "--strategy", "both", "--seed", "3"],

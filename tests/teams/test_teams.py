@@ -1,0 +1,188 @@
+"""separate --teams (thesis 6.6): workspace rule, coarse grid classes, eq. 6.6.2, bad input, end to end."""
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from topocli.cli import app
+from topocli.teams.choice import choose_pair
+from topocli.teams.coarse_grid import PathClass, build_coarse_grid, class_search
+from topocli.teams.frame import SIDES, Frame
+from topocli.teams.solve import solve
+from topocli.teams.workspace import TeamSpec, overlap_area, side_length, team_workspaces
+from topocli.topology.homology import h_signature_rays
+from topocli.topology.rays import RaySet
+from topocli.world.model import World
+
+ROOT = Path(__file__).resolve().parents[2]
+SMALL = ROOT / "maps" / "separate" / "teams_small.yaml"
+
+
+def _lattice(n=6, pitch=4.0):
+    rng = np.random.default_rng(0)
+    c = np.array([[(i + 0.5) * pitch, (j + 0.5) * pitch] for j in range(n) for i in range(n)])
+    return c + rng.uniform(-1, 1, c.shape), np.full(n * n, 0.3)
+
+
+def test_workspace_side_bounded_by_cable_and_workspaces_disjoint():
+    centres, radii = _lattice()
+    teams = [TeamSpec(id=s, frame=Frame(SIDES[s]), cable_length=20.0, basket_x=0.0)
+             for s in ("bottom", "right", "top", "left")]
+    boxes = team_workspaces(centres, radii, teams, margin=1.0)
+    assert all(b is not None for b in boxes)
+    for b in boxes:
+        assert max(b[2] - b[0], b[3] - b[1]) <= side_length(20.0) + 1e-9  # sqrt(2) l <= L
+    for i in range(4):
+        for j in range(i + 1, 4):
+            assert overlap_area(boxes[i], boxes[j]) == 0.0
+    # each team keeps its base side on the objects' box (the bottom team's bottom edge, etc.)
+    lo = (centres - 0.3).min(axis=0) - 1.0
+    hi = (centres + 0.3).max(axis=0) + 1.0
+    assert math.isclose(boxes[0][1], lo[1]) and math.isclose(boxes[1][2], hi[0])
+    assert math.isclose(boxes[2][3], hi[1]) and math.isclose(boxes[3][0], lo[0])
+
+
+def test_workspace_left_edge_from_band_objects():
+    centres = np.array([[5.0, 1.0], [2.0, 30.0], [9.0, 2.0]])  # (2, 30) is above the band
+    boxes = team_workspaces(centres, np.full(3, 0.5), [TeamSpec("t", Frame(0), 10.0, 0.0)], margin=1.0)
+    x0, y0, x1, y1 = boxes[0]
+    assert math.isclose(x0, 5.0 - 0.5 - 1.0) and math.isclose(y0, 1.0 - 0.5 - 1.0)
+    assert math.isclose(x1, 9.0 + 0.5 + 1.0)  # l = 7.07 would pass the box's right side: clipped to it
+    assert math.isclose(y1 - y0, 10.0 / math.sqrt(2))  # sqrt(2) l = L
+
+
+def test_two_teams_on_one_side_sit_side_by_side():
+    centres = np.array([[1.0, 1.0], [6.0, 1.5], [11.0, 1.2], [16.0, 1.1]])
+    teams = [TeamSpec("a", Frame(0), 8.0, 0.0), TeamSpec("b", Frame(0), 8.0, 10.0)]
+    a, b = team_workspaces(centres, np.full(4, 0.3), teams, margin=0.5)
+    assert a[2] <= b[0] + 1e-12
+
+
+def test_coarse_grid_class_equals_fine_class():
+    refs = np.array([[2.0, 3.0], [5.0, 2.0], [7.5, 5.0], [3.5, 6.5]])
+    grid = build_coarse_grid((0.0, 0.0, 10.0, 9.0), refs, refs, np.full(4, 0.3), 0.05)
+    assert (grid.nc, grid.nr) == (5, 5)  # four x lines and four y lines cut the box
+    found, _ = class_search(grid, grid.start, grid.goals[0], 12)
+    assert len(found) >= 5 and len({c.h for c in found}) == len(found)
+    assert [c.cost for c in found] == sorted(c.cost for c in found)
+    for c in found:
+        pts = grid.centres(c.cells)
+        fine = tuple(h_signature_rays(pts, RaySet(points=r.reshape(1, 2), direction=(0.0, 1.0)))[0] for r in refs)
+        assert fine == c.h
+
+
+def _path(h, cost, cells, crossings=None):
+    return PathClass(cost=cost, h=tuple(h), cells=cells, crossings=tuple(crossings or [abs(v) for v in h]))
+
+
+def test_eq_6_6_2_choice_on_a_hand_case():
+    kinds = ["red", "red", "blue"]
+    left = [_path([0, 0, 0], 5.0, [0, 1]), _path([-1, 0, 0], 9.0, [0, 2, 3])]
+    right = [_path([0, 0, 0], 5.0, [0, 4]), _path([0, 1, 0], 8.0, [0, 5]), _path([0, 1, 1], 12.0, [0, 6, 7])]
+    delta = {"red": 3.0, "blue": 1.0}
+    ranked, evaluated = choose_pair(left, right, kinds, delta, {"red": 10, "blue": 10}, cable_length=100.0)
+    assert evaluated == 6
+    # (left 1, right 1) encloses both reds: 2 / (max(9, 8) + 6) = 0.1333 beats 1 / (8 + 6) = 0.0714;
+    # (left *, right 2) mixes red and blue and is not admissible.
+    best = ranked[0]
+    assert (best.a, best.b, best.colour, best.enclosed) == (1, 1, "red", (0, 1))
+    assert math.isclose(best.efficiency, 2 / 15)
+    assert all(len({kinds[i] for i in c.enclosed}) == 1 for c in ranked)
+    # a short cable rules the pair out; a full basket too
+    ranked, _ = choose_pair(left, right, kinds, delta, {"red": 10, "blue": 10}, cable_length=16.0)
+    assert (ranked[0].a, ranked[0].b) == (0, 1)
+    ranked, _ = choose_pair(left, right, kinds, delta, {"red": 1, "blue": 10}, cable_length=100.0)
+    assert all(len(c.enclosed) == 1 for c in ranked)
+
+
+def test_non_embedded_pair_is_refused():
+    left = [_path([-1, 0], 9.0, [0, 2, 3])]
+    right = [_path([0, 1], 8.0, [0, 3, 5])]  # shares cell 3 with the left path
+    ranked, _ = choose_pair(left, right, ["red", "red"], {"red": 1.0}, {"red": 5}, 100.0)
+    assert ranked == []
+
+
+def test_frames_rotate_each_side_to_the_bottom():
+    out = {"bottom": (0, -10), "right": (10, 0), "top": (0, 10), "left": (-10, 0)}
+    for side, p in out.items():
+        q = Frame(SIDES[side]).to_frame(np.array(p, dtype=float))
+        assert np.allclose(q, [0, -10])
+        assert np.allclose(Frame(SIDES[side]).to_world(q), p)
+
+
+def test_small_scene_delivers_every_object_to_its_colour():
+    world = World.model_validate(yaml.safe_load(SMALL.read_text()))
+    result = solve(world)
+    assert result.status == "complete" and result.verification.passed
+    kinds = {b.id: b.kind for b in world.baskets}
+    assert all(o.basket is not None and kinds[o.basket] == o.kind for o in result.objects)
+    assert result.totals.wrong_colour == 0 and result.totals.delivered == 6
+    names = {c.name for c in result.verification.checks}
+    assert {"no_cable_cable_contact", "teams_in_workspaces", "final_in_basket_of_colour"} <= names
+
+
+def test_verification_catches_a_wrong_colour_delivery():
+    world = World.model_validate(yaml.safe_load(SMALL.read_text()))
+    result = solve(world)
+    from topocli.teams.verify import verify_teams
+
+    red = next(o for o in result.objects if o.kind == "red")
+    blue = next(o for o in result.objects if o.kind == "blue")
+    red.final, blue.final = blue.final, red.final
+    ver = verify_teams(world, result.objects, result.teams, result.left)
+    assert not ver.passed
+    failed = {c.name for c in ver.checks if not c.passed}
+    assert "wrong_colour_deliveries_zero" in failed and "final_in_basket_of_colour" in failed
+
+
+def _bad(tmp_path, change):
+    data = yaml.safe_load(SMALL.read_text())
+    change(data)
+    path = tmp_path / "w.yaml"
+    path.write_text(yaml.safe_dump(data))
+    out = tmp_path / "run"
+    res = CliRunner().invoke(app, ["separate", str(path), "--teams", "--out", str(out)])
+    return res, out
+
+
+@pytest.mark.parametrize("change, words", [
+    (lambda d: d["baskets"][0].update(polygon=[[0, 0], [3, 0], [3, 3], [0, 3]]), "overlaps object"),
+    (lambda d: d["baskets"][1].update(polygon=[[0, -12], [6, -12], [6, -7], [0, -7]]), "overlap"),
+    (lambda d: d["teams"].append({"id": "north", "robots": [[0, 12], [4, 12]], "cable_length": 30,
+                                  "baskets": ["red_bin", "blue_bin"]}), "basket pair"),
+    (lambda d: d["teams"][0].update(cable_length=2.0), "too short"),
+    (lambda d: d["teams"][0].update(baskets=["red_bin", "nowhere"]), "does not exist"),
+    (lambda d: d["teams"][0].update(baskets=["blue_bin", "red_bin"]), "red basket, blue basket"),
+])
+def test_bad_input_exits_2_and_writes_nothing(tmp_path, change, words):
+    res, out = _bad(tmp_path, change)
+    assert res.exit_code == 2, res.output
+    assert words in res.output
+    assert not out.exists()
+
+
+def test_geojson_world_with_baskets_and_teams(tmp_path):
+    data = yaml.safe_load(SMALL.read_text())
+    feats = [{"type": "Feature", "properties": {"role": "workspace"}, "geometry": {"type": "Polygon", "coordinates": [
+        [[-12, -16], [24, -16], [24, 14], [-12, 14], [-12, -16]]]}}]
+    for ob in data["obstacles"]:
+        feats.append({"type": "Feature", "properties": {"role": "obstacle", "id": ob["id"], "kind": ob["kind"],
+                                                        "radius": ob["radius"]},
+                      "geometry": {"type": "Point", "coordinates": ob["center"]}})
+    for b in data["baskets"]:
+        feats.append({"type": "Feature", "properties": {"role": "basket", "id": b["id"], "kind": b["kind"]},
+                      "geometry": {"type": "Polygon", "coordinates": [b["polygon"] + [b["polygon"][0]]]}})
+    path = tmp_path / "w.geojson"
+    path.write_text(json.dumps({"type": "FeatureCollection", "properties": {"teams": data["teams"]},
+                                "features": feats}))
+    out = tmp_path / "run"
+    res = CliRunner().invoke(app, ["separate", str(path), "--teams", "--out", str(out)])
+    assert res.exit_code == 0, res.output
+    plan = json.loads((out / "plan.json").read_text())
+    assert plan["schema"] == "topocli.separate-teams/1" and plan["totals"]["delivered"] == 6
+    assert set(plan["objects"][0]) == {"id", "kind", "final", "basket"}
