@@ -52,6 +52,7 @@ class RoundRecord(BaseModel):
     efficiency: float = Field(..., description="eq. 6.6.2 of the chosen pair")
     left_path: list[Point]
     right_path: list[Point]
+    cable: list[Point] = Field(..., description="the taut cable at g_l, g_r: -tau_l ⊔ tau_r pulled tight in its class")
     transit: list[list[Point]] = Field(..., description="both robots' way to the start cell s")
     transport: list[list[Point]] = Field(..., description="both robots' way from g_l, g_r to the basket")
     path_length: float = Field(..., description="both robots together, this round, m")

@@ -7,6 +7,7 @@ Rounds repeat until no object is left or no team can take one (the rest are repo
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 
@@ -17,11 +18,17 @@ from topocli.teams.coarse_grid import build_coarse_grid, class_search
 from topocli.teams.frame import SIDES, Frame, side_of
 from topocli.teams.models import (SCHEMA, LeftObject, ObjectOutcome, RoundRecord, TeamOutcome, TeamsRequest,
                                   TeamsResult, TeamsStats, Totals)
-from topocli.teams.transport import basket_slots, delta_to, mouth, polyline_length, pull_hits, transport_paths
+from topocli.teams.transport import (basket_slots, delta_to, mouth, polyline_length, pull_hits, taut_cable,
+                                     transport_paths)
 from topocli.teams.validate import check_teams_world
 from topocli.teams.verify import verify_teams
 from topocli.teams.workspace import TeamSpec, objects_box, owners, team_workspaces
 from topocli.world.model import World
+
+
+#: Admissible pairs (best first) tried per team and round before the team passes the round: each
+#: try pulls the cable taut and tests its length and its pull-down sweep.
+TRIES = 12
 
 
 def _pts(a: np.ndarray) -> list[tuple[float, float]]:
@@ -103,8 +110,11 @@ def solve(world: World, request: TeamsRequest | None = None,
                 continue
             fr = spec.frame
             rect_f = fr.rect_to_frame(rect)
-            grid = build_coarse_grid(rect_f, fr.to_frame(centres[mine]), fr.to_frame(centres[rem]), radii[rem],
-                                     req.clearance)
+            near = fr.to_frame(centres[rem])
+            reach = radii[rem] + req.clearance
+            close = ((near[:, 0] + reach > rect_f[0]) & (near[:, 0] - reach < rect_f[2])
+                     & (near[:, 1] + reach > rect_f[1]) & (near[:, 1] - reach < rect_f[3]))
+            grid = build_coarse_grid(rect_f, fr.to_frame(centres[mine]), near[close], radii[rem][close], req.clearance)
             gl, gr = grid.goals
             left, e1 = class_search(grid, grid.start, gl, req.classes)
             right, e2 = class_search(grid, grid.start, gr, req.classes)
@@ -113,25 +123,34 @@ def solve(world: World, request: TeamsRequest | None = None,
             delta = {"red": delta_to(rect, baskets[t.baskets[0]].polygon),
                      "blue": delta_to(rect, baskets[t.baskets[1]].polygon)}
             capacity = {c: len(slots[bid]) - used[bid] for c, bid in zip(("red", "blue"), t.baskets)}
-            ranked, evaluated = choose_pair(left, right, [kinds[i] for i in mine], delta, capacity, t.cable_length)
+            # The cable's length is checked on the taut cable below, not on the grid paths.
+            ranked, evaluated = choose_pair(left, right, [kinds[i] for i in mine], delta, capacity, math.inf)
             stats.pairs_evaluated += evaluated
-            near = fr.to_frame(centres[rem])
             index = {int(o): j for j, o in enumerate(rem)}
-            choice = next((c for c in ranked if not pull_hits(
-                np.vstack([grid.centres(left[c.a].cells)[::-1], grid.centres(right[c.b].cells)[1:]]), near,
-                radii[rem], {index[int(mine[i])] for i in c.enclosed})), None)
+            owned = np.isin(rem, mine)
+            choice, cable = None, None
+            # The best TRIES pairs, then the best TRIES whose loose cable already fits (taut <= loose).
+            fits = [c for c in ranked[TRIES:] if left[c.a].cost + right[c.b].cost <= t.cable_length]
+            for c in ranked[:TRIES] + fits[:TRIES]:
+                loose = np.vstack([grid.centres(left[c.a].cells)[::-1], grid.centres(right[c.b].cells)[1:]])
+                # Only owned objects' rays meet the workspace (the others' rays point away from it).
+                taut = taut_cable(loose, near[owned], near[close], radii[rem][close], req.clearance)
+                if polyline_length(taut) <= t.cable_length and not pull_hits(
+                        taut, near, radii[rem], {index[int(mine[i])] for i in c.enclosed}):
+                    choice, cable = c, taut
+                    break
             if choice is None:
                 no_pair.update(int(i) for i in mine)
                 continue
             plans.append((k, rect, grid, left[choice.a], right[choice.b], choice, [int(mine[i]) for i in choice.enclosed],
-                          delta[choice.colour]))
+                          delta[choice.colour], cable))
         stats.round_planning_seconds.append(time.perf_counter() - t0)
         if not plans:
             stop_reason = "stuck"
             break
         rounds = rnd
         longest = 0.0
-        for k, rect, grid, pl, pr, choice, objs, delta in plans:
+        for k, rect, grid, pl, pr, choice, objs, delta, cable in plans:
             t = world.teams[k]
             fr = specs[k].frame
             bid = t.baskets[0] if choice.colour == "red" else t.baskets[1]
@@ -155,7 +174,7 @@ def solve(world: World, request: TeamsRequest | None = None,
                 round=rnd, workspace=tuple(round(v, 9) + 0.0 for v in rect), colour=choice.colour, basket=bid,
                 enclosed=[obs[i].id for i in objs], cost_left=round(pl.cost, 9), cost_right=round(pr.cost, 9),
                 delta=round(delta, 9), efficiency=round(choice.efficiency, 9), left_path=_pts(fr.to_world(lf)),
-                right_path=_pts(fr.to_world(rf)), transit=[_pts(p) for p in transit],
+                right_path=_pts(fr.to_world(rf)), cable=_pts(fr.to_world(cable)), transit=[_pts(p) for p in transit],
                 transport=[_pts(fr.to_world(tl)), _pts(fr.to_world(tr))],
                 path_length=round(sum(sum(pair) for pair in lens), 9), time=round(t_round, 9)))
         sim_time += longest

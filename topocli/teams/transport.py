@@ -15,9 +15,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from shapely.geometry import MultiPoint, Polygon, box
+from shapely.geometry import MultiPoint, Point, Polygon, box
 
+from topocli.separate.tighten import tighten
 from topocli.teams.frame import Frame
+from topocli.topology.rays import RaySet
 
 
 def basket_slots(polygon: list[tuple[float, float]], radius: float, frame: Frame) -> list[tuple[float, float]]:
@@ -78,15 +80,44 @@ def transport_paths(g_left: np.ndarray, g_right: np.ndarray, lane_y: float, m_le
 
 
 def pull_hits(cable: np.ndarray, centres: np.ndarray, radii: np.ndarray, carried: set[int]) -> bool:
-    """Whether pulling the cable (frame coordinates) straight down would catch a disk it does not
-    carry: some disk overlaps a segment's x-range and reaches below that segment's top
-    (conservative: a superset of the exact translation sweep)."""
+    """Whether pulling the cable (frame coordinates) straight down (-y) would catch a disk it does
+    not carry. Each segment p q sweeps the region below it within its x-range; a disk meets that
+    region when its centre lies in it, or it comes within its radius of the segment or of the
+    vertical rays down from p and q."""
     p, q = cable[:-1], cable[1:]
+    keep = np.array([i not in carried for i in range(len(centres))], dtype=bool)
+    if not keep.any() or len(p) == 0:
+        return False
+    c, r = centres[keep], radii[keep]
     lo, hi = np.minimum(p[:, 0], q[:, 0]), np.maximum(p[:, 0], q[:, 0])
-    top = np.maximum(p[:, 1], q[:, 1])
-    for i, (c, r) in enumerate(zip(centres, radii)):
-        if i in carried:
-            continue
-        if np.any((c[0] + r > lo) & (c[0] - r < hi) & (c[1] - r < top)):
-            return True
-    return False
+    cx, cy = c[:, 0:1], c[:, 1:2]  # (objects, 1) against (segments,)
+    dx = q[:, 0] - p[:, 0]
+    t = np.where(np.abs(dx) > 1e-12, (cx - p[:, 0]) / np.where(np.abs(dx) > 1e-12, dx, 1.0), 0.0)
+    y_at = p[:, 1] + t * (q[:, 1] - p[:, 1])
+    inside = (cx >= lo) & (cx <= hi) & (cy <= y_at)
+    # distance to the segment
+    d = q - p
+    L2 = np.maximum((d * d).sum(axis=1), 1e-300)
+    u = np.clip(((cx - p[:, 0]) * d[:, 0] + (cy - p[:, 1]) * d[:, 1]) / L2, 0.0, 1.0)
+    seg = np.hypot(cx - (p[:, 0] + u * d[:, 0]), cy - (p[:, 1] + u * d[:, 1]))
+    # distance to the rays down from p and from q
+    def ray(e: np.ndarray) -> np.ndarray:
+        below = cy <= e[:, 1]
+        return np.where(below, np.abs(cx - e[:, 0]), np.hypot(cx - e[:, 0], cy - e[:, 1]))
+
+    near = (seg < r[:, None]) | (ray(p) < r[:, None]) | (ray(q) < r[:, None])
+    return bool((inside | near).any())
+
+
+def taut_cable(loose: np.ndarray, refs: np.ndarray, centres: np.ndarray, radii: np.ndarray,
+               clearance: float) -> np.ndarray:
+    """The cable as it lies when the robots reach g_l, g_r: the loose curve -tau_l ⊔ tau_r pulled
+    tight in its homotopy class among the rays of ``refs`` (greedy signature-keeping shortcuts of
+    ``separate.tighten``) clear of the disks grown by half the ``clearance``; the loose curve
+    itself when two reference points share a ray line."""
+    try:
+        rays = RaySet(points=np.asarray(refs, dtype=float).reshape(-1, 2), direction=(0.0, 1.0))
+    except ValueError:
+        return np.asarray(loose, dtype=float)
+    shapes = [Point(c).buffer(r + clearance * 0.5, 16) for c, r in zip(centres, radii)]
+    return tighten(loose, rays, shapes, rounds=0)

@@ -32,9 +32,12 @@ def _check(name: str, problems: list[str], ok_detail: str) -> Check:
 
 
 def ray_classes(cable: np.ndarray, centres: np.ndarray, up: tuple[float, float]) -> list[int]:
-    """H component of the cable against each centre's ray along ``up`` (one ray per object, so
-    objects on a common line need no perturbation)."""
-    return [h_signature_rays(cable, RaySet(points=c.reshape(1, 2), direction=up))[0] for c in centres]
+    """H component of the cable against each centre's ray along ``up`` (one ray per object when
+    two objects share a ray line, so those need no perturbation)."""
+    try:
+        return list(h_signature_rays(cable, RaySet(points=centres.reshape(-1, 2), direction=up)))
+    except ValueError:
+        return [h_signature_rays(cable, RaySet(points=c.reshape(1, 2), direction=up))[0] for c in centres]
 
 
 def pair_sweep(paths: list[list[tuple[float, float]]]):
@@ -119,7 +122,9 @@ def verify_teams(world: World, objects: list[ObjectOutcome], teams: list[TeamOut
             for r in (r for r in t.history if r.round == rnd):
                 tag = f"round {rnd} team {t.id}"
                 lp, rp = np.asarray(r.left_path), np.asarray(r.right_path)
-                cable = np.vstack([lp[::-1], rp[1:]])
+                cable = np.asarray(r.cable)
+                if not (np.allclose(cable[0], lp[-1]) and np.allclose(cable[-1], rp[-1])):
+                    length.append(f"{tag}: the cable does not end at the robots")
                 x0, y0, x1, y1 = r.workspace
                 ws = box(x0, y0, x1, y1)
                 spaces.append((t.id, ws))
@@ -143,6 +148,9 @@ def verify_teams(world: World, objects: list[ObjectOutcome], teams: list[TeamOut
                 # The team stays in its workspace, whose side respects sqrt(2) l <= L.
                 if not ws.buffer(TOL).covers(LineString(cable)):
                     inws.append(f"{tag}: the cable leaves the workspace")
+                for path in (lp, rp):
+                    if not ws.buffer(TOL).covers(LineString(path) if len(path) > 1 else Point(path[0])):
+                        inws.append(f"{tag}: a robot leaves the workspace")
                 if max(x1 - x0, y1 - y0) * math.sqrt(2.0) > cable_len[t.id] + TOL:
                     inws.append(f"{tag}: workspace side exceeds L / sqrt(2)")
                 if LineString(cable).length > cable_len[t.id] + TOL:
