@@ -159,9 +159,8 @@ def solve(world: World, request: TeamsRequest | None = None,
             # To s by the point below it on the workspace's bottom edge (outside every object's box).
             via = fr.to_world(np.array([[lf[0][0], rect_f[1]], lf[0]]))
             transit = [np.vstack([robots[k][0], via]), np.vstack([robots[k][1], via])]
-            m_l, m_r, top = mouth(baskets[bid].polygon, fr)
-            lane_y = min(rect_f[1], top)
-            tl, tr = transport_paths(lf[-1], rf[-1], lane_y, m_l, m_r)
+            m_l, m_r, _ = mouth(baskets[bid].polygon, fr)
+            tl, tr = transport_paths(lf[-1], rf[-1], rect_f[1], m_l, m_r)
             for i in objs:
                 final[i] = slots[bid][used[bid]]
                 used[bid] += 1

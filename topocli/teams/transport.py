@@ -1,13 +1,14 @@
 """Transport of the enclosed objects to the basket: a kinematic model with the contact geometry
 of the cable dynamics (documented in docs/DESIGN.md, "separate --teams").
 
-The robots pull both cable ends straight down in the team's frame (-y) until the cable's loop is
-below the workspace, then carry it to the basket's mouth (the basket's top corners in the frame);
-the enclosed disks go with the loop and come to rest in the basket on a hexagonal packing of its
-outline (no two disks overlapping, each disk inside the outline), filled deepest first. Objects
-are not integrated through time here; ``verify`` checks independently that the region each phase
-sweeps (cable, robots and carried disks) holds no other object and meets no other team's region
-in the same round.
+The robots pull both cable ends straight down in the team's frame (-y) to the workspace's bottom
+edge: the loop slides down through the workspace and drags the enclosed disks out of it (the
+cable lies above no other object, so nothing else is caught). Below the workspace the cable closes
+around the disks, and the robots carry the bundle between them to the basket's mouth (its top
+corners in the frame), where the disks come to rest on a hexagonal packing of the basket's outline
+(no two disks overlapping, each inside the outline), filled deepest first. Objects are not
+integrated through time here; ``verify`` checks independently that the region each phase sweeps
+holds no other object and meets no other team's region in the same round.
 """
 
 from __future__ import annotations
@@ -72,8 +73,8 @@ def polyline_length(points: np.ndarray) -> float:
 
 def transport_paths(g_left: np.ndarray, g_right: np.ndarray, lane_y: float, m_left: np.ndarray,
                     m_right: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Frame paths of the two robots from g_l, g_r: straight down to ``lane_y``, then to the
-    basket's mouth corners."""
+    """Frame paths of the two robots from g_l, g_r: straight down to ``lane_y`` (the workspace's
+    bottom edge), then to the basket's mouth corners."""
     left = np.array([g_left, [g_left[0], lane_y], m_left])
     right = np.array([g_right, [g_right[0], lane_y], m_right])
     return left, right

@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import shapely
 from shapely.geometry import LineString, MultiPoint, Point, Polygon, box
 from shapely.ops import unary_union
 
@@ -160,20 +161,22 @@ def verify_teams(world: World, objects: list[ObjectOutcome], teams: list[TeamOut
                     if line.distance(Point(c)) < radius[oid] - TOL:
                         clear.append(f"{tag}: the cable cuts object {oid}")
                 # What the team sweeps this round: transit, the loop pulled down, transport to the basket.
+                # The pull drags the loop down through the whole workspace; below it the bundle
+                # travels between the robots to the basket.
                 transit = pair_sweep(r.transit)
-                tl = np.asarray(r.transport[0])
-                pull = translation_sweep(cable, tl[1] - tl[0])
-                carry = unary_union([pair_sweep(r.transport),
-                                     MultiPoint([tuple(p) for path in r.transport for p in path[1:]]
-                                                + list(bpoly[r.basket].exterior.coords)).convex_hull])
+                pull = translation_sweep(cable, -up * (max(x1 - x0, y1 - y0) + 1.0)).intersection(ws)
+                carry = unary_union([pair_sweep(r.transport), bpoly[r.basket]])
                 regions.append((t.id, unary_union([transit, foot, pull, carry])))
                 moving = unary_union([transit, pull, carry])
+                shapely.prepare(moving)
                 for oid in ids:
                     if oid in r.enclosed or (delivered_round.get(oid, math.inf) < rnd and out[oid].basket == r.basket):
                         continue
                     disk = Point(position(oid)).buffer(radius[oid] - TOL, 16)
                     if moving.intersects(disk):
-                        sweep.append(f"{tag}: transit or transport sweeps object {oid}")
+                        phase = [n for n, g in (("transit", transit), ("pull", pull), ("carry", carry))
+                                 if g.intersects(disk)]
+                        sweep.append(f"{tag}: the {'/'.join(phase)} sweeps object {oid}")
         for a in range(len(regions)):
             for b in range(a + 1, len(regions)):
                 if regions[a][1].intersects(regions[b][1]):
