@@ -53,7 +53,10 @@ def test_workspace_left_edge_from_band_objects():
     x0, y0, x1, y1 = boxes[0]
     assert math.isclose(x0, 5.0 - 0.5 - 1.0) and math.isclose(y0, 1.0 - 0.5 - 1.0)
     assert math.isclose(x1, 9.0 + 0.5 + 1.0)  # l = 7.07 would pass the box's right side: clipped to it
-    assert math.isclose(y1 - y0, 10.0 / math.sqrt(2))  # sqrt(2) l = L
+    assert math.isclose(y1, 2.0 + 0.5 + 1.0)  # l_y reduced to the objects inside plus the margin
+    wide = team_workspaces(np.array([[0.0, 0.0], [1.0, 9.0]]), np.full(2, 0.5), [TeamSpec("t", Frame(0), 10.0, 0.0)],
+                           margin=1.0)[0]
+    assert math.isclose(wide[3] - wide[1], 10.0 / math.sqrt(2))  # sqrt(2) l = L bounds the side
 
 
 def test_two_teams_on_one_side_sit_side_by_side():

@@ -5,7 +5,7 @@ In a team's frame (its baskets below, see ``frame``) its workspace is the box
 ``[x_j, x_j + l_x] x [y_b, y_b + l_y]`` with ``sqrt(2) l <= L_j`` (so the robots are never
 farther apart than the cable is long), ``y_b`` the bottom of W and ``x_j`` from the leftmost
 object of the band ``y_b <= y <= y_b + l`` (less the margin; a second team on the same side
-starts right of the first). Workspaces of different teams are then shrunk until no two overlap:
+starts right of the first); l_x and l_y are then reduced to the objects inside plus the margin. Workspaces of different teams are then shrunk until no two overlap:
 each overlap is removed by the cut that loses the least area, never moving a team's base side
 (the one facing its baskets).
 """
@@ -140,6 +140,11 @@ def team_workspaces(centres: np.ndarray, radii: np.ndarray, teams: list[TeamSpec
             x1 = min(x0 + size, fb[2])
             if x1 <= x0:
                 continue
+            # Reduced to the objects inside (6.6.1's "reduce l_x and l_y properly"): a square wider
+            # or deeper than its objects only lengthens the cable the robots need.
+            held = band & (fc[:, 0] >= x0) & (fc[:, 0] <= x1)
+            x1 = min(x1, float((fc[held, 0] + radii[held]).max()) + margin)
+            top = min(top, float((fc[held, 1] + radii[held]).max()) + margin)
             boxes[k] = frame.rect_to_world((x0, fb[1], x1, top))
             edge = x1
     return separate_boxes(boxes, [_base_side(t.frame) for t in teams])
