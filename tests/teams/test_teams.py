@@ -54,7 +54,7 @@ def test_workspace_left_edge_from_band_objects():
     assert math.isclose(x0, 5.0 - 0.5 - 1.0) and math.isclose(y0, 1.0 - 0.5 - 1.0)
     assert math.isclose(x1, 9.0 + 0.5 + 1.0)  # l = 7.07 would pass the box's right side: clipped to it
     assert math.isclose(y1, 2.0 + 0.5 + 1.0)  # l_y reduced to the objects inside plus the margin
-    wide = team_workspaces(np.array([[0.0, 0.0], [1.0, 9.0]]), np.full(2, 0.5), [TeamSpec("t", Frame(0), 10.0, 0.0)],
+    wide = team_workspaces(np.array([[0.0, 0.0], [1.0, 5.0], [2.0, 9.0]]), np.full(3, 0.5), [TeamSpec("t", Frame(0), 10.0, 0.0)],
                            margin=1.0)[0]
     assert math.isclose(wide[3] - wide[1], 10.0 / math.sqrt(2))  # sqrt(2) l = L bounds the side
 
