@@ -2,7 +2,11 @@
 time for seeded scenes of growing size (topocli.teams.scenes), 100 objects / 4 teams (Fig. 6.21)
 and 400 / 8 among them.
 
-    PYTHONPATH=. python benchmarks/teams.py [--sizes 36:4,100:4,196:8,400:8] [--seed 1]
+    PYTHONPATH=. python benchmarks/teams.py [--sizes 36:4,100:4,196:8,400:8] [--seed 1] [--dynamics 3]
+
+``--dynamics N`` also runs the first N transports of the 100/4 scene through the LCP cable
+dynamics (topocli.teams.dynamics_check; the first call compiles the kernels, about a minute of
+CPU, cached on disk afterwards) and prints their cost beside the kinematic model's.
 
 Targets (issue 13): 100/4 under 10 min wall on 2 cores; each round's planning under 1 s.
 """
@@ -13,6 +17,7 @@ import argparse
 import resource
 import time
 
+from topocli.teams.dynamics_check import simulate_round
 from topocli.teams.models import TeamsRequest
 from topocli.teams.scenes import teams_scene
 from topocli.teams.solve import solve
@@ -29,6 +34,7 @@ def main() -> None:
     ap.add_argument("--sizes", default="36:4,100:4,196:8,400:8", help="objects:teams, comma separated")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--classes", type=int, default=30)
+    ap.add_argument("--dynamics", type=int, default=0, help="transports of 100/4 to simulate with the LCP dynamics")
     args = ap.parse_args()
     print(f"{'objects':>7} {'teams':>5} {'status':>10} {'deliv':>5} {'left':>4} {'rounds':>6} {'sim s':>8} "
           f"{'wall s':>7} {'cpu s':>7} {'plan/round mean':>15} {'max':>6} {'verified':>8}")
@@ -45,6 +51,24 @@ def main() -> None:
         failed = [c.name for c in r.verification.checks if not c.passed]
         if failed:
             print(f"        failed checks: {', '.join(failed)}")
+    if args.dynamics:
+        _dynamics(args.seed, args.dynamics)
+
+
+def _dynamics(seed: int, count: int) -> None:
+    """The first ``count`` transports of the 100/4 scene through the cable dynamics."""
+    world = World.model_validate(teams_scene(100, 4, seed, radius=0.3))
+    r = solve(world)
+    rounds = sorted(((rec.round, t.id) for t in r.teams for rec in t.history))[:count]
+    print(f"\n{'team':>7} {'round':>5} {'objects':>7} {'enclosed':>8} {'carried out':>11} {'others moved':>12} "
+          f"{'sim s':>6} {'wall s':>7} {'cpu s':>6} {'cpu s per sim s':>15}")
+    for rnd, team in rounds:
+        c0 = _cpu()
+        out = simulate_round(world, r, team, rnd)
+        cpu = _cpu() - c0
+        print(f"{team:>7} {rnd:>5} {out['objects']:>7} {out['enclosed']:>8} {out['carried_out']:>11} "
+              f"{len(out['others_moved']):>12} {out['simulated']:>6.1f} {out['wall']:>7.1f} {cpu:>6.1f} "
+              f"{cpu / max(out['simulated'], 1e-9):>15.3f}")
 
 
 if __name__ == "__main__":

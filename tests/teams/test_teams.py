@@ -189,3 +189,16 @@ def test_geojson_world_with_baskets_and_teams(tmp_path):
     plan = json.loads((out / "plan.json").read_text())
     assert plan["schema"] == "topocli.separate-teams/1" and plan["totals"]["delivered"] == 6
     assert set(plan["objects"][0]) == {"id", "kind", "final", "basket"}
+
+
+@pytest.mark.slow
+def test_dynamics_carry_a_sample_transport():
+    """The LCP cable dynamics carry the enclosed disks of a planned round out of the workspace and
+    leave the others in place (compiles the kernels on first use: slow)."""
+    from topocli.teams.dynamics_check import simulate_round
+
+    world = World.model_validate(yaml.safe_load(SMALL.read_text()))
+    result = solve(world)
+    out = simulate_round(world, result, "south", 1)
+    assert out["finished"] and out["carried_out"] == out["enclosed"] >= 1
+    assert out["others_moved"] == []
