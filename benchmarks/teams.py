@@ -37,17 +37,19 @@ def main() -> None:
     ap.add_argument("--dynamics", type=int, default=0, help="transports of 100/4 to simulate with the LCP dynamics")
     args = ap.parse_args()
     print(f"{'objects':>7} {'teams':>5} {'status':>10} {'deliv':>5} {'left':>4} {'rounds':>6} {'sim s':>8} "
-          f"{'wall s':>7} {'cpu s':>7} {'plan/round mean':>15} {'max':>6} {'verified':>8}")
+          f"{'wall s':>7} {'cpu s':>7} {'plan/round wall mean':>20} {'max':>6} {'cpu mean':>8} {'max':>6} "
+          f"{'verified':>8}")
     for item in args.sizes.split(","):
         n, k = (int(v) for v in item.split(":"))
         world = World.model_validate(teams_scene(n, k, args.seed, radius=0.3))
         c0, w0 = _cpu(), time.perf_counter()
         r = solve(world, TeamsRequest(classes=args.classes))
         wall, cpu = time.perf_counter() - w0, _cpu() - c0
-        per = r.stats.round_planning_seconds
+        per, per_cpu = r.stats.round_planning_seconds, r.stats.round_planning_cpu_seconds
         print(f"{n:>7} {k:>5} {r.status:>10} {r.totals.delivered:>5} {r.totals.left:>4} {r.totals.rounds:>6} "
-              f"{r.totals.simulated_time:>8.0f} {wall:>7.1f} {cpu:>7.1f} {sum(per) / max(len(per), 1):>15.3f} "
-              f"{max(per, default=0):>6.2f} {str(r.verification.passed):>8}")
+              f"{r.totals.simulated_time:>8.0f} {wall:>7.1f} {cpu:>7.1f} {sum(per) / max(len(per), 1):>20.3f} "
+              f"{max(per, default=0):>6.2f} {sum(per_cpu) / max(len(per_cpu), 1):>8.3f} {max(per_cpu, default=0):>6.2f} "
+              f"{str(r.verification.passed):>8}")
         failed = [c.name for c in r.verification.checks if not c.passed]
         if failed:
             print(f"        failed checks: {', '.join(failed)}")

@@ -88,6 +88,8 @@ class TeamsStats(BaseModel):
     round_planning_seconds: list[float] = measured(default_factory=list,
                                                    description="wall seconds of each round's planning")
     max_round_planning_seconds: float = measured(0.0, description="slowest round's planning")
+    round_planning_cpu_seconds: list[float] = measured(default_factory=list,
+                                                       description="CPU seconds (this process) of each round's planning")
 
 
 class TeamsResult(ResultBase):

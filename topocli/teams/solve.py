@@ -97,7 +97,7 @@ def solve(world: World, request: TeamsRequest | None = None,
         if rnd > req.max_rounds:
             stop_reason = "rounds"
             break
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         boxes = team_workspaces(centres[rem], radii[rem], specs, req.margin)
         own = owners(centres[rem], boxes)
         last_owner[:] = -1
@@ -145,6 +145,7 @@ def solve(world: World, request: TeamsRequest | None = None,
             plans.append((k, rect, grid, left[choice.a], right[choice.b], choice, [int(mine[i]) for i in choice.enclosed],
                           delta[choice.colour], cable))
         stats.round_planning_seconds.append(time.perf_counter() - t0)
+        stats.round_planning_cpu_seconds.append(time.process_time() - c0)
         if not plans:
             stop_reason = "stuck"
             break
