@@ -1,0 +1,124 @@
+"""Transport of the enclosed objects to the basket: a kinematic model with the contact geometry
+of the cable dynamics (documented in docs/DESIGN.md, "separate --teams").
+
+The robots pull both cable ends straight down in the team's frame (-y) to the workspace's bottom
+edge: the loop slides down through the workspace and drags the enclosed disks out of it (the
+cable lies above no other object, so nothing else is caught). Below the workspace the cable closes
+around the disks, and the robots carry the bundle between them to the basket's mouth (its top
+corners in the frame), where the disks come to rest on a hexagonal packing of the basket's outline
+(no two disks overlapping, each inside the outline), filled deepest first. Objects are not
+integrated through time here; ``verify`` checks independently that the region each phase sweeps
+holds no other object and meets no other team's region in the same round.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from shapely.geometry import MultiPoint, Point, Polygon, box
+
+from topocli.separate.tighten import tighten
+from topocli.teams.frame import Frame
+from topocli.topology.rays import RaySet
+
+
+def basket_slots(polygon: list[tuple[float, float]], radius: float, frame: Frame) -> list[tuple[float, float]]:
+    """Resting places of disks of ``radius`` in the basket, deepest (lowest in the team's frame)
+    first; ties by world x then y."""
+    poly = Polygon(polygon)
+    inner = poly.buffer(-radius * 1.02)
+    if inner.is_empty:
+        return []
+    x0, y0, x1, y1 = inner.bounds
+    pitch = 2.0 * radius * 1.05
+    dy = pitch * math.sqrt(3.0) / 2.0
+    pts = []
+    row = 0
+    y = y0
+    while y <= y1 + 1e-12:
+        x = x0 + (pitch / 2.0 if row % 2 else 0.0)
+        while x <= x1 + 1e-12:
+            pts.append((x, y))
+            x += pitch
+        y += dy
+        row += 1
+    keep = [p for p in pts if inner.covers(MultiPoint([p]))]
+    if not keep:
+        c = inner.representative_point()
+        keep = [(c.x, c.y)]
+    depth = frame.to_frame(np.asarray(keep))[:, 1]
+    order = sorted(range(len(keep)), key=lambda i: (round(float(depth[i]), 9), keep[i][0], keep[i][1]))
+    return [(float(keep[i][0]), float(keep[i][1])) for i in order]
+
+
+def mouth(polygon: list[tuple[float, float]], frame: Frame) -> tuple[np.ndarray, np.ndarray, float]:
+    """The basket's top-left and top-right corners in the frame (where the robots bring the
+    cable's ends) and the frame y of its top."""
+    fp = frame.to_frame(np.asarray(polygon, dtype=float))
+    x0, x1, top = float(fp[:, 0].min()), float(fp[:, 0].max()), float(fp[:, 1].max())
+    return np.array([x0, top]), np.array([x1, top]), top
+
+
+def delta_to(rect: tuple[float, float, float, float], polygon: list[tuple[float, float]]) -> float:
+    """Delta: the straight-line distance from the workspace (world box) to the basket, a lower
+    bound on the travel each way."""
+    return float(box(*rect).distance(Polygon(polygon)))
+
+
+def polyline_length(points: np.ndarray) -> float:
+    p = np.asarray(points, dtype=float).reshape(-1, 2)
+    return float(np.hypot(*np.diff(p, axis=0).T).sum()) if len(p) > 1 else 0.0
+
+
+def transport_paths(g_left: np.ndarray, g_right: np.ndarray, lane_y: float, m_left: np.ndarray,
+                    m_right: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Frame paths of the two robots from g_l, g_r: straight down to ``lane_y`` (the workspace's
+    bottom edge), then to the basket's mouth corners."""
+    left = np.array([g_left, [g_left[0], lane_y], m_left])
+    right = np.array([g_right, [g_right[0], lane_y], m_right])
+    return left, right
+
+
+def pull_hits(cable: np.ndarray, centres: np.ndarray, radii: np.ndarray, carried: set[int]) -> bool:
+    """Whether pulling the cable (frame coordinates) straight down (-y) would catch a disk it does
+    not carry. Each segment p q sweeps the region below it within its x-range; a disk meets that
+    region when its centre lies in it, or it comes within its radius of the segment or of the
+    vertical rays down from p and q."""
+    p, q = cable[:-1], cable[1:]
+    keep = np.array([i not in carried for i in range(len(centres))], dtype=bool)
+    if not keep.any() or len(p) == 0:
+        return False
+    c, r = centres[keep], radii[keep]
+    lo, hi = np.minimum(p[:, 0], q[:, 0]), np.maximum(p[:, 0], q[:, 0])
+    cx, cy = c[:, 0:1], c[:, 1:2]  # (objects, 1) against (segments,)
+    dx = q[:, 0] - p[:, 0]
+    t = np.where(np.abs(dx) > 1e-12, (cx - p[:, 0]) / np.where(np.abs(dx) > 1e-12, dx, 1.0), 0.0)
+    y_at = p[:, 1] + t * (q[:, 1] - p[:, 1])
+    inside = (cx >= lo) & (cx <= hi) & (cy <= y_at)
+    # distance to the segment
+    d = q - p
+    L2 = np.maximum((d * d).sum(axis=1), 1e-300)
+    u = np.clip(((cx - p[:, 0]) * d[:, 0] + (cy - p[:, 1]) * d[:, 1]) / L2, 0.0, 1.0)
+    seg = np.hypot(cx - (p[:, 0] + u * d[:, 0]), cy - (p[:, 1] + u * d[:, 1]))
+    # distance to the rays down from p and from q
+    def ray(e: np.ndarray) -> np.ndarray:
+        below = cy <= e[:, 1]
+        return np.where(below, np.abs(cx - e[:, 0]), np.hypot(cx - e[:, 0], cy - e[:, 1]))
+
+    near = (seg < r[:, None]) | (ray(p) < r[:, None]) | (ray(q) < r[:, None])
+    return bool((inside | near).any())
+
+
+def taut_cable(loose: np.ndarray, refs: np.ndarray, centres: np.ndarray, radii: np.ndarray,
+               clearance: float) -> np.ndarray:
+    """The cable as it lies when the robots reach g_l, g_r: the loose curve -tau_l ⊔ tau_r pulled
+    tight in its homotopy class among the rays of ``refs`` (greedy signature-keeping shortcuts of
+    ``separate.tighten``) clear of the disks grown by half the ``clearance``; the loose curve
+    itself when two reference points share a ray line."""
+    try:
+        rays = RaySet(points=np.asarray(refs, dtype=float).reshape(-1, 2), direction=(0.0, 1.0))
+    except ValueError:
+        return np.asarray(loose, dtype=float)
+    shapes = [Point(c).buffer(r + clearance * 0.5, 16) for c, r in zip(centres, radii)]
+    return tighten(loose, rays, shapes, rounds=0)
