@@ -15,7 +15,10 @@ pytest.importorskip("distributed")
 
 JOBS = [{"command": "classes", "worlds": ["maps/fig2_3.yaml"], "options": {"k": [1, 2], "no_plot": True}},
         {"command": "classes", "scen": {"file": "maps/sweeps/maze-32-32-2.map.scen", "sample": 1},
-         "options": {"k": 1, "connectivity": 8, "no_plot": True}}]
+         "options": {"k": 1, "connectivity": 8, "no_plot": True}},
+        # separate starts processes and a SIGTERM handler of its own: in a Dask worker (daemonic,
+        # not the main thread) it must run its searches as threads, with the same plan.json
+        {"command": "separate", "worlds": ["maps/separate/grid30.yaml"]}]
 
 
 def _run_files(folder: Path) -> dict[str, list[str]]:
@@ -33,7 +36,7 @@ def test_local_and_dask_give_identical_plans(sweep_file, tmp_path: Path) -> None
     with LocalCluster(processes=True, n_workers=1, threads_per_worker=1, dashboard_address=None) as cluster:
         remote = run_sweep(path, out=tmp_path / "dask", executor="dask", scheduler=cluster.scheduler_address)
     assert local.exit_code == remote.exit_code == 0
-    assert len(local.jobs) == 3 and [j.id for j in local.jobs] == [j.id for j in remote.jobs]
+    assert len(local.jobs) == 4 and [j.id for j in local.jobs] == [j.id for j in remote.jobs]
     assert _run_files(tmp_path / "local") == _run_files(tmp_path / "dask")
     for job in local.jobs:
         a = (tmp_path / "local" / "jobs" / job.id / "plan.json").read_bytes()

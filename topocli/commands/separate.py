@@ -6,6 +6,7 @@ I/O), calls ``topocli.separate.solve.solve`` and writes the run folder via ``com
 from __future__ import annotations
 
 import signal
+import threading
 from pathlib import Path
 from typing import TYPE_CHECKING, Optional
 
@@ -66,7 +67,10 @@ def separate(
                   "c_v": c_v, "c_s": c_s, "mu": mu}
     # SIGTERM ends the run like Ctrl-C: the search processes are stopped and no partial run
     # folder is left (the default action would kill this process with its clean-up undone).
-    previous = signal.signal(signal.SIGTERM, _interrupt)
+    # Only the main thread may set a handler: a Dask worker runs the command in another thread,
+    # where the worker's own handling of SIGTERM stays in place.
+    main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _interrupt) if main_thread else None
     if teams:
         try:
             execute("separate", lambda: _teams_compute(world_file, margin, classes, max_rounds, speed, animate, simulate),
@@ -74,7 +78,7 @@ def separate(
                     options={"teams": True, "margin": margin, "classes": classes, "max_rounds": max_rounds,
                              "speed": speed, "animate": animate})
         finally:
-            signal.signal(signal.SIGTERM, previous)
+            _restore(previous)
         return
 
     def compute():
@@ -131,6 +135,11 @@ def separate(
                          "max_states": max_states, "max_words": max_words, "workers": workers,
                          **({"simulate": True, "animate": animate, **sim_values} if simulate else {})})
     finally:  # a caller that runs the command in-process (tests, notebooks) keeps its own handler
+        _restore(previous)
+
+
+def _restore(previous) -> None:
+    if previous is not None:
         signal.signal(signal.SIGTERM, previous)
 
 

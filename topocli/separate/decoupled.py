@@ -327,6 +327,8 @@ def _processes(problem: Problem, matcher: _Matcher, max_states, count_cells) -> 
         ctx = mp.get_context("fork")
     except ValueError:  # no fork on this platform
         return _threads(problem, matcher, max_states, count_cells)
+    if mp.current_process().daemon:  # e.g. a Dask worker: it may not have children; same result
+        return _threads(problem, matcher, max_states, count_cells)
     if numba_available():  # load the compiled kernel once, here: the forked workers inherit it
         warm_up()
     ends = [ctx.Pipe(duplex=True) for _ in range(2)]
