@@ -249,7 +249,7 @@ def verify_final(world: World, setup: SceneSetup, out: SimOutcome, sides: tuple[
                         detail=f"largest penetration over the run {pen:.2e} m (tolerance {PENETRATION_TOL:g})"))
     res = out.stats["max_residual"]
     checks.append(Check(name="lcp_complementarity", passed=res <= RESIDUAL_TOL and out.stats["lemke_failures"] == 0,
-                        detail=f"largest residual {res:.1e}, Lemke failures {out.stats['lemke_failures']}"))
+                        detail=f"largest residual {_roundoff(res)}, Lemke failures {out.stats['lemke_failures']}"))
     method = ("from coordinates: the final joints closed along the boundary arc, winding numbers about the final "
               "disk centres (complex form, eq. 2.2.1), ray form recomputed with exact crossings; goal edges "
               "measured; penetration and LCP residual recorded by the integrator at every step")
@@ -351,3 +351,11 @@ def attach_simulation(world: World, req: SeparateRequest, static: SeparateResult
     ver.passed = ver.passed and sim.verification.passed
     res.verification = ver
     return res.finalize(), tr  # type: ignore[return-value]
+
+
+def _roundoff(value: float, floor: float = 1e-12) -> str:
+    """``value`` for a detail text, or ``below 1e-12`` at round-off level: a kernel numba has just
+    compiled and the same kernel loaded from its cache can differ there (measured: 4e-20 against
+    1.1e-18), and plan.json must not."""
+    return f"{value:.1e}" if value >= floor else f"below {floor:.0e} (round-off)"
+
