@@ -550,7 +550,7 @@ class AugmentedSearch:
             stats.truncated, stats.exhausted, stats.max_cost_reached = bool(scal[3]), bool(scal[4]), bool(scal[5])
             if code == fast.FOUND:
                 if homology:
-                    wid = table.intern_vector(tuple(fast.vector_array(wf, vecs).tolist()))
+                    wid = table.intern_direct(fast.vector_array(wf, vecs).tolist())
                 else:
                     wid = table.intern(fast.word_of(int(wf), parent, last))
                 stats.found += 1

@@ -180,7 +180,9 @@ class VectorTable:
         """Id of the vector ``H(w) + e_x`` (signed unit vector of letter ``x``)."""
         v = list(self.vectors[w])
         v[abs(x) - 1] += 1 if x > 0 else -1
-        t = tuple(v)
+        return self._interned(tuple(v))
+
+    def _interned(self, t: tuple[int, ...]) -> int:
         c = self._ids.get(t)
         if c is None:
             c = len(self.vectors)
@@ -201,6 +203,15 @@ class VectorTable:
             for _ in range(abs(int(a))):
                 w = self.append(w, (j + 1) if a > 0 else -(j + 1))
         return w
+
+    def intern_direct(self, vec: Sequence[int]) -> int:
+        """Id of an explicit vector, interned by itself in O(n rays) (``intern_vector`` also
+        interns every vector on the way from zero, O(n |vec|_1): the compiled engine's results,
+        whose search order does not depend on these ids, use this one)."""
+        t = tuple(int(a) for a in vec)
+        if len(t) != self.n:
+            raise ValueError(f"a vector of {len(t)} entries for {self.n} rays")
+        return self._interned(t)
 
     def vector(self, w: int) -> tuple[int, ...]:
         return self.vectors[w]
