@@ -421,34 +421,15 @@ def step(mask, offs, costs, let_idx, let_ptr, let_vals, h, is_goal, tail_idx, ta
 def grid_distances(mask, offs, costs, sources):
     """Dijkstra on the plain grid graph from ``sources``: distance of every cell (inf if
     unreachable). Same values as ``distances.plain_distances`` (scipy), without building a matrix."""
-    N = mask.shape[0]
-    dist = np.full(N, np.inf)
-    heap = [(0.0, np.int64(0))]
-    heap.pop()
-    for s in sources:
-        dist[s] = 0.0
-        heap.append((0.0, np.int64(s)))
-    heapq.heapify(heap)
-    while len(heap) > 0:
-        d, v = heapq.heappop(heap)
-        if d > dist[v]:
-            continue
-        m = mask[v]
-        for k in range(8):
-            if (m >> k) & 1:
-                u = v + offs[k]
-                nd = d + costs[k]
-                if nd < dist[u]:
-                    dist[u] = nd
-                    heapq.heappush(heap, (nd, u))
-    return dist
+    return grid_distances_until(mask, offs, costs, sources, np.empty(0, dtype=np.int64))
 
 
 @njit(cache=True, nogil=True)
 def grid_distances_until(mask, offs, costs, sources, targets):
     """``grid_distances`` that stops once every ``targets`` cell is settled (or the graph is
     exhausted): exact distances for the targets and every cell nearer than the farthest of
-    them; farther cells keep a tentative value (at least their distance) or inf."""
+    them; farther cells keep a tentative value (at least their distance) or inf. No targets:
+    every cell, to exhaustion."""
     N = mask.shape[0]
     dist = np.full(N, np.inf)
     want = np.zeros(N, dtype=np.bool_)
@@ -463,7 +444,8 @@ def grid_distances_until(mask, offs, costs, sources, targets):
         dist[s] = 0.0
         heap.append((0.0, np.int64(s)))
     heapq.heapify(heap)
-    while len(heap) > 0 and left > 0:
+    every = left == 0
+    while len(heap) > 0 and (every or left > 0):
         d, v = heapq.heappop(heap)
         if d > dist[v]:
             continue
