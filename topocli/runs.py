@@ -81,18 +81,22 @@ def sha256_of(path: Path) -> str:
     return h.hexdigest()
 
 
-def _git_state() -> dict[str, Any]:
-    here = Path(__file__).resolve().parent
+def _git_state(here: Path | None = None) -> dict[str, Any]:
+    """The commit and dirtiness of the checkout holding ``here`` (default: the ``topocli``
+    package that runs), in one git process (``status --porcelain=v2 --branch`` prints the
+    commit as ``# branch.oid``)."""
+    here = here or Path(__file__).resolve().parent
     try:
-        commit = subprocess.run(["git", "-C", str(here), "rev-parse", "HEAD"], capture_output=True,
-                                text=True, timeout=5)
-        if commit.returncode != 0:
-            return {"commit": None, "dirty": None}
-        dirty = subprocess.run(["git", "-C", str(here), "status", "--porcelain", "--", "."],
-                               capture_output=True, text=True, timeout=5)
-        return {"commit": commit.stdout.strip(), "dirty": bool(dirty.stdout.strip())}
+        proc = subprocess.run(["git", "-C", str(here), "status", "--porcelain=v2", "--branch", "--", "."],
+                              capture_output=True, text=True, timeout=5)
     except (OSError, subprocess.SubprocessError):
         return {"commit": None, "dirty": None}
+    if proc.returncode != 0:
+        return {"commit": None, "dirty": None}
+    lines = proc.stdout.splitlines()
+    oid = next((ln.split()[2] for ln in lines if ln.startswith("# branch.oid ")), None)
+    return {"commit": None if oid in (None, "(initial)") else oid,
+            "dirty": any(not ln.startswith("#") for ln in lines)}
 
 
 def _canonical(name: str) -> str:
