@@ -198,3 +198,29 @@ def test_python_dijkstra_gives_scipy_s_floats_exactly(name, connectivity):
         ref = dijkstra(m, directed=True, indices=np.asarray(sources), min_only=True)
         assert np.isfinite(ours).sum() > 50
         np.testing.assert_array_equal(ours, ref)
+
+
+@pytest.mark.parametrize("invariant,bound", [("homology", 3 ** 2), ("homotopy", 1 + 2 * 2 + 2 * 4)])
+def test_a_small_no_repeat_search_runs_in_python_and_stays_within_its_bound(invariant, bound):
+    # plan-trajectory's guide search (fig3_6: 2 rays, a 100 x 100 grid, no_repeat, no pruning):
+    # engine="auto" runs it in Python, its expansions stay within cells x the no-repeat
+    # signatures (3^n vectors, sum_m n!/(n-m)! 2^m words), and both engines agree exactly
+    w = load_world(ROOT / "maps/trajectory/fig3_6.yaml")
+    graph = build_graph(w, None, None, 0.15)
+    s, g = graph.vertex_at(w.robots[0].start), graph.vertex_at(w.robots[0].goal)
+    auto = AugmentedSearch(graph, s, [g], k=4, invariant=invariant, no_repeat=True)
+    assert not auto.pruning() and auto.expansion_bound() == bound * graph.n_cells
+    assert auto.small() and not auto.uses_compiled()
+    found = [f.cost for f in auto]
+    assert len(found) == 4 and auto.stats.expanded <= auto.expansion_bound()
+    py, nb = both(graph, s, g, k=4, invariant=invariant, no_repeat=True)
+    assert py == nb and [c for c, _, _ in py[0]] == [round(c, 9) for c in found]
+
+
+def test_a_no_repeat_search_over_many_rays_or_a_loop_search_stays_compiled():
+    w = load_world(ROOT / "maps/real/movingai/random-32-32-20.map")
+    graph = build_graph(w, None, None, 0.0)
+    s = AugmentedSearch(graph, 0, [1], k=3, no_repeat=True)
+    assert graph.rays.n > 10 and not s.small()
+    assert not AugmentedSearch(graph, 0, [1], k=3, target=(1,)).small()  # loops allowed: no bound
+    assert AugmentedSearch(graph, 0, [1], k=3, no_repeat=True, engine="python").uses_compiled() is False

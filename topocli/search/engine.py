@@ -50,8 +50,8 @@ Options beyond the shared contract
     cell, for plots). ``goal_letters`` may be a :class:`FlatLetters` (flat arrays, shared by
     many searches over the same goals). ``target`` and ``exclude`` are signatures (h-word or H vector tuples) or
     ids in ``s.table``. ``engine``: ``"python"``, ``"compiled"`` or ``"auto"`` (compiled when
-    numba is importable and no ``word_heuristic`` is given, except for a small pruned search,
-    see ``SMALL_SEARCH``).
+    numba is importable and no ``word_heuristic`` is given, except for a small search, pruned or
+    ``no_repeat``, see ``SMALL_SEARCH``).
 
 Examples
 --------
@@ -175,10 +175,11 @@ class FlatLetters:
                 if ptr[r + 1] > ptr[r]}
 
 
-#: ``engine="auto"`` runs a pruned search (each cell expanded at most k times) with k x cells
-#: at most this in Python: at most that many expansions, about 100,000 per second in Python,
-#: against about 1.5 s CPU of importing numba and loading the cached kernels (measured on the
-#: 2-core benchmark machine, benchmarks/latency.py). The engines give identical results.
+#: ``engine="auto"`` runs a search that can expand at most this many states in Python (a pruned
+#: search: k x cells; a ``no_repeat`` one: cells x the signatures that cross no ray twice, see
+#: ``AugmentedSearch.expansion_bound``): about 100,000 expansions per second in Python, against
+#: about 1.5 s CPU of importing numba and loading the cached kernels (measured on the 2-core
+#: benchmark machine, benchmarks/latency.py). The engines give identical results.
 SMALL_SEARCH = 300_000
 
 
@@ -322,8 +323,29 @@ class AugmentedSearch:
 
     def small(self) -> bool:
         """Whether ``engine="auto"`` runs this search in Python (see ``SMALL_SEARCH``)."""
-        return bool(self.pruning() and not self.resumable and not self.live_bound
-                    and self.k * self.graph.n_cells <= SMALL_SEARCH)
+        if self.resumable or self.live_bound:
+            return False
+        most = self.expansion_bound()
+        return most is not None and most <= SMALL_SEARCH
+
+    def expansion_bound(self) -> int | None:
+        """An upper bound on the states this search can expand (None: none known).
+
+        Pruned: each vertex at most k times. Otherwise ``no_repeat`` bounds the signatures (no
+        ray twice): 3^n H vectors (each component -1, 0 or 1), or for reduced words
+        ``sum_m n!/(n - m)! 2^m`` (m distinct rays, each crossed one way); with a consistent
+        heuristic a state is expanded at most once.
+        """
+        n_cells = self.graph.n_cells
+        if self.pruning():
+            return self.k * n_cells
+        if not self.no_repeat or self.word_heuristic is not None:
+            return None
+        n = self.graph.rays.n
+        if self.invariant == "homology":
+            return 3 ** n * n_cells
+        words = sum(math.perm(n, m) * 2 ** m for m in range(n + 1))
+        return words * n_cells
 
     def heuristic_values(self) -> np.ndarray:
         """Admissible, consistent estimate of the cost to the nearest goal, per cell."""
