@@ -10,8 +10,7 @@ import typer
 if TYPE_CHECKING:  # pydantic is imported by the commands that run, not by `--help`
     from pydantic import BaseModel
 
-from topocli.commands.common import (NO_PLOT_HELP, background, check_count, execute, parse_point, plots_disabled,
-                                     world_inputs)
+from topocli.commands.common import NO_PLOT_HELP, check_count, execute, parse_point, world_inputs
 from topocli.errors import from_validation
 
 
@@ -82,10 +81,6 @@ def register(app: typer.Typer) -> None:
                     resolution=resolution, vehicle=vehicle, wheelbase=wheelbase, seed=seed)
             except ValidationError as exc:
                 raise from_validation(exc, option=True, options={"class_spec": "--class"}) from None
-            if not no_plot and not plots_disabled():
-                from topocli.plots.common import preload
-
-                background(preload)  # matplotlib imports while the planner runs (lazy, for start-up)
             result = solve(w, req)
 
             def render(path: Path) -> None:

@@ -147,6 +147,19 @@ def _ray_end(p: np.ndarray, d: np.ndarray, world: World) -> np.ndarray:
     return p + max(0.0, t if math.isfinite(t) else 0.0) * d
 
 
+def _draw_rays(draw, frame, world: World, points, direction, font) -> None:  # noqa: ANN001
+    """Each reference point with its dotted ray to the workspace's edge (labels up to 40 rays);
+    ``frame`` maps world coordinates to pixels (``px``), as :class:`_Frame` does."""
+    refs = np.asarray(points, dtype=float).reshape(-1, 2)
+    d = np.asarray(direction, dtype=float)
+    for j, p in enumerate(refs):
+        a, b = frame.px(np.vstack([p, _ray_end(p, d, world)]))
+        _dotted(draw, a, b, "#555555")
+        draw.ellipse((a[0] - 2, a[1] - 2, a[0] + 2, a[1] + 2), fill="black")
+        if len(refs) <= 40:
+            draw.text((a[0] + 3, a[1] + 3), f"r{j + 1}", fill="black", font=font)
+
+
 def _axes(draw, frame: _Frame, font) -> None:
     ws = frame.ws
     draw.rectangle((frame.left, frame.top, frame.left + frame.w, frame.top + frame.h), outline="black")
@@ -174,14 +187,7 @@ def plot_classes(result: ClassesResult, world: World, path: Path) -> None:
     draw = ImageDraw.Draw(img)
     font, small = _font(12), _font(10)
     _draw_world(img, draw, frame, world)
-    refs = np.array([r.point for r in result.reference_points], dtype=float).reshape(-1, 2)
-    d = np.asarray(result.ray_direction, dtype=float)
-    for j, p in enumerate(refs):
-        a, b = frame.px(np.vstack([p, _ray_end(p, d, world)]))
-        _dotted(draw, a, b, "#555555")
-        draw.ellipse((a[0] - 2, a[1] - 2, a[0] + 2, a[1] + 2), fill="black")
-        if len(refs) <= 40:
-            draw.text((a[0] + 3, a[1] + 3), f"r{j + 1}", fill="black", font=small)
+    _draw_rays(draw, frame, world, [r.point for r in result.reference_points], result.ray_direction, small)
     palette = TAB10 if len(result.classes) <= 10 else TAB20
     for i, c in enumerate(result.classes):
         draw.line(frame.px(np.asarray(c.path)), fill=palette[i % len(palette)], width=2, joint="curve")

@@ -116,7 +116,7 @@ def build_data(ctx: "Context", arr: Arrangement, warm: "ClassSolution", Hd: list
     for i in range(arr.n_obstacles):
         lines = np.nonzero(arr.owner == i)[0]
         faces12.append((int(lines[0]), int(lines[1])))
-    return dict(ns=ns, p=p, Aeq=Aeq.toarray(), beq=beq, chol=chol, B=B, Bend=Bend, U=arr.U, c=arr.c,
+    return dict(ns=ns, p=p, Aeq=Aeq, beq=beq, chol=chol, B=B, Bend=Bend, U=arr.U, c=arr.c,
                 owner=arr.owner, n_obs=arr.n_obstacles, M1=M1, M2=M2, gap=gap, box=arr.box, faces12=faces12,
                 Hd=list(Hd), warm=np.asarray(warm.control), time_limit=float(time_limit), seed=int(req.seed))
 

@@ -3,7 +3,10 @@ the convex region j, continuity at the junctions, boundary conditions; min int |
 
 Solved with Clarabel's own Python API (the solver cvxpy would call): the problem is built as
 sparse matrices once per time allocation, which keeps one solve at a few milliseconds and makes
-the time-allocation loop (3.3.2) cheap.
+the time-allocation loop (3.3.2) cheap. No scipy: the matrices are handed to Clarabel as
+:class:`CSC` (the attributes it reads of a ``scipy.sparse.csc_matrix``), and the equality
+system (a few hundred entries) is dense; importing scipy.sparse cost about 0.3-0.6 s CPU, a
+fifth of the whole ``plan-trajectory`` command.
 """
 
 from __future__ import annotations
@@ -14,7 +17,6 @@ from dataclasses import dataclass, field
 from functools import cached_property, lru_cache, partial
 
 import numpy as np
-import scipy.sparse as sp
 
 from topocli.trajectory.bernstein import cost_matrix, end_derivative_rows
 
@@ -30,6 +32,27 @@ class Region:
         """Whether each point satisfies every inequality within ``tol``."""
         P = np.asarray(pts, dtype=float).reshape(-1, 2)
         return np.all(P @ self.A.T <= self.b[None, :] + tol, axis=1)
+
+
+@dataclass(frozen=True)
+class CSC:
+    """A compressed-sparse-column matrix as Clarabel reads one: ``data``, ``indices`` (row of each
+    entry, sorted within a column, no duplicates: ``has_canonical_format``), ``indptr``, ``shape``.
+    Clarabel's Python API takes these attributes of a ``scipy.sparse.csc_matrix`` (a test checks
+    that both give the same solution), so the command needs no scipy import."""
+
+    data: np.ndarray
+    indices: np.ndarray
+    indptr: np.ndarray
+    shape: tuple[int, int]
+    has_canonical_format: bool = True
+
+    def toarray(self) -> np.ndarray:
+        """The dense matrix."""
+        out = np.zeros(self.shape)
+        cols = np.repeat(np.arange(self.shape[1]), np.diff(self.indptr))
+        out[self.indices, cols] = self.data
+        return out
 
 
 @dataclass(frozen=True)
@@ -155,13 +178,11 @@ class CorridorQP:
         self.n_eq = n_eq
         # Equality entries: one COO entry per nonzero of each part (parts of one row are in
         # different segments' columns, so no two entries share a position).
-        pc = eqs.parts.tocoo()
-        e_rows = eqs.part_row[pc.row]
-        e_cols = pc.col
-        e_base = pc.data
-        e_part = pc.row
+        e_part, e_cols = np.nonzero(eqs.parts)
+        e_rows = eqs.part_row[e_part]
+        e_base = eqs.parts[e_part, e_cols]
         # Row scale for conditioning: the largest |entry| of the row at the current T.
-        self._part_absmax = np.asarray(abs(eqs.parts).max(axis=1).todense()).ravel()
+        self._part_absmax = np.abs(eqs.parts).max(axis=1)
         # Inequalities: every control point of segment j in region j (normalised rows).
         g_rows, g_cols, g_vals, h_parts = [], [], [], []
         r0 = 0
@@ -221,14 +242,14 @@ class CorridorQP:
         scale[single] = 1.0
         return f / scale[eqs.part_row]
 
-    def matrices(self, T: np.ndarray) -> tuple[sp.csc_matrix, sp.csc_matrix, np.ndarray]:
+    def matrices(self, T: np.ndarray) -> tuple[CSC, CSC, np.ndarray]:
         """``(P_upper, A, b)`` of the QP at durations ``T`` (Clarabel's form)."""
         Pdata = self._P_base * T[self._P_seg] ** (1 - 2 * self.r)
         fac = self._factors(T)
         Adata = self._A_base.copy()
         Adata[self._eq_mask] *= fac[self._A_part[self._eq_mask]]
-        P = sp.csc_matrix((Pdata, self._P_rows, self._P_indptr), shape=(self.nv, self.nv))
-        A = sp.csc_matrix((Adata, self._A_rows, self._A_indptr), shape=(self.n_eq + self.n_ineq, self.nv))
+        P = CSC(Pdata, self._P_rows, self._P_indptr, (self.nv, self.nv))
+        A = CSC(Adata, self._A_rows, self._A_indptr, (self.n_eq + self.n_ineq, self.nv))
         return P, A, self._b
 
     def solve(self, durations: np.ndarray, gradient: bool = False, hessian: bool = False) -> QPSolution:
@@ -305,10 +326,10 @@ class CorridorQP:
         eqs, r, ns = self.eqs, self.r, self.ns
         x, y, fac = pt.x, pt.y_eq, pt.fac
         m, seg, row = eqs.part_m, eqs.part_seg, eqs.part_row
-        ax = eqs.parts @ x
+        ax = eqs.parts_times(x)
         explicit = (1 - 2 * r) * (-2 * r) / T ** 2 * seg_cost + np.bincount(
             seg, weights=y[row] * fac * m * (m + 1) / T[seg] ** 2 * ax, minlength=ns)
-        u = (1 - 2 * r) / T[self._var_seg] * (pt.P @ x) + eqs.parts.T @ (y[row] * fac * (-m / T[seg]))
+        u = (1 - 2 * r) / T[self._var_seg] * (pt.P @ x) + eqs.parts_t_times(y[row] * fac * (-m / T[seg]))
         R = np.zeros((len(pt.K), ns))
         R[np.arange(self.nv), self._var_seg] = u
         R[self.nv: self.nv + self.n_eq] = eqs.residual_derivative(x, T, fac)
@@ -437,12 +458,28 @@ def _unit_equality_system(ns: int, p: int, bc_key: tuple, continuity: int) -> "E
 class EqualitySystem:
     """``A x = b`` plus its rows split into parts that scale as ``T_seg^-m`` (for dJ*/dT)."""
 
-    A: sp.csr_matrix
+    A: np.ndarray  # dense: (rows, variables)
     b: np.ndarray
-    parts: sp.csr_matrix
+    parts: np.ndarray  # dense: (parts, variables)
     part_row: np.ndarray
     part_seg: np.ndarray
     part_m: np.ndarray
+
+    @cached_property
+    def _nonzeros(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        r, c = np.nonzero(self.parts)  # row-major, as a CSR matrix stores them
+        return r, c, self.parts[r, c]
+
+    def parts_times(self, x: np.ndarray) -> np.ndarray:
+        """``parts @ x`` over the nonzeros, summed in CSR order (one entry after the other, as
+        scipy.sparse did: a dense product rounds differently, and the Newton path follows it)."""
+        r, c, v = self._nonzeros
+        return np.bincount(r, weights=v * x[c], minlength=self.parts.shape[0])
+
+    def parts_t_times(self, y: np.ndarray) -> np.ndarray:
+        """``parts.T @ y`` over the nonzeros, in the same order."""
+        r, c, v = self._nonzeros
+        return np.bincount(c, weights=v * y[r], minlength=self.parts.shape[1])
 
     def residual_derivative(self, x: np.ndarray, T: np.ndarray, factors: np.ndarray | None = None) -> np.ndarray:
         """``d(A(T) x)/dT`` as a dense (n_rows, N_s) array at a fixed ``x``.
@@ -453,7 +490,7 @@ class EqualitySystem:
         column ``seg``. (A row scale that changes with T does not matter where ``A x = b``.)
         """
         f = T[self.part_seg] ** (-self.part_m) if factors is None else factors
-        vals = (self.parts @ x) * f * (-self.part_m / T[self.part_seg])
+        vals = self.parts_times(x) * f * (-self.part_m / T[self.part_seg])
         out = np.zeros((self.A.shape[0], len(T)))
         np.add.at(out, (self.part_row, self.part_seg), vals)
         return out
@@ -513,11 +550,12 @@ def equality_system(ns: int, p: int, T: np.ndarray, bc: Boundary, continuity: in
             s = max(np.abs(a1).max(), np.abs(a0).max())
             for c in range(2):
                 eq([(j, m, a1 / s, c), (j + 1, m, -a0 / s, c)], 0.0)
-    parts = sp.csr_matrix((pval, (prow, pcol)), shape=(len(part_seg), nv))
+    parts = np.zeros((len(part_seg), nv))
+    parts[prow, pcol] = pval  # the parts of one row are in different segments' columns: no overlap
     part_row_a = np.asarray(part_row)
-    A = sp.csr_matrix((np.ones(len(part_row)), (part_row_a, np.arange(len(part_row)))),
-                      shape=(len(rhs), len(part_row))) @ parts
-    return EqualitySystem(A=sp.csr_matrix(A), b=np.asarray(rhs), parts=parts, part_row=part_row_a,
+    A = np.zeros((len(rhs), nv))
+    np.add.at(A, part_row_a, parts)
+    return EqualitySystem(A=A, b=np.asarray(rhs), parts=parts, part_row=part_row_a,
                           part_seg=np.asarray(part_seg), part_m=np.asarray(part_m, dtype=float))
 
 
