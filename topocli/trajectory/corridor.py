@@ -40,12 +40,11 @@ class Corridor:
 def densify(points: np.ndarray, step: float) -> np.ndarray:
     """Insert points along a polyline so that consecutive points are at most ``step`` apart."""
     pts = np.asarray(points, dtype=float).reshape(-1, 2)
-    out = [pts[0]]
+    out = [pts[:1]]
     for a, b in zip(pts[:-1], pts[1:]):
         n = max(1, int(np.ceil(np.linalg.norm(b - a) / step)))
-        for t in np.arange(1, n + 1) / n:
-            out.append(a + t * (b - a))
-    return np.asarray(out)
+        out.append(a + (np.arange(1, n + 1) / n)[:, None] * (b - a))  # per point a + t (b - a), as one array
+    return np.concatenate(out)
 
 
 class _Separator:
