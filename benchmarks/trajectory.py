@@ -6,7 +6,8 @@ corridor re-growth, and the CPU seconds of its solve, corridors to verification)
 then planned with `homotopy` (the homotopy class of the guided trajectory) and,
 for the scenes given with --miqp-scenes, with `miqp` (the same H class, warm-started). Prints one
 row per class: costs, QP evaluations, times, MIQP status and gap, and the ratio guided / miqp;
-then per scene the class counts found and verified, the library wall time of `--class all`, and
+then per scene the class counts found and verified, the library wall time of `--class all`, the
+CPU seconds of its classes' solves (corridors to verification), of the plot and of plan.json, and
 the whole command (`topocli plan-trajectory WORLD --class all` in a fresh process, plots
 included): its median wall time and its CPU time (user + sys; on a loaded machine the wall time
 is mostly waiting).
@@ -129,6 +130,19 @@ def guided_classes(w: World, qp_budget: int):  # noqa: ANN201
     return g, wall, search_cpu, per_class
 
 
+def output_cpu(w: World, result) -> tuple[float, float]:  # noqa: ANN001
+    """CPU seconds of the command's plot (Pillow) and of serialising plan.json, in this process."""
+    from topocli.plots.trajectory import plot_trajectories
+    from topocli.runs import result_json
+
+    with tempfile.TemporaryDirectory() as tmp:
+        c0 = _cpu()
+        plot_trajectories(w, result, Path(tmp) / "plot.png")
+        c1 = _cpu()
+        result_json(result)
+        return c1 - c0, _cpu() - c1
+
+
 def _fmt(v: float | None, spec: str = ".4g") -> str:
     return "-" if v is None else format(v, spec)
 
@@ -202,13 +216,15 @@ def main() -> None:
         k = min(2 ** n, 32)
         cmd = whole_command(name, args.qp_budget, args.command_runs) if args.command_runs else (None, None)
         summary.append((name, n, k, len(g.trajectories), n_ok, h_ok if not args.no_homotopy else None,
-                        m_ok if name in miqp_scenes else None, t_all) + cmd)
+                        m_ok if name in miqp_scenes else None, t_all, sum(runs[name][3].values()))
+                       + output_cpu(w, g) + cmd)
     print()
     print(f"{'scene':10} {'n':>2} {'asked':>5} {'guided found':>12} {'verified':>8} {'homotopy ok':>11} "
-          f"{'miqp ok':>7} {'guided wall[s]':>14} {'command wall[s]':>15} {'command cpu[s]':>14}")
-    for name, n, k, found, ok, hok, mok, wall, cwall, ccpu in summary:
+          f"{'miqp ok':>7} {'guided wall[s]':>14} {'classes cpu[s]':>14} {'plot cpu[s]':>11} {'json cpu[s]':>11} "
+          f"{'command wall[s]':>15} {'command cpu[s]':>14}")
+    for name, n, k, found, ok, hok, mok, wall, ccls, cplot, cjson, cwall, ccpu in summary:
         print(f"{name:10} {n:2d} {k:5d} {found:12d} {ok:8d} {_fmt(hok, 'd'):>11} {_fmt(mok, 'd'):>7} {wall:14.2f} "
-              f"{_fmt(cwall, '.2f'):>15} {_fmt(ccpu, '.2f'):>14}")
+              f"{ccls:14.3f} {cplot:11.3f} {cjson:11.3f} {_fmt(cwall, '.2f'):>15} {_fmt(ccpu, '.2f'):>14}")
     if ratios:
         print(f"\nguided / miqp where SCIP proved optimality: {', '.join(f'{r:.3f}' for r in ratios)}")
 
