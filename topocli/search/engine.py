@@ -183,6 +183,14 @@ class FlatLetters:
 SMALL_SEARCH = 300_000
 
 
+def no_repeat_signatures(invariant: str, n: int) -> int:
+    """How many signatures cross none of ``n`` rays twice: 3^n H vectors (each component -1, 0
+    or 1), or ``sum_m n!/(n - m)! 2^m`` reduced words (m distinct rays, each crossed one way)."""
+    if invariant == "homology":
+        return 3 ** n
+    return sum(math.perm(n, m) * 2 ** m for m in range(n + 1))
+
+
 def numba_available() -> bool:
     """Whether the compiled engine can run (numba importable)."""
     try:
@@ -331,21 +339,15 @@ class AugmentedSearch:
     def expansion_bound(self) -> int | None:
         """An upper bound on the states this search can expand (None: none known).
 
-        Pruned: each vertex at most k times. Otherwise ``no_repeat`` bounds the signatures (no
-        ray twice): 3^n H vectors (each component -1, 0 or 1), or for reduced words
-        ``sum_m n!/(n - m)! 2^m`` (m distinct rays, each crossed one way); with a consistent
-        heuristic a state is expanded at most once.
+        Pruned: each vertex at most k times. Otherwise ``no_repeat`` bounds the signatures (see
+        :func:`no_repeat_signatures`); with a consistent heuristic a state is expanded at most once.
         """
         n_cells = self.graph.n_cells
         if self.pruning():
             return self.k * n_cells
         if not self.no_repeat or self.word_heuristic is not None:
             return None
-        n = self.graph.rays.n
-        if self.invariant == "homology":
-            return 3 ** n * n_cells
-        words = sum(math.perm(n, m) * 2 ** m for m in range(n + 1))
-        return words * n_cells
+        return no_repeat_signatures(self.invariant, self.graph.rays.n) * n_cells
 
     def heuristic_values(self) -> np.ndarray:
         """Admissible, consistent estimate of the cost to the nearest goal, per cell."""
