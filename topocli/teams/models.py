@@ -43,6 +43,8 @@ class RoundRecord(BaseModel):
 
     round: int
     workspace: tuple[float, float, float, float] = Field(..., description="xmin, ymin, xmax, ymax")
+    window: tuple[float, float, float, float] | None = Field(
+        None, description="the edge window of the workspace the round planned in (None: the whole workspace)")
     colour: str
     basket: str
     enclosed: list[str]

@@ -13,26 +13,51 @@ from collections.abc import Callable
 
 import numpy as np
 
-from topocli.teams.choice import choose_pair
-from topocli.teams.coarse_grid import build_coarse_grid, class_search
 from topocli.teams.frame import SIDES, Frame, side_of
 from topocli.teams.models import (SCHEMA, LeftObject, ObjectOutcome, RoundRecord, TeamOutcome, TeamsRequest,
                                   TeamsResult, TeamsStats, Totals)
-from topocli.teams.transport import (basket_slots, delta_to, mouth, polyline_length, pull_hits, taut_cable,
-                                     transport_paths)
+from topocli.teams.plan import Plan, Scene, plan_in
+from topocli.teams.transport import basket_slots, delta_to, mouth, polyline_length, transport_paths
 from topocli.teams.validate import check_teams_world
 from topocli.teams.verify import verify_teams
+from topocli.teams.windows import windows_for
 from topocli.teams.workspace import TeamSpec, objects_box, owners, team_workspaces
 from topocli.world.model import World
 
 
-#: Admissible pairs (best first) tried per team and round before the team passes the round: each
-#: try pulls the cable taut and tests its length and its pull-down sweep.
-TRIES = 12
+#: Edge objects whose windows a team tries per round when its whole workspace admits no plan.
+WINDOW_TARGETS = 4
 
 
 def _pts(a: np.ndarray) -> list[tuple[float, float]]:
     return [(round(float(x), 9) + 0.0, round(float(y), 9) + 0.0) for x, y in np.asarray(a).reshape(-1, 2)]
+
+
+def _plan_team(rect_f: tuple[float, float, float, float], scene: Scene, req: TeamsRequest, stats: TeamsStats,
+               targets: int) -> tuple[Plan | None, dict[int, str]]:
+    """The team's plan for this round: eq. 6.6.2's best over its whole workspace; failing that,
+    the best (eq. 6.6.2, then the order tried) over the edge windows of its first ``targets``
+    objects nearest the base edge. Also, per owned object (remaining index) not taken, why."""
+    def run(rect):
+        out = plan_in(rect, scene, req.classes)
+        stats.states_expanded += out.expanded
+        stats.classes_found += out.classes
+        stats.pairs_evaluated += out.evaluated
+        return out
+
+    whole = run(rect_f)
+    if whole.plan is not None:
+        return whole.plan, {}
+    why = dict(whole.why)
+    best: Plan | None = None
+    for w in windows_for(scene.owned, rect_f, scene.centres, scene.radii, req.clearance, req.margin, targets):
+        out = run(w.rect)
+        if out.plan is not None:
+            if best is None or out.plan.choice.efficiency > best.choice.efficiency + 1e-12:
+                best = out.plan
+        elif w.target in out.why:
+            why[w.target] = f"{why.get(w.target, '')}; in its edge window {out.why[w.target]}".lstrip("; ")
+    return best, ({} if best is not None else why)
 
 
 def team_specs(world: World, centres: np.ndarray, radii: np.ndarray, margin: float) -> list[TeamSpec]:
@@ -80,6 +105,8 @@ def solve(world: World, request: TeamsRequest | None = None,
     slots = {bid: basket_slots(baskets[bid].polygon, float(radii.max()) if n else 0.5, specs[k].frame)
              for k, t in enumerate(world.teams) for bid in t.baskets}
     used = {bid: 0 for bid in slots}
+    # A workspace narrower than this holds no disk with room for the cable on both sides.
+    min_side = 2.0 * (float(radii.max()) + req.clearance + req.margin) if n else 0.0
     final = centres.copy()
     where: list[str | None] = [None] * n
     robots = [np.array(t.robots, dtype=float) for t in world.teams]
@@ -88,7 +115,7 @@ def solve(world: World, request: TeamsRequest | None = None,
     sim_time = 0.0
     stop_reason = "done"
     last_owner = np.full(n, -1)
-    no_pair: set[int] = set()
+    last_why: dict[int, str] = {}
     rounds = 0
     for rnd in range(1, req.max_rounds + 2):
         rem = np.array([i for i in range(n) if where[i] is None], dtype=int)
@@ -98,52 +125,36 @@ def solve(world: World, request: TeamsRequest | None = None,
             stop_reason = "rounds"
             break
         t0, c0 = time.perf_counter(), time.process_time()
-        boxes = team_workspaces(centres[rem], radii[rem], specs, req.margin)
+        order = [(rnd - 1 + j) % len(specs) for j in range(len(specs))]
+        boxes = team_workspaces(centres[rem], radii[rem], specs, req.margin, order, min_side)
         own = owners(centres[rem], boxes)
         last_owner[:] = -1
         last_owner[rem] = own
-        no_pair = set()
-        plans = []
-        for k, (t, spec, rect) in enumerate(zip(world.teams, specs, boxes)):
-            mine = rem[own == k]
-            if rect is None or len(mine) == 0:
-                continue
-            fr = spec.frame
-            rect_f = fr.rect_to_frame(rect)
-            near = fr.to_frame(centres[rem])
-            reach = radii[rem] + req.clearance
-            close = ((near[:, 0] + reach > rect_f[0]) & (near[:, 0] - reach < rect_f[2])
-                     & (near[:, 1] + reach > rect_f[1]) & (near[:, 1] - reach < rect_f[3]))
-            grid = build_coarse_grid(rect_f, fr.to_frame(centres[mine]), near[close], radii[rem][close], req.clearance)
-            gl, gr = grid.goals
-            left, e1 = class_search(grid, grid.start, gl, req.classes)
-            right, e2 = class_search(grid, grid.start, gr, req.classes)
-            stats.states_expanded += e1 + e2
-            stats.classes_found += len(left) + len(right)
-            delta = {"red": delta_to(rect, baskets[t.baskets[0]].polygon),
-                     "blue": delta_to(rect, baskets[t.baskets[1]].polygon)}
-            capacity = {c: len(slots[bid]) - used[bid] for c, bid in zip(("red", "blue"), t.baskets)}
-            # The cable's length is checked on the taut cable below, not on the grid paths.
-            ranked, evaluated = choose_pair(left, right, [kinds[i] for i in mine], delta, capacity, math.inf)
-            stats.pairs_evaluated += evaluated
-            index = {int(o): j for j, o in enumerate(rem)}
-            owned = np.isin(rem, mine)
-            choice, cable = None, None
-            # The best TRIES pairs, then the best TRIES whose loose cable already fits (taut <= loose).
-            fits = [c for c in ranked[TRIES:] if left[c.a].cost + right[c.b].cost <= t.cable_length]
-            for c in ranked[:TRIES] + fits[:TRIES]:
-                loose = np.vstack([grid.centres(left[c.a].cells)[::-1], grid.centres(right[c.b].cells)[1:]])
-                # Only owned objects' rays meet the workspace (the others' rays point away from it).
-                taut = taut_cable(loose, near[owned], near[close], radii[rem][close], req.clearance)
-                if polyline_length(taut) <= t.cable_length and not pull_hits(
-                        taut, near, radii[rem], {index[int(mine[i])] for i in c.enclosed}):
-                    choice, cable = c, taut
-                    break
-            if choice is None:
-                no_pair.update(int(i) for i in mine)
-                continue
-            plans.append((k, rect, grid, left[choice.a], right[choice.b], choice, [int(mine[i]) for i in choice.enclosed],
-                          delta[choice.colour], cable))
+        plans: list = []
+        # Every team tries its workspace and the windows of its first WINDOW_TARGETS edge objects;
+        # a round in which no team found a plan is tried again with the windows of every object
+        # (this also gives each object left its own reason).
+        for targets in (WINDOW_TARGETS, len(rem)):
+            last_why = {}
+            for k, (t, spec, rect) in enumerate(zip(world.teams, specs, boxes)):
+                if rect is None or not (own == k).any():
+                    continue
+                fr = spec.frame
+                rect_f = fr.rect_to_frame(rect)
+                delta = {"red": delta_to(rect, baskets[t.baskets[0]].polygon),
+                         "blue": delta_to(rect, baskets[t.baskets[1]].polygon)}
+                scene = Scene(centres=fr.to_frame(centres[rem]), radii=radii[rem], kinds=[kinds[i] for i in rem],
+                              owned=np.flatnonzero(own == k), cable_length=t.cable_length, clearance=req.clearance,
+                              delta=delta,
+                              capacity={c: len(slots[bid]) - used[bid] for c, bid in zip(("red", "blue"), t.baskets)})
+                plan, why = _plan_team(rect_f, scene, req, stats, targets)
+                for j, text in why.items():
+                    last_why[int(rem[j])] = f"in team {t.id!r}'s workspace, but {text}"
+                if plan is None:
+                    continue
+                plans.append((k, rect, plan, [int(rem[j]) for j in plan.objects], delta[plan.choice.colour]))
+            if plans:
+                break
         stats.round_planning_seconds.append(time.perf_counter() - t0)
         stats.round_planning_cpu_seconds.append(time.process_time() - c0)
         if not plans:
@@ -151,7 +162,8 @@ def solve(world: World, request: TeamsRequest | None = None,
             break
         rounds = rnd
         longest = 0.0
-        for k, rect, grid, pl, pr, choice, objs, delta, cable in plans:
+        for k, rect, plan, objs, delta in plans:
+            grid, pl, pr, choice, cable = plan.grid, plan.left, plan.right, plan.choice, plan.cable
             t = world.teams[k]
             fr = specs[k].frame
             bid = t.baskets[0] if choice.colour == "red" else t.baskets[1]
@@ -171,7 +183,9 @@ def solve(world: World, request: TeamsRequest | None = None,
             longest = max(longest, t_round)
             robots[k] = fr.to_world(np.array([m_l, m_r]))
             history[k].append(RoundRecord(
-                round=rnd, workspace=tuple(round(v, 9) + 0.0 for v in rect), colour=choice.colour, basket=bid,
+                round=rnd, workspace=tuple(round(v, 9) + 0.0 for v in rect),
+                window=None if plan.rect == rect_f else tuple(round(v, 9) + 0.0 for v in fr.rect_to_world(plan.rect)),
+                colour=choice.colour, basket=bid,
                 enclosed=[obs[i].id for i in objs], cost_left=round(pl.cost, 9), cost_right=round(pr.cost, 9),
                 delta=round(delta, 9), efficiency=round(choice.efficiency, 9), left_path=_pts(fr.to_world(lf)),
                 right_path=_pts(fr.to_world(rf)), cable=_pts(fr.to_world(cable)), transit=[_pts(p) for p in transit],
@@ -190,12 +204,7 @@ def solve(world: World, request: TeamsRequest | None = None,
         elif last_owner[i] < 0:
             why = "in no team's workspace (6.6.1) when no team could take an object any more"
         else:
-            team = world.teams[int(last_owner[i])].id
-            full = [bid for bid in world.teams[int(last_owner[i])].baskets
-                    if baskets[bid].kind == kinds[i] and used[bid] >= len(slots[bid])]
-            why = (f"in team {team!r}'s workspace, but its {kinds[i]} basket {full[0]!r} is full" if full else
-                   f"in team {team!r}'s workspace, but no embedded one-colour pair among the {req.classes} "
-                   f"classes per robot encloses it (raise --classes)")
+            why = last_why[i]
         left_objs.append(LeftObject(id=obs[i].id, kind=kinds[i], reason=why))
     kind_of = {ob.id: str(ob.kind) for ob in obs}
     teams_out = []

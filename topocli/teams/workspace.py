@@ -5,9 +5,11 @@ In a team's frame (its baskets below, see ``frame``) its workspace is the box
 ``[x_j, x_j + l_x] x [y_b, y_b + l_y]`` with ``sqrt(2) l <= L_j`` (so the robots are never
 farther apart than the cable is long), ``y_b`` the bottom of W and ``x_j`` from the leftmost
 object of the band ``y_b <= y <= y_b + l`` (less the margin; a second team on the same side
-starts right of the first); l_x and l_y are then reduced to the objects inside plus the margin. Workspaces of different teams are then shrunk until no two overlap:
-each overlap is removed by the cut that loses the least area, never moving a team's base side
-(the one facing its baskets).
+starts right of the first); l_x and l_y are then reduced to the objects inside plus the margin.
+Workspaces of different teams are then cut until no two overlap: in a priority order that
+rotates every round, each is cut free of those placed before it by the cut that loses the least
+area, never moving its base side (the one facing its baskets); one that would become a sliver
+(a side under ``min_side``) sits the round out.
 """
 
 from __future__ import annotations
@@ -80,32 +82,42 @@ def _cuts(a: Rect, b: Rect, base: int) -> list[tuple[float, int, Rect]]:
     return out
 
 
-def separate_boxes(boxes: list[Rect | None], bases: list[int]) -> list[Rect | None]:
-    """Shrink boxes until no two overlap (each overlap removed by the cheapest cut of either box;
-    a box that cannot be cut free is dropped: None)."""
-    boxes = list(boxes)
-    for _ in range(4 * len(boxes) ** 2 + 1):
-        changed = False
-        for i in range(len(boxes)):
-            for j in range(i + 1, len(boxes)):
-                a, b = boxes[i], boxes[j]
-                if a is None or b is None or overlap_area(a, b) == 0.0:
-                    continue
-                options = [(lost, 0, side, r) for lost, side, r in _cuts(a, b, bases[i])]
-                options += [(lost, 1, side, r) for lost, side, r in _cuts(b, a, bases[j])]
-                if not options:
-                    boxes[j] = None
-                else:
-                    _, which, _, r = min(options)
-                    boxes[i if which == 0 else j] = r
-                changed = True
-        if not changed:
-            return boxes
-    raise RuntimeError("workspace separation did not settle")  # a bug: each cut removes an overlap
+def fit_box(rect: Rect, placed: list[Rect], base: int, min_side: float) -> Rect | None:
+    """``rect`` cut free of every box in ``placed`` (each overlap removed by the cut of ``rect``
+    that loses the least area, never its base side), or None when that leaves a side shorter
+    than ``min_side`` (a sliver no cable could work in)."""
+    for _ in range(4 * len(placed) + 1):
+        clash = next((p for p in placed if overlap_area(rect, p) > 0.0), None)
+        if clash is None:
+            return rect
+        options = [(lost, side, r) for lost, side, r in _cuts(rect, clash, base)
+                   if min(r[2] - r[0], r[3] - r[1]) >= min_side]
+        if not options:
+            return None
+        rect = min(options)[2]
+    raise RuntimeError("workspace fitting did not settle")  # a bug: each cut removes an overlap
 
 
-def team_workspaces(centres: np.ndarray, radii: np.ndarray, teams: list[TeamSpec], margin: float
-                    ) -> list[Rect | None]:
+def separate_boxes(boxes: list[Rect | None], bases: list[int], order: list[int] | None = None,
+                   min_side: float = 0.0) -> list[Rect | None]:
+    """Boxes cut until no two overlap: in ``order`` (default: as given) each box is cut free of
+    those placed before it (``fit_box``); a box that cannot keep both sides >= ``min_side`` is
+    dropped (None) for this round. ``solve`` rotates the order every round, so the team that
+    yields a contested corner changes from round to round."""
+    out: list[Rect | None] = [None] * len(boxes)
+    placed: list[Rect] = []
+    for i in (order if order is not None else range(len(boxes))):
+        if boxes[i] is None:
+            continue
+        fitted = fit_box(boxes[i], placed, bases[i], min_side)  # type: ignore[arg-type]
+        if fitted is not None:
+            out[i] = fitted
+            placed.append(fitted)
+    return out
+
+
+def team_workspaces(centres: np.ndarray, radii: np.ndarray, teams: list[TeamSpec], margin: float,
+                    order: list[int] | None = None, min_side: float = 0.0) -> list[Rect | None]:
     """The 6.6.1 workspace of every team in world coordinates (None: nothing in its band).
 
     Parameters
@@ -116,6 +128,8 @@ def team_workspaces(centres: np.ndarray, radii: np.ndarray, teams: list[TeamSpec
         The teams, in the world's order.
     margin
         delta.
+    order, min_side
+        The order in which overlaps are cut (``separate_boxes``) and the shortest side kept.
     """
     if len(centres) == 0:
         return [None] * len(teams)
@@ -147,7 +161,7 @@ def team_workspaces(centres: np.ndarray, radii: np.ndarray, teams: list[TeamSpec
             top = min(top, float((fc[held, 1] + radii[held]).max()) + margin)
             boxes[k] = frame.rect_to_world((x0, fb[1], x1, top))
             edge = x1
-    return separate_boxes(boxes, [_base_side(t.frame) for t in teams])
+    return separate_boxes(boxes, [_base_side(t.frame) for t in teams], order, min_side)
 
 
 def owners(centres: np.ndarray, boxes: list[Rect | None]) -> np.ndarray:
