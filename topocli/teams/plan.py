@@ -62,7 +62,7 @@ class Scene:
     capacity: dict[str, int]
 
 
-def plan_in(rect: Rect, scene: Scene, classes: int, search=class_search) -> Outcome:
+def plan_in(rect: Rect, scene: Scene, classes: int, rect_is_window: bool = False, search=class_search) -> Outcome:
     """Plan one manipulation in ``rect`` (frame) over the owned objects whose centres lie in it.
 
     Parameters
@@ -73,6 +73,8 @@ def plan_in(rect: Rect, scene: Scene, classes: int, search=class_search) -> Outc
         The round's objects and the team's cable, baskets and clearance.
     classes
         k: classes searched per robot.
+    rect_is_window
+        ``rect`` is an edge window (``windows``): no object lies below it.
     search
         The class search (``coarse_grid.class_search`` or its compiled twin).
     """
@@ -100,13 +102,29 @@ def plan_in(rect: Rect, scene: Scene, classes: int, search=class_search) -> Outc
     ranked, out.evaluated = choose_pair(left, right, kinds, scene.delta, scene.capacity, np.inf)
     shortest: dict[int, float] = {}
     caught: dict[int, str] = {}
-    owned_all = scene.owned
+    # Only owned objects' rays meet the workspace (the others' rays point away from it); in a
+    # window, only those of the objects inside it (nothing lies below a window).
+    rays = c[mine] if rect_is_window else c[scene.owned]
+    # A lower bound on the taut cable of a pair enclosing object j: the cable runs from g_l to
+    # g_r across j's ray above the disk, so it is at least as long as the way through the top
+    # of the disk. Pairs whose bound exceeds the cable are not pulled taut at all.
+    a_pt, b_pt = np.asarray(grid.centre(gl)), np.asarray(grid.centre(gr))
+    tops = c[mine] + np.array([0.0, 1.0]) * r[mine, None]
+    bound = np.hypot(*(tops - a_pt).T) + np.hypot(*(tops - b_pt).T)
+    plausible = []
+    for ch in ranked:
+        need = float(bound[list(ch.enclosed)].max())
+        if need > scene.cable_length:
+            for j in ch.enclosed:
+                o = int(mine[j])
+                shortest[o] = min(shortest.get(o, np.inf), need)
+        else:
+            plausible.append(ch)
     # The best TRIES pairs, then the best TRIES whose loose cable already fits (taut <= loose).
-    fits = [ch for ch in ranked[TRIES:] if left[ch.a].cost + right[ch.b].cost <= scene.cable_length]
-    for ch in ranked[:TRIES] + fits[:TRIES]:
+    fits = [ch for ch in plausible[TRIES:] if left[ch.a].cost + right[ch.b].cost <= scene.cable_length]
+    for ch in plausible[:TRIES] + fits[:TRIES]:
         loose = np.vstack([grid.centres(left[ch.a].cells)[::-1], grid.centres(right[ch.b].cells)[1:]])
-        # Only owned objects' rays meet the workspace (the others' rays point away from it).
-        taut = taut_cable(loose, c[owned_all], c[close], r[close], scene.clearance)
+        taut = taut_cable(loose, rays, c[close], r[close], scene.clearance)
         objs = [int(mine[j]) for j in ch.enclosed]
         length = polyline_length(taut)
         if length > scene.cable_length:
@@ -126,7 +144,7 @@ def plan_in(rect: Rect, scene: Scene, classes: int, search=class_search) -> Outc
         if scene.kinds[i] in full:
             out.why[i] = f"its {scene.kinds[i]} basket is full"
         elif i in shortest:
-            out.why[i] = (f"the shortest taut cable enclosing it needs {shortest[i]:.2f} m of the team's "
+            out.why[i] = (f"a cable enclosing it needs at least {shortest[i]:.2f} m of the team's "
                           f"{scene.cable_length:g} m")
         elif i in caught:
             out.why[i] = caught[i]

@@ -38,8 +38,8 @@ def _plan_team(rect_f: tuple[float, float, float, float], scene: Scene, req: Tea
     """The team's plan for this round: eq. 6.6.2's best over its whole workspace; failing that,
     the best (eq. 6.6.2, then the order tried) over the edge windows of its first ``targets``
     objects nearest the base edge. Also, per owned object (remaining index) not taken, why."""
-    def run(rect):
-        out = plan_in(rect, scene, req.classes)
+    def run(rect, window=False):
+        out = plan_in(rect, scene, req.classes, window)
         stats.states_expanded += out.expanded
         stats.classes_found += out.classes
         stats.pairs_evaluated += out.evaluated
@@ -51,7 +51,7 @@ def _plan_team(rect_f: tuple[float, float, float, float], scene: Scene, req: Tea
     why = dict(whole.why)
     best: Plan | None = None
     for w in windows_for(scene.owned, rect_f, scene.centres, scene.radii, req.clearance, req.margin, targets):
-        out = run(w.rect)
+        out = run(w.rect, True)
         if out.plan is not None:
             if best is None or out.plan.choice.efficiency > best.choice.efficiency + 1e-12:
                 best = out.plan
