@@ -55,6 +55,8 @@ class CoarseGrid:
     refs: np.ndarray
     blocked: np.ndarray
     step: list[list[tuple[int, float, int]]] = field(default_factory=list)
+    #: ``rays[v][j]``: the rays (index, +1 rightwards / -1 leftwards) move ``step[v][j]`` crosses.
+    rays: list[list[tuple[tuple[int, int], ...]]] = field(default_factory=list)
 
     @property
     def nc(self) -> int:
@@ -152,18 +154,17 @@ def build_coarse_grid(rect: tuple[float, float, float, float], refs: np.ndarray,
         if k < len(xs) and xs[k] == zx:
             on_line.setdefault(k, []).append(i)
     # Moves: right (c -> c+1) and up (r -> r+1), each added both ways.
-    src, dst, delta = [], [], []
+    src, dst, delta, crossed = [], [], [], []
     for r in range(nr):
         for c in range(nc):
             v = r * nc + c
             if c + 1 < nc:
-                code = 0
-                for i in on_line.get(c + 1, ()):
-                    if refs[i, 1] <= ys[r]:  # the row lies above zeta_i: the move crosses its ray
-                        code += 1 << (BITS * i)
-                src.append(v), dst.append(v + 1), delta.append(code)
+                # the rows above zeta_i: the move crosses its ray
+                rays = tuple(i for i in on_line.get(c + 1, ()) if refs[i, 1] <= ys[r])
+                src.append(v), dst.append(v + 1), delta.append(sum(1 << (BITS * i) for i in rays))
+                crossed.append(rays)
             if r + 1 < nr:
-                src.append(v), dst.append(v + nc), delta.append(0)
+                src.append(v), dst.append(v + nc), delta.append(0), crossed.append(())
     src_a, dst_a = np.asarray(src, dtype=int), np.asarray(dst, dtype=int)
     if len(src_a) == 0:
         return grid
@@ -172,10 +173,13 @@ def build_coarse_grid(rect: tuple[float, float, float, float], refs: np.ndarray,
         dist = _segment_distances(cent[src_a], cent[dst_a], disks)
         ok &= ~(dist < reach[None, :]).any(axis=1)
     cost = np.hypot(*(cent[dst_a] - cent[src_a]).T)
-    for a, b, w, d, good in zip(src_a.tolist(), dst_a.tolist(), cost.tolist(), delta, ok.tolist()):
+    grid.rays = [[] for _ in range(nc * nr)]
+    for a, b, w, d, rays, good in zip(src_a.tolist(), dst_a.tolist(), cost.tolist(), delta, crossed, ok.tolist()):
         if good:
             grid.step[a].append((b, w, d))
             grid.step[b].append((a, w, -d))
+            grid.rays[a].append(tuple((i, 1) for i in rays))
+            grid.rays[b].append(tuple((i, -1) for i in rays))
     return grid
 
 
@@ -189,17 +193,22 @@ class PathClass:
     crossings: tuple[int, ...] = ()  # times the path crosses each ray, either way
 
 
+def path_letters(grid: CoarseGrid, cells: list[int]) -> tuple[tuple[int, ...], tuple[int, ...]]:
+    """The H vector of the path through ``cells`` and how often it crosses each ray (either
+    way), from the rays of its moves."""
+    n = len(grid.refs)
+    h, count = [0] * n, [0] * n
+    for a, b in zip(cells[:-1], cells[1:]):
+        j = next(j for j, (w, _, _) in enumerate(grid.step[a]) if w == b)
+        for i, sgn in grid.rays[a][j]:
+            h[i] += sgn
+            count[i] += 1
+    return tuple(h), tuple(count)
+
+
 def _crossings(grid: CoarseGrid, cells: list[int]) -> tuple[int, ...]:
     """How often the path through ``cells`` crosses each ray, in either direction."""
-    zero = grid.code_zero()
-    n = len(grid.refs)
-    count = [0] * n
-    for a, b in zip(cells[:-1], cells[1:]):
-        d = next(d for w, _, d in grid.step[a] if w == b)
-        if d:
-            for i, v in enumerate(decode(zero + d, n)):
-                count[i] += abs(v)
-    return tuple(count)
+    return path_letters(grid, cells)[1]
 
 
 def class_search(grid: CoarseGrid, start: int, goal: int, k: int) -> tuple[list[PathClass], int]:

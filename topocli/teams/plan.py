@@ -13,7 +13,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from topocli.teams.choice import Choice, choose_pair
-from topocli.teams.coarse_grid import CoarseGrid, PathClass, build_coarse_grid, class_search
+from topocli.teams.coarse_grid import CoarseGrid, PathClass, build_coarse_grid
+from topocli.teams.fast_search import class_search_compiled
 from topocli.teams.transport import polyline_length, pull_hits, taut_cable
 
 #: Admissible pairs (best first) tried per box before giving up on it: each try pulls the cable
@@ -62,7 +63,8 @@ class Scene:
     capacity: dict[str, int]
 
 
-def plan_in(rect: Rect, scene: Scene, classes: int, rect_is_window: bool = False, search=class_search) -> Outcome:
+def plan_in(rect: Rect, scene: Scene, classes: int, rect_is_window: bool = False,
+            search=class_search_compiled) -> Outcome:
     """Plan one manipulation in ``rect`` (frame) over the owned objects whose centres lie in it.
 
     Parameters
@@ -76,7 +78,8 @@ def plan_in(rect: Rect, scene: Scene, classes: int, rect_is_window: bool = False
     rect_is_window
         ``rect`` is an edge window (``windows``): no object lies below it.
     search
-        The class search (``coarse_grid.class_search`` or its compiled twin).
+        The class search: the compiled ``fast_search.class_search_compiled`` or its Python
+        reference ``coarse_grid.class_search`` (the same classes).
     """
     c, r = scene.centres, scene.radii
     x0, y0, x1, y1 = rect
