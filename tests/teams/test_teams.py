@@ -202,3 +202,72 @@ def test_dynamics_carry_a_sample_transport():
     out = simulate_round(world, result, "south", 1)
     assert out["finished"] and out["carried_out"] == out["enclosed"] >= 1
     assert out["others_moved"] == []
+
+
+def test_compiled_class_search_equals_the_python_reference():
+    from topocli.teams.fast_search import class_search_compiled
+
+    rng = np.random.default_rng(5)
+    for m in (3, 25, 70):
+        side = 4.0 * math.ceil(math.sqrt(m))
+        refs = rng.uniform(1.0, side - 1.0, (m, 2))
+        grid = build_coarse_grid((0.0, 0.0, side, side), refs, refs, np.full(m, 0.3), 0.1)
+        for goal in grid.goals:
+            py, e_py = class_search(grid, grid.start, goal, 30)
+            nb, e_nb = class_search_compiled(grid, grid.start, goal, 30)
+            assert e_py == e_nb and len(py) == len(nb) >= 3
+            assert [(c.cost, c.h, c.cells, c.crossings) for c in py] == [(c.cost, c.h, c.cells, c.crossings) for c in nb]
+
+
+def test_rotating_priority_drops_slivers_and_changes_who_yields():
+    from topocli.teams.workspace import separate_boxes
+
+    a, b = (0.0, 0.0, 10.0, 10.0), (8.0, 0.0, 18.0, 10.0)  # both bottom teams (base side 1)
+    first = separate_boxes([a, b], [1, 1], order=[0, 1])
+    second = separate_boxes([a, b], [1, 1], order=[1, 0])
+    assert first == [a, (10.0, 0.0, 18.0, 10.0)] and second == [(0.0, 0.0, 8.0, 10.0), b]
+    # a cut that leaves a side under min_side: the box sits the round out
+    c = (9.0, 0.0, 11.0, 10.0)
+    assert separate_boxes([a, c], [1, 1], order=[0, 1], min_side=2.8) == [a, None]
+
+
+def test_edge_window_reaches_an_object_behind_the_other_colour():
+    """A red disk deep in a column, with blue ones on both sides of the lane to it: the whole
+    workspace's corners are too far apart for the cable, the edge window (6.6.1 reduced to the
+    objects nearest the robots) takes it."""
+    from topocli.teams.windows import edge_targets, window_around
+
+    c = np.array([[10.0, 1.5], [6.0, 1.5], [14.0, 1.5], [10.0, 6.0]])
+    r = np.full(4, 0.3)
+    ws = (0.0, 0.0, 20.0, 14.0)
+    assert edge_targets(np.arange(4), c, r)[0] == 1  # lowest disk first, ties by x
+    w = window_around(3, ws, c, r, 0.1, 1.0, 1.0, 1.0)
+    assert w is not None and w[0] < 10.0 < w[2] and w[3] > 6.0
+    # the window's bottom lies below the lowest disk meeting its strip (R at y 1.5 is in it)
+    assert math.isclose(w[1], 1.5 - 0.4 - 0.5)
+
+
+def test_eight_teams_deliver_every_object():
+    """100 objects, 8 teams (two per side): the old rule (symmetric cuts into slivers, no edge
+    windows) stalled with 72 of 100 delivered."""
+    from topocli.teams.scenes import teams_scene
+
+    world = World.model_validate(teams_scene(100, 8, 1, radius=0.3))
+    result = solve(world)
+    assert result.status == "complete" and result.verification.passed
+    assert result.totals.delivered == 100 and result.totals.wrong_colour == 0
+    assert any(r.window is not None for t in result.teams for r in t.history)
+
+
+def test_a_full_basket_is_the_reason_an_object_is_left():
+    data = yaml.safe_load(SMALL.read_text())
+    data["baskets"][0]["polygon"] = [[-1.0, -9.0], [0.0, -9.0], [0.0, -8.0], [-1.0, -8.0]]  # room for one disk
+    result = solve(World.model_validate(data))
+    assert result.status == "stalled" and result.verification.passed
+    left = {o.id: o.reason for o in result.left}
+    # two reds find their basket full; B3 sits behind R2, which a pull to the blue basket would drag
+    assert set(left) == {"R2", "R3", "B3"}, left
+    assert "red basket is full" in left["R2"] and "red basket is full" in left["R3"]
+    assert "would drag R2 with it" in left["B3"] and "full" not in left["B3"]
+    assert sum(o.basket == "red_bin" for o in result.objects) == 1
+    assert sum(o.basket == "blue_bin" for o in result.objects) == 2

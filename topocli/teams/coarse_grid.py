@@ -27,6 +27,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from topocli.teams.fast_grid import FRACTIONS, cell_points, segments_clear
+
 BITS = 8
 OFFSET = 1 << (BITS - 1)
 MASK = (1 << BITS) - 1
@@ -95,16 +97,6 @@ class CoarseGrid:
         return encode([0] * len(self.refs))
 
 
-def _segment_distances(p: np.ndarray, q: np.ndarray, c: np.ndarray) -> np.ndarray:
-    """Distance from each segment p_k q_k to each point c_i: (segments, points)."""
-    d = q - p
-    L2 = np.maximum((d * d).sum(axis=1), 1e-300)
-    w = c[None, :, :] - p[:, None, :]
-    t = np.clip((w * d[:, None, :]).sum(axis=2) / L2[:, None], 0.0, 1.0)
-    near = p[:, None, :] + t[..., None] * d[:, None, :]
-    return np.hypot(near[..., 0] - c[None, :, 0], near[..., 1] - c[None, :, 1])
-
-
 def build_coarse_grid(rect: tuple[float, float, float, float], refs: np.ndarray, disks: np.ndarray,
                       radii: np.ndarray, clearance: float) -> CoarseGrid:
     """The coarse grid of ``rect`` (frame coordinates) for the owned reference points ``refs``.
@@ -132,17 +124,9 @@ def build_coarse_grid(rect: tuple[float, float, float, float], refs: np.ndarray,
     reach = np.asarray(radii, dtype=float) + clearance
     if len(disks):
         W, H = np.meshgrid(np.diff(xs), np.diff(ys))
-        frac = np.linspace(-0.4, 0.4, 5)
-        best_gap = np.full(len(cent), -np.inf)
-        best = cent.copy()
-        for fx in frac:  # the 25 candidate points of every cell at once
-            for fy in frac:
-                cand = cent + np.stack([W.ravel() * fx, H.ravel() * fy], axis=1)
-                gap = (np.hypot(cand[:, None, 0] - disks[None, :, 0], cand[:, None, 1] - disks[None, :, 1])
-                       - reach[None, :]).min(axis=1)
-                better = gap > best_gap + 1e-12
-                best[better], best_gap[better] = cand[better], gap[better]
-        cent = best
+        px, py, best_gap = cell_points(cent[:, 0].copy(), cent[:, 1].copy(), W.ravel().copy(), H.ravel().copy(),
+                                       disks, reach, FRACTIONS)
+        cent = np.stack([px, py], axis=1)
         blocked = best_gap < 0
     else:
         blocked = np.zeros(len(cent), dtype=bool)
@@ -170,8 +154,7 @@ def build_coarse_grid(rect: tuple[float, float, float, float], refs: np.ndarray,
         return grid
     ok = ~(blocked[src_a] | blocked[dst_a])
     if len(disks):
-        dist = _segment_distances(cent[src_a], cent[dst_a], disks)
-        ok &= ~(dist < reach[None, :]).any(axis=1)
+        ok &= segments_clear(cent[src_a], cent[dst_a], disks, reach)
     cost = np.hypot(*(cent[dst_a] - cent[src_a]).T)
     grid.rays = [[] for _ in range(nc * nr)]
     for a, b, w, d, rays, good in zip(src_a.tolist(), dst_a.tolist(), cost.tolist(), delta, crossed, ok.tolist()):

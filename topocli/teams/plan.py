@@ -15,7 +15,7 @@ import numpy as np
 from topocli.teams.choice import Choice, choose_pair
 from topocli.teams.coarse_grid import CoarseGrid, PathClass, build_coarse_grid
 from topocli.teams.fast_search import class_search_compiled
-from topocli.teams.transport import polyline_length, pull_hits, taut_cable
+from topocli.teams.transport import cable_shapes, polyline_length, pull_catches, taut_cable
 
 #: Admissible pairs (best first) tried per box before giving up on it: each try pulls the cable
 #: taut and tests its length and its pull-down sweep.
@@ -56,6 +56,7 @@ class Scene:
     centres: np.ndarray  # (n, 2) frame
     radii: np.ndarray
     kinds: list[str]
+    ids: list[str]
     owned: np.ndarray  # indices of the objects this team owns this round
     cable_length: float
     clearance: float
@@ -123,21 +124,23 @@ def plan_in(rect: Rect, scene: Scene, classes: int, rect_is_window: bool = False
                 shortest[o] = min(shortest.get(o, np.inf), need)
         else:
             plausible.append(ch)
+    shapes = cable_shapes(c[close], r[close], scene.clearance) if plausible else []
     # The best TRIES pairs, then the best TRIES whose loose cable already fits (taut <= loose).
     fits = [ch for ch in plausible[TRIES:] if left[ch.a].cost + right[ch.b].cost <= scene.cable_length]
     for ch in plausible[:TRIES] + fits[:TRIES]:
         loose = np.vstack([grid.centres(left[ch.a].cells)[::-1], grid.centres(right[ch.b].cells)[1:]])
-        taut = taut_cable(loose, rays, c[close], r[close], scene.clearance)
+        taut = taut_cable(loose, rays, shapes)
         objs = [int(mine[j]) for j in ch.enclosed]
         length = polyline_length(taut)
         if length > scene.cable_length:
             for o in objs:
                 shortest[o] = min(shortest.get(o, np.inf), length)
             continue
-        hit = pull_hits(taut, c, r, set(objs))
+        hit = pull_catches(taut, c, r, set(objs))
         if hit:
+            names = ", ".join(sorted(scene.ids[j] for j in hit))
             for o in objs:
-                caught.setdefault(o, "pulling the cable down would drag other disks with it")
+                caught.setdefault(o, f"pulling the cable down would drag {names} with it")
             continue
         out.plan = Plan(rect=rect, grid=grid, left=left[ch.a], right=right[ch.b], choice=ch, objects=objs, cable=taut)
         return out

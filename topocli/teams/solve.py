@@ -48,16 +48,21 @@ def _plan_team(rect_f: tuple[float, float, float, float], scene: Scene, req: Tea
     whole = run(rect_f)
     if whole.plan is not None:
         return whole.plan, {}
-    why = dict(whole.why)
+    in_windows: dict[int, list[str]] = {}
     best: Plan | None = None
     for w in windows_for(scene.owned, rect_f, scene.centres, scene.radii, req.clearance, req.margin, targets):
         out = run(w.rect, True)
         if out.plan is not None:
             if best is None or out.plan.choice.efficiency > best.choice.efficiency + 1e-12:
                 best = out.plan
-        elif w.target in out.why:
-            why[w.target] = f"{why.get(w.target, '')}; in its edge window {out.why[w.target]}".lstrip("; ")
-    return best, ({} if best is not None else why)
+        elif w.target in out.why and out.why[w.target] not in in_windows.setdefault(w.target, []):
+            in_windows[w.target].append(out.why[w.target])
+    if best is not None:
+        return best, {}
+    why = dict(whole.why)
+    for j, texts in in_windows.items():
+        why[j] = f"{why[j]}; in its edge windows: {'; '.join(texts)}" if j in why else f"in its edge windows: {'; '.join(texts)}"
+    return None, why
 
 
 def team_specs(world: World, centres: np.ndarray, radii: np.ndarray, margin: float) -> list[TeamSpec]:
@@ -144,6 +149,7 @@ def solve(world: World, request: TeamsRequest | None = None,
                 delta = {"red": delta_to(rect, baskets[t.baskets[0]].polygon),
                          "blue": delta_to(rect, baskets[t.baskets[1]].polygon)}
                 scene = Scene(centres=fr.to_frame(centres[rem]), radii=radii[rem], kinds=[kinds[i] for i in rem],
+                              ids=[obs[i].id for i in rem],
                               owned=np.flatnonzero(own == k), cable_length=t.cable_length, clearance=req.clearance,
                               delta=delta,
                               capacity={c: len(slots[bid]) - used[bid] for c, bid in zip(("red", "blue"), t.baskets)})

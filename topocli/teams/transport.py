@@ -80,15 +80,15 @@ def transport_paths(g_left: np.ndarray, g_right: np.ndarray, lane_y: float, m_le
     return left, right
 
 
-def pull_hits(cable: np.ndarray, centres: np.ndarray, radii: np.ndarray, carried: set[int]) -> bool:
-    """Whether pulling the cable (frame coordinates) straight down (-y) would catch a disk it does
-    not carry. Each segment p q sweeps the region below it within its x-range; a disk meets that
-    region when its centre lies in it, or it comes within its radius of the segment or of the
-    vertical rays down from p and q."""
+def pull_catches(cable: np.ndarray, centres: np.ndarray, radii: np.ndarray, carried: set[int]) -> list[int]:
+    """The disks (indices) not in ``carried`` that pulling the cable (frame coordinates) straight
+    down (-y) would catch. Each segment p q sweeps the region below it within its x-range; a disk
+    meets that region when its centre lies in it, or it comes within its radius of the segment or
+    of the vertical rays down from p and q."""
     p, q = cable[:-1], cable[1:]
     keep = np.array([i not in carried for i in range(len(centres))], dtype=bool)
     if not keep.any() or len(p) == 0:
-        return False
+        return []
     c, r = centres[keep], radii[keep]
     lo, hi = np.minimum(p[:, 0], q[:, 0]), np.maximum(p[:, 0], q[:, 0])
     cx, cy = c[:, 0:1], c[:, 1:2]  # (objects, 1) against (segments,)
@@ -107,18 +107,22 @@ def pull_hits(cable: np.ndarray, centres: np.ndarray, radii: np.ndarray, carried
         return np.where(below, np.abs(cx - e[:, 0]), np.hypot(cx - e[:, 0], cy - e[:, 1]))
 
     near = (seg < r[:, None]) | (ray(p) < r[:, None]) | (ray(q) < r[:, None])
-    return bool((inside | near).any())
+    return np.flatnonzero(keep)[(inside | near).any(axis=1)].tolist()
 
 
-def taut_cable(loose: np.ndarray, refs: np.ndarray, centres: np.ndarray, radii: np.ndarray,
-               clearance: float) -> np.ndarray:
+def cable_shapes(centres: np.ndarray, radii: np.ndarray, clearance: float) -> list:
+    """The disks the taut cable keeps clear of: grown by half the ``clearance`` (built once per
+    box and shared by every pair tried in it)."""
+    return [Point(c).buffer(r + clearance * 0.5, 16) for c, r in zip(centres, radii)]
+
+
+def taut_cable(loose: np.ndarray, refs: np.ndarray, shapes: list) -> np.ndarray:
     """The cable as it lies when the robots reach g_l, g_r: the loose curve -tau_l ⊔ tau_r pulled
     tight in its homotopy class among the rays of ``refs`` (greedy signature-keeping shortcuts of
-    ``separate.tighten``) clear of the disks grown by half the ``clearance``; the loose curve
-    itself when two reference points share a ray line."""
+    ``separate.tighten``) clear of ``shapes`` (``cable_shapes``); the loose curve itself when two
+    reference points share a ray line."""
     try:
         rays = RaySet(points=np.asarray(refs, dtype=float).reshape(-1, 2), direction=(0.0, 1.0))
     except ValueError:
         return np.asarray(loose, dtype=float)
-    shapes = [Point(c).buffer(r + clearance * 0.5, 16) for c, r in zip(centres, radii)]
     return tighten(loose, rays, shapes, rounds=0)
