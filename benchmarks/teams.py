@@ -66,7 +66,7 @@ def _dynamics(seed: int, count: int) -> None:
           f"{'sim s':>6} {'wall s':>7} {'cpu s':>6} {'cpu s per sim s':>15}")
     for rnd, team in rounds:
         c0 = _cpu()
-        out = simulate_round(world, r, team, rnd)
+        out = simulate_round(world, r.teams, team, rnd)
         cpu = _cpu() - c0
         print(f"{team:>7} {rnd:>5} {out['objects']:>7} {out['enclosed']:>8} {out['carried_out']:>11} "
               f"{len(out['others_moved']):>12} {out['simulated']:>6.1f} {out['wall']:>7.1f} {cpu:>6.1f} "

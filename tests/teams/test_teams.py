@@ -199,7 +199,7 @@ def test_dynamics_carry_a_sample_transport():
 
     world = World.model_validate(yaml.safe_load(SMALL.read_text()))
     result = solve(world)
-    out = simulate_round(world, result, "south", 1)
+    out = simulate_round(world, result.teams, "south", 1)
     assert out["finished"] and out["carried_out"] == out["enclosed"] >= 1
     assert out["others_moved"] == []
 

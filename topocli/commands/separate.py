@@ -44,6 +44,8 @@ def separate(
     margin: float = typer.Option(1.0, "--margin", help="--teams: delta, the margin around the objects' box, m"),
     classes: int = typer.Option(30, "--classes", help="--teams: classes searched per robot and round"),
     max_rounds: int = typer.Option(500, "--max-rounds", help="--teams: rounds before the run stops"),
+    dynamics: bool = typer.Option(False, "--dynamics", help="--teams: also simulate every transport with the LCP "
+                                  "cable dynamics and verify what it carried"),
     segments: int = typer.Option(40, "--segments", help="--simulate: rigid segments of the cable"),
     dt: float = typer.Option(1e-3, "--dt", help="--simulate: time step, s"),
     t_max: Optional[float] = typer.Option(None, "--t-max", help="--simulate: simulated seconds "
@@ -73,10 +75,11 @@ def separate(
     previous = signal.signal(signal.SIGTERM, _interrupt) if main_thread else None
     if teams:
         try:
-            execute("separate", lambda: _teams_compute(world_file, margin, classes, max_rounds, speed, animate, simulate),
+            execute("separate", lambda: _teams_compute(world_file, margin, classes, max_rounds, speed, animate, simulate,
+                                                       dynamics),
                     inputs=world_inputs(world_file), out=out, json_out=json_out,
                     options={"teams": True, "margin": margin, "classes": classes, "max_rounds": max_rounds,
-                             "speed": speed, "animate": animate})
+                             "speed": speed, "animate": animate, "dynamics": dynamics})
         finally:
             _restore(previous)
         return
@@ -86,6 +89,9 @@ def separate(
         from topocli.separate.solve import solve
         from topocli.world.load import load_world
 
+        if dynamics:
+            raise InputError("--dynamics simulates the transports of --teams", field="--dynamics",
+                             hint="add --teams, or use --simulate for a single team's plan")
         for name, value, allowed in (("--planner", planner, PLANNERS), ("--cost-order", cost_order, ("sum", "max")),
                                      ("--enclose", enclose, ("red", "blue", "either")),
                                      ("--workers", workers, ("processes", "threads", "serial"))):
@@ -144,7 +150,7 @@ def _restore(previous) -> None:
 
 
 def _teams_compute(world_file: Path, margin: float, classes: int, max_rounds: int, speed: float, animate: bool,
-                   simulate: bool):
+                   simulate: bool, dynamics: bool = False):
     """`separate --teams`: check the options, load the world, solve, and name the run's files."""
     import sys
 
@@ -161,7 +167,7 @@ def _teams_compute(world_file: Path, margin: float, classes: int, max_rounds: in
     check_count(classes, "--classes")
     check_count(max_rounds, "--max-rounds")
     try:
-        req = TeamsRequest(margin=margin, classes=classes, max_rounds=max_rounds, speed=speed)
+        req = TeamsRequest(margin=margin, classes=classes, max_rounds=max_rounds, speed=speed, dynamics=dynamics)
     except ValidationError as exc:
         err = exc.errors()[0]
         raise InputError(err["msg"], field="--" + str(err["loc"][0]).replace("_", "-")) from None

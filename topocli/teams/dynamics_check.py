@@ -1,9 +1,11 @@
-"""A sample of `separate --teams` transports run through the project's cable dynamics (6.5.2,
+"""`separate --teams` transports run through the project's cable dynamics (6.5.2,
 ``topocli.dynamics``): the LCP simulator with the team's taut cable at g_l, g_r, the disks of its
-workspace and the robots tracking their transport paths. Too slow for every round of a 100-object
-run (benchmarks/teams.py measures it), so the plan uses the kinematic model of ``transport`` and
-this module checks it on a sample: the enclosed disks must leave the workspace with the cable and
-the other disks must stay where they were."""
+workspace and the robots tracking their transport paths. The plan uses the kinematic model of
+``transport``; ``--dynamics`` (``TeamsRequest.dynamics``) simulates every transport afterwards and
+``verify`` checks the simulated outcome: the enclosed disks must leave the workspace with the
+cable and the other disks must stay where they were (benchmarks/teams.py --dynamics N runs a
+sample and prints the cost). Each round is simulated from the planned state of its objects, not
+from the previous round's simulated positions."""
 
 from __future__ import annotations
 
@@ -15,26 +17,27 @@ from topocli.dynamics.control import Gains
 from topocli.dynamics.model import Scene, chain_from_polyline, pack_state
 from topocli.dynamics.simulator import Simulator
 from topocli.teams.frame import SIDES, Frame
-from topocli.teams.models import RoundRecord, TeamsResult
+from topocli.teams.models import RoundRecord, TeamOutcome
 from topocli.teams.verify import UP
 from topocli.world.model import World
 
 
-def simulate_round(world: World, result: TeamsResult, team: str, rnd: int, segments: int = 40, dt: float = 1e-3,
+def simulate_round(world: World, teams: list[TeamOutcome], team: str, rnd: int, segments: int = 40, dt: float = 1e-3,
                    speed: float = 1.0, robot_mass: float = 50.0, f_max: float = 150.0) -> dict:
     """Simulate the transport of round ``rnd`` of ``team`` with the cable dynamics.
 
     Returns
     -------
     dict
-        ``simulated`` and ``wall`` seconds, ``steps``, ``carried_out`` (enclosed disks that left
-        the workspace with the cable, of ``enclosed``), ``others_moved`` (other disks of the
-        workspace displaced by more than 0.1 m), ``max_contacts``.
+        ``simulated`` and ``wall`` seconds, ``steps``, ``carried_out`` (how many enclosed disks
+        left the workspace with the cable, of ``enclosed``; ``carried_ids`` names them),
+        ``others_moved`` (other disks of the workspace displaced by more than 0.1 m),
+        ``max_contacts``.
     """
-    rec: RoundRecord = next(r for t in result.teams if t.id == team for r in t.history if r.round == rnd)
-    side = next(t.side for t in result.teams if t.id == team)
+    rec: RoundRecord = next(r for t in teams if t.id == team for r in t.history if r.round == rnd)
+    side = next(t.side for t in teams if t.id == team)
     up = np.asarray(UP[side])
-    delivered_before = {oid for t in result.teams for r in t.history if r.round < rnd for oid in r.enclosed}
+    delivered_before = {oid for t in teams for r in t.history if r.round < rnd for oid in r.enclosed}
     x0, y0, x1, y1 = rec.workspace
     grow = 2.0
     obs = [ob for ob in world.obstacles if ob.id not in delivered_before
@@ -63,5 +66,5 @@ def simulate_round(world: World, result: TeamsResult, team: str, rnd: int, segme
     moved = [oid for oid, c0, c1 in zip(ids, centres, final)
              if oid not in rec.enclosed and float(np.hypot(*(c1 - c0))) > 0.1]
     return {"simulated": out.time, "wall": wall, "steps": out.steps, "finished": out.finished,
-            "enclosed": len(rec.enclosed), "carried_out": len(carried), "others_moved": moved,
+            "enclosed": len(rec.enclosed), "carried_out": len(carried), "carried_ids": carried, "others_moved": moved,
             "max_contacts": out.stats["max_contacts"], "objects": len(obs)}

@@ -20,6 +20,8 @@ class TeamsRequest(BaseModel):
     speed: float = Field(1.0, gt=0, description="the robots' speed, m/s")
     clearance: float = Field(0.1, ge=0, description="cable clearance from object disks on the coarse grid, m")
     max_rounds: int = Field(500, ge=1, description="rounds after which the run stops (status truncated)")
+    dynamics: bool = Field(False, description="also simulate every transport with the LCP cable dynamics and "
+                                              "verify its outcome")
 
 
 class ObjectOutcome(BaseModel):
@@ -35,6 +37,15 @@ class LeftObject(BaseModel):
     id: str
     kind: str
     reason: str
+
+
+class TransportDynamics(BaseModel):
+    """One transport simulated with the LCP cable dynamics (``--dynamics``)."""
+
+    simulated: float = Field(..., description="simulated seconds until the robots arrived (or the time limit)")
+    finished: bool = Field(..., description="the robots reached the ends of their transport paths")
+    carried_out: list[str] = Field(..., description="enclosed objects that left the workspace with the cable")
+    others_moved: list[str] = Field(..., description="other objects displaced by more than 0.1 m")
 
 
 class RoundRecord(BaseModel):
@@ -59,6 +70,7 @@ class RoundRecord(BaseModel):
     transport: list[list[Point]] = Field(..., description="both robots' way from g_l, g_r to the basket")
     path_length: float = Field(..., description="both robots together, this round, m")
     time: float = Field(..., description="simulated seconds of this round for this team")
+    dynamics: TransportDynamics | None = Field(None, description="the transport in the cable dynamics (--dynamics)")
 
 
 class TeamOutcome(BaseModel):
@@ -92,6 +104,7 @@ class TeamsStats(BaseModel):
     max_round_planning_seconds: float = measured(0.0, description="slowest round's planning")
     round_planning_cpu_seconds: list[float] = measured(default_factory=list,
                                                        description="CPU seconds (this process) of each round's planning")
+    dynamics_cpu_seconds: float = measured(0.0, description="CPU seconds of simulating every transport (--dynamics)")
 
 
 class TeamsResult(ResultBase):

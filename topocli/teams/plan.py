@@ -15,7 +15,7 @@ import numpy as np
 from topocli.teams.choice import Choice, choose_pair
 from topocli.teams.coarse_grid import CoarseGrid, PathClass, build_coarse_grid
 from topocli.teams.fast_search import class_search_compiled
-from topocli.teams.transport import cable_shapes, polyline_length, pull_catches, taut_cable
+from topocli.teams.transport import cable_rays, cable_shapes, polyline_length, pull_catches, taut_cable
 
 #: Admissible pairs (best first) tried per box before giving up on it: each try pulls the cable
 #: taut and tests its length and its pull-down sweep.
@@ -108,7 +108,7 @@ def plan_in(rect: Rect, scene: Scene, classes: int, rect_is_window: bool = False
     caught: dict[int, str] = {}
     # Only owned objects' rays meet the workspace (the others' rays point away from it); in a
     # window, only those of the objects inside it (nothing lies below a window).
-    rays = c[mine] if rect_is_window else c[scene.owned]
+    ray_points = c[mine] if rect_is_window else c[scene.owned]
     # A lower bound on the taut cable of a pair enclosing object j: the cable runs from g_l to
     # g_r across j's ray above the disk, so it is at least as long as the way through the top
     # of the disk. Pairs whose bound exceeds the cable are not pulled taut at all.
@@ -124,7 +124,8 @@ def plan_in(rect: Rect, scene: Scene, classes: int, rect_is_window: bool = False
                 shortest[o] = min(shortest.get(o, np.inf), need)
         else:
             plausible.append(ch)
-    shapes = cable_shapes(c[close], r[close], scene.clearance) if plausible else []
+    if plausible:
+        shapes, rays = cable_shapes(c[close], r[close], scene.clearance), cable_rays(ray_points)
     # The best TRIES pairs, then the best TRIES whose loose cable already fits (taut <= loose).
     fits = [ch for ch in plausible[TRIES:] if left[ch.a].cost + right[ch.b].cost <= scene.cable_length]
     for ch in plausible[:TRIES] + fits[:TRIES]:

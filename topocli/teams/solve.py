@@ -15,6 +15,7 @@ import numpy as np
 
 from topocli.teams.frame import SIDES, Frame, side_of
 from topocli.teams.models import (SCHEMA, LeftObject, ObjectOutcome, RoundRecord, TeamOutcome, TeamsRequest,
+                                  TransportDynamics,
                                   TeamsResult, TeamsStats, Totals)
 from topocli.teams.plan import Plan, Scene, plan_in
 from topocli.teams.transport import basket_slots, delta_to, mouth, polyline_length, transport_paths
@@ -63,6 +64,21 @@ def _plan_team(rect_f: tuple[float, float, float, float], scene: Scene, req: Tea
     for j, texts in in_windows.items():
         why[j] = f"{why[j]}; in its edge windows: {'; '.join(texts)}" if j in why else f"in its edge windows: {'; '.join(texts)}"
     return None, why
+
+
+def _simulate_transports(world: World, teams: list[TeamOutcome], req: TeamsRequest, stats: TeamsStats) -> None:
+    """Every round's transport through the LCP cable dynamics (``dynamics_check``), its outcome
+    written into the round's record for ``verify``."""
+    # Imported here: the dynamics load compiled kernels, which a run without --dynamics never needs.
+    from topocli.teams.dynamics_check import simulate_round
+
+    c0 = time.process_time()
+    for t in teams:
+        for rec in t.history:
+            out = simulate_round(world, teams, t.id, rec.round, speed=req.speed)
+            rec.dynamics = TransportDynamics(simulated=round(float(out["simulated"]), 3), finished=bool(out["finished"]),
+                                             carried_out=sorted(out["carried_ids"]), others_moved=sorted(out["others_moved"]))
+    stats.dynamics_cpu_seconds = time.process_time() - c0
 
 
 def team_specs(world: World, centres: np.ndarray, radii: np.ndarray, margin: float) -> list[TeamSpec]:
@@ -222,6 +238,8 @@ def solve(world: World, request: TeamsRequest | None = None,
             id=t.id, side=next(s for s, v in SIDES.items() if v == specs[k].frame.turns), rounds=len(hist),
             delivered=delivered, wrong_colour=wrong, path_length=round(sum(r.path_length for r in hist), 9),
             time=round(sum(r.time for r in hist), 9), history=hist))
+    if req.dynamics:
+        _simulate_transports(world, teams_out, req, stats)
     objects = [ObjectOutcome(id=obs[i].id, kind=kinds[i], final=(round(float(final[i, 0]), 9) + 0.0,
                                                                   round(float(final[i, 1]), 9) + 0.0),
                              basket=where[i]) for i in range(n)]

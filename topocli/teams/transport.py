@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import shapely
 from shapely.geometry import MultiPoint, Point, Polygon, box
 
 from topocli.separate.tighten import tighten
@@ -111,18 +112,26 @@ def pull_catches(cable: np.ndarray, centres: np.ndarray, radii: np.ndarray, carr
 
 
 def cable_shapes(centres: np.ndarray, radii: np.ndarray, clearance: float) -> list:
-    """The disks the taut cable keeps clear of: grown by half the ``clearance`` (built once per
-    box and shared by every pair tried in it)."""
-    return [Point(c).buffer(r + clearance * 0.5, 16) for c, r in zip(centres, radii)]
+    """The disks the taut cable keeps clear of, grown by half the ``clearance``, as one union
+    (built once per box and shared by every pair tried in it)."""
+    disks = [Point(c).buffer(r + clearance * 0.5, 16) for c, r in zip(centres, radii)]
+    return [shapely.union_all(disks)] if disks else []
 
 
-def taut_cable(loose: np.ndarray, refs: np.ndarray, shapes: list) -> np.ndarray:
-    """The cable as it lies when the robots reach g_l, g_r: the loose curve -tau_l ⊔ tau_r pulled
-    tight in its homotopy class among the rays of ``refs`` (greedy signature-keeping shortcuts of
-    ``separate.tighten``) clear of ``shapes`` (``cable_shapes``); the loose curve itself when two
+def cable_rays(refs: np.ndarray) -> RaySet | None:
+    """The reference rays (frame +y) the taut cable keeps its class among; None when two
     reference points share a ray line."""
     try:
-        rays = RaySet(points=np.asarray(refs, dtype=float).reshape(-1, 2), direction=(0.0, 1.0))
+        return RaySet(points=np.asarray(refs, dtype=float).reshape(-1, 2), direction=(0.0, 1.0))
     except ValueError:
+        return None
+
+
+def taut_cable(loose: np.ndarray, rays: RaySet | None, shapes: list) -> np.ndarray:
+    """The cable as it lies when the robots reach g_l, g_r: the loose curve -tau_l ⊔ tau_r pulled
+    tight in its homotopy class among ``rays`` (``cable_rays``; greedy signature-keeping
+    shortcuts of ``separate.tighten``) clear of ``shapes`` (``cable_shapes``); the loose curve
+    itself when ``rays`` is None."""
+    if rays is None:
         return np.asarray(loose, dtype=float)
     return tighten(loose, rays, shapes, rounds=0)

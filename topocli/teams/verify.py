@@ -186,6 +186,18 @@ def verify_teams(world: World, objects: list[ObjectOutcome], teams: list[TeamOut
                 if spaces[a][1].intersection(spaces[b][1]).area > TOL:
                     inws.append(f"round {rnd}: workspaces of {spaces[a][0]} and {spaces[b][0]} overlap")
 
+    dyn: list[str] = []
+    simulated = [(t.id, r) for t in teams for r in t.history if r.dynamics is not None]
+    for tid, r in simulated:
+        d = r.dynamics
+        tag = f"round {r.round} team {tid}"
+        if not d.finished:
+            dyn.append(f"{tag}: the simulated robots did not reach the basket")
+        if set(d.carried_out) != set(r.enclosed):
+            dyn.append(f"{tag}: the simulated cable carried out {len(d.carried_out)} of {len(r.enclosed)} "
+                       f"(left behind {sorted(set(r.enclosed) - set(d.carried_out))})")
+        if d.others_moved:
+            dyn.append(f"{tag}: the simulation moved {d.others_moved}")
     checks = [
         _check("objects_accounted", acc, f"{len(ids)} objects: each delivered once or listed as left"),
         _check("final_in_basket_of_colour", inb, "every delivered disk lies inside its basket; left ones did not move"),
@@ -200,5 +212,8 @@ def verify_teams(world: World, objects: list[ObjectOutcome], teams: list[TeamOut
         _check("no_cable_cable_contact", contact, "the regions teams sweep in one round are disjoint"),
         _check("transport_clear", sweep, "transit and transport sweep no object but the carried ones"),
     ]
+    if simulated:
+        checks.append(_check("dynamics_transports", dyn, f"all {len(simulated)} transports simulated with the LCP "
+                                                         "cable dynamics carry out exactly the enclosed disks"))
     return Verification.of(checks, method="replayed from the result's coordinates: H-signatures by "
                                           "topocli.topology.rays, regions and distances by shapely")
