@@ -19,6 +19,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 from topocli.teams.coarse_grid import PathClass
 
 
@@ -33,18 +35,6 @@ class Choice:
     enclosed: tuple[int, ...]
     efficiency: float
     cost: float
-
-
-def enclosed_of(left: PathClass, right: PathClass) -> tuple[int, ...] | None:
-    """Indices i with component 1 of H(-tau_l ⊔ tau_r); None if a component is not 0 or 1."""
-    out = []
-    for i, (hl, hr) in enumerate(zip(left.h, right.h)):
-        v = hr - hl
-        if v == 1:
-            out.append(i)
-        elif v != 0:
-            return None
-    return tuple(out)
 
 
 def pullable(left: PathClass, right: PathClass, enclosed: tuple[int, ...]) -> bool:
@@ -80,26 +70,29 @@ def choose_pair(left: list[PathClass], right: list[PathClass], kinds: list[str],
         L: the cable must lie along -tau_l ⊔ tau_r.
     """
     ranked: list[tuple[tuple, Choice]] = []
-    evaluated = 0
-    for a, pl in enumerate(left):
-        for b, pr in enumerate(right):
-            evaluated += 1
-            if pl.cost + pr.cost > cable_length:
-                continue
-            enc = enclosed_of(pl, pr)
-            if not enc:
-                continue
-            colours = {kinds[i] for i in enc}
-            if len(colours) != 1:
-                continue
-            colour = colours.pop()
-            if colour not in delta or len(enc) > capacity.get(colour, 0):
-                continue
-            if not embedded(pl, pr) or not pullable(pl, pr, enc):
-                continue
-            cost = max(pl.cost, pr.cost) + 2.0 * delta[colour]
-            value = len(enc) / cost
-            ranked.append(((-value, pl.cost + pr.cost, a, b),
-                           Choice(a=a, b=b, colour=colour, enclosed=enc, efficiency=value, cost=cost)))
+    evaluated = len(left) * len(right)
+    if not evaluated:
+        return [], 0
+    n = len(kinds)
+    HL = np.array([p.h for p in left], dtype=np.int64).reshape(len(left), n)
+    HR = np.array([p.h for p in right], dtype=np.int64).reshape(len(right), n)
+    CL, CR = np.array([p.cost for p in left]), np.array([p.cost for p in right])
+    D = HR[None, :, :] - HL[:, None, :]  # (a, b, objects): H(-tau_l^a ⊔ tau_r^b)
+    red = np.array([k == "red" for k in kinds], dtype=bool)
+    n_red, n_blue = (D * red).sum(axis=2), (D * ~red).sum(axis=2)
+    ok = ((D == 0) | (D == 1)).all(axis=2) & ((n_red > 0) != (n_blue > 0))
+    ok &= (CL[:, None] + CR[None, :]) <= cable_length
+    for a, b in zip(*np.nonzero(ok)):  # row-major: the order of the loops this replaces
+        pl, pr = left[int(a)], right[int(b)]
+        enc = tuple(int(i) for i in np.flatnonzero(D[a, b]))
+        colour = kinds[enc[0]]
+        if colour not in delta or len(enc) > capacity.get(colour, 0):
+            continue
+        if not embedded(pl, pr) or not pullable(pl, pr, enc):
+            continue
+        cost = max(pl.cost, pr.cost) + 2.0 * delta[colour]
+        value = len(enc) / cost
+        ranked.append(((-value, pl.cost + pr.cost, int(a), int(b)),
+                       Choice(a=int(a), b=int(b), colour=colour, enclosed=enc, efficiency=value, cost=cost)))
     ranked.sort(key=lambda kc: kc[0])
     return [c for _, c in ranked], evaluated

@@ -50,15 +50,39 @@ def decode(code: int, n: int) -> tuple[int, ...]:
 @dataclass
 class CoarseGrid:
     """Cells ``(col, row)`` as index ``row * nc + col`` over column edges ``xs`` and row edges
-    ``ys`` (frame coordinates); ``step[v]`` lists ``(neighbour, cost, code delta)``."""
+    ``ys`` (frame coordinates). The moves are CSR arrays: the moves of cell v are
+    ``indptr[v]:indptr[v + 1]`` into ``nbr`` (neighbour) and ``cost``; the rays move e crosses
+    are ``lptr[e]:lptr[e + 1]`` into ``lray`` (ray index) and ``lsign`` (+1 rightwards, -1
+    leftwards)."""
 
     xs: np.ndarray
     ys: np.ndarray
     refs: np.ndarray
     blocked: np.ndarray
-    step: list[list[tuple[int, float, int]]] = field(default_factory=list)
-    #: ``rays[v][j]``: the rays (index, +1 rightwards / -1 leftwards) move ``step[v][j]`` crosses.
-    rays: list[list[tuple[tuple[int, int], ...]]] = field(default_factory=list)
+    points: np.ndarray
+    indptr: np.ndarray
+    nbr: np.ndarray
+    cost: np.ndarray
+    lptr: np.ndarray
+    lray: np.ndarray
+    lsign: np.ndarray
+    _step: list | None = field(default=None, repr=False, compare=False)
+
+    @property
+    def step(self) -> list[list[tuple[int, float, int]]]:
+        """Per cell, its moves ``(neighbour, cost, code delta)`` (the Python reference's form,
+        built on first use)."""
+        if self._step is None:
+            nbr, cost, lptr, lray, lsign = (a.tolist() for a in (self.nbr, self.cost, self.lptr, self.lray, self.lsign))
+            self._step = [[(nbr[e], cost[e], sum(lsign[j] << (BITS * lray[j]) for j in range(lptr[e], lptr[e + 1])))
+                           for e in range(int(self.indptr[v]), int(self.indptr[v + 1]))]
+                          for v in range(len(self.indptr) - 1)]
+        return self._step
+
+    def move(self, a: int, b: int) -> int:
+        """Index of the move from cell a to cell b."""
+        lo, hi = int(self.indptr[a]), int(self.indptr[a + 1])
+        return lo + int(np.flatnonzero(self.nbr[lo:hi] == b)[0])
 
     @property
     def nc(self) -> int:
@@ -67,8 +91,6 @@ class CoarseGrid:
     @property
     def nr(self) -> int:
         return len(self.ys) - 1
-
-    points: np.ndarray | None = None
 
     def centre(self, v: int) -> tuple[float, float]:
         """The cable's point in cell v (see the module docstring)."""
@@ -130,40 +152,40 @@ def build_coarse_grid(rect: tuple[float, float, float, float], refs: np.ndarray,
         blocked = best_gap < 0
     else:
         blocked = np.zeros(len(cent), dtype=bool)
-    grid = CoarseGrid(xs=xs, ys=ys, refs=refs, blocked=blocked, step=[[] for _ in range(nc * nr)], points=cent)
-    # Which refs sit on each column boundary (index into xs), for the crossing letters.
-    on_line: dict[int, list[int]] = {}
-    for i, (zx, _) in enumerate(refs):
-        k = int(np.searchsorted(xs, zx))
-        if k < len(xs) and xs[k] == zx:
-            on_line.setdefault(k, []).append(i)
-    # Moves: right (c -> c+1) and up (r -> r+1), each added both ways.
-    src, dst, delta, crossed = [], [], [], []
-    for r in range(nr):
-        for c in range(nc):
-            v = r * nc + c
-            if c + 1 < nc:
-                # the rows above zeta_i: the move crosses its ray
-                rays = tuple(i for i in on_line.get(c + 1, ()) if refs[i, 1] <= ys[r])
-                src.append(v), dst.append(v + 1), delta.append(sum(1 << (BITS * i) for i in rays))
-                crossed.append(rays)
-            if r + 1 < nr:
-                src.append(v), dst.append(v + nc), delta.append(0), crossed.append(())
-    src_a, dst_a = np.asarray(src, dtype=int), np.asarray(dst, dtype=int)
-    if len(src_a) == 0:
-        return grid
-    ok = ~(blocked[src_a] | blocked[dst_a])
-    if len(disks):
-        ok &= segments_clear(cent[src_a], cent[dst_a], disks, reach)
-    cost = np.hypot(*(cent[dst_a] - cent[src_a]).T)
-    grid.rays = [[] for _ in range(nc * nr)]
-    for a, b, w, d, rays, good in zip(src_a.tolist(), dst_a.tolist(), cost.tolist(), delta, crossed, ok.tolist()):
-        if good:
-            grid.step[a].append((b, w, d))
-            grid.step[b].append((a, w, -d))
-            grid.rays[a].append(tuple((i, 1) for i in rays))
-            grid.rays[b].append(tuple((i, -1) for i in rays))
-    return grid
+    V = np.arange(nc * nr, dtype=np.int64).reshape(nr, nc)
+    # Moves: right (c -> c+1) then up (r -> r+1), row-major; each is added both ways below.
+    src = np.concatenate([V[:, :-1].ravel(), V[:-1, :].ravel()])
+    dst = np.concatenate([V[:, 1:].ravel(), V[1:, :].ravel()])
+    # A right move across column boundary k in row r crosses the ray of every ref on x = xs[k]
+    # with zeta_i.y <= ys[r] (the row lies above zeta_i): letters (undirected move, ray).
+    k_of = np.searchsorted(xs, refs[:, 0])
+    on = np.flatnonzero((k_of > 0) & (k_of < nc) & (xs[np.minimum(k_of, nc)] == refs[:, 0]))
+    r0 = np.searchsorted(ys[:nr], refs[on, 1], side="left")
+    n_rows = nr - r0
+    ray_of = np.repeat(on, n_rows)
+    rows = np.repeat(r0, n_rows) + (np.arange(n_rows.sum()) - np.repeat(np.cumsum(n_rows) - n_rows, n_rows))
+    und = rows * (nc - 1) + (k_of[ray_of] - 1)
+    by = np.lexsort((ray_of, und))
+    und, ray_of = und[by], ray_of[by]
+    ok = ~(blocked[src] | blocked[dst])
+    if len(disks) and len(src):
+        ok &= segments_clear(cent[src], cent[dst], disks, reach)
+    keep = np.flatnonzero(ok)
+    d_src = np.concatenate([src[keep], dst[keep]])
+    d_dst = np.concatenate([dst[keep], src[keep]])
+    d_und = np.concatenate([keep, keep])
+    d_sign = np.concatenate([np.ones(len(keep), np.int64), -np.ones(len(keep), np.int64)])
+    order = np.argsort(d_src, kind="stable")
+    d_src, d_dst, d_und, d_sign = d_src[order], d_dst[order], d_und[order], d_sign[order]
+    indptr = np.concatenate([[0], np.cumsum(np.bincount(d_src, minlength=nc * nr))]).astype(np.int64)
+    cost = np.hypot(*(cent[d_dst] - cent[d_src]).T) if len(d_src) else np.zeros(0)
+    count = np.bincount(und, minlength=len(src))[d_und] if len(src) else np.zeros(0, np.int64)
+    first = np.searchsorted(und, d_und)
+    gather = np.repeat(first, count) + (np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count))
+    return CoarseGrid(xs=xs, ys=ys, refs=refs, blocked=blocked, points=cent, indptr=indptr,
+                      nbr=d_dst.astype(np.int64), cost=cost.astype(np.float64),
+                      lptr=np.concatenate([[0], np.cumsum(count)]).astype(np.int64),
+                      lray=ray_of[gather].astype(np.int64), lsign=np.repeat(d_sign, count).astype(np.int64))
 
 
 @dataclass
@@ -182,16 +204,12 @@ def path_letters(grid: CoarseGrid, cells: list[int]) -> tuple[tuple[int, ...], t
     n = len(grid.refs)
     h, count = [0] * n, [0] * n
     for a, b in zip(cells[:-1], cells[1:]):
-        j = next(j for j, (w, _, _) in enumerate(grid.step[a]) if w == b)
-        for i, sgn in grid.rays[a][j]:
-            h[i] += sgn
+        e = grid.move(a, b)
+        for j in range(int(grid.lptr[e]), int(grid.lptr[e + 1])):
+            i = int(grid.lray[j])
+            h[i] += int(grid.lsign[j])
             count[i] += 1
     return tuple(h), tuple(count)
-
-
-def _crossings(grid: CoarseGrid, cells: list[int]) -> tuple[int, ...]:
-    """How often the path through ``cells`` crosses each ray, in either direction."""
-    return path_letters(grid, cells)[1]
 
 
 def class_search(grid: CoarseGrid, start: int, goal: int, k: int) -> tuple[list[PathClass], int]:
@@ -242,7 +260,7 @@ def class_search(grid: CoarseGrid, start: int, goal: int, k: int) -> tuple[list[
                 cells.append(node[0])
                 node = parent[node]
             cells.reverse()
-            found.append(PathClass(cost=g, h=decode(code, n), cells=cells, crossings=_crossings(grid, cells)))
+            found.append(PathClass(cost=g, h=decode(code, n), cells=cells, crossings=path_letters(grid, cells)[1]))
             continue
         for w, cost, d in grid.step[v]:
             nkey = (w, code + d)

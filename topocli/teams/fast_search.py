@@ -5,8 +5,8 @@ k and the same improvement tolerance, so it returns the same classes (tests comp
 Why not ``topocli.search.engine.AugmentedSearch``: the engine walks a uniform ``GridGraph`` whose
 moves cost one value per direction (the grid's resolution), while a coarse cell's moves cost the
 distance between the cable points of two cells of their own sizes; the engine's public API takes
-no per-edge costs. So the loop is written again here, over flat arrays (CSR moves with their ray
-letters).
+no per-edge costs. So the loop is written again here, over the grid's CSR moves and their ray
+letters.
 
 Signatures: the H vector of the path so far is carried as two 64-bit linear hashes
 ``sum_i H_i R_i`` (wrapping arithmetic, fixed seeded R), updated by one addition per crossed ray.
@@ -92,21 +92,6 @@ def _search(indptr, nbr, cost, lptr, lray, lsign, r1, r2, hv, start, goal, k):  
     return np.array(found, dtype=np.int64), np.array(found_g, dtype=np.float64), out_cells, out_parent, expanded
 
 
-def _arrays(grid: CoarseGrid) -> tuple[np.ndarray, ...]:
-    """The grid's moves as CSR arrays: (indptr, neighbour, cost) and per move its ray letters
-    (lptr, ray, sign)."""
-    indptr, nbr, cost, lptr, lray, lsign = [0], [], [], [0], [], []
-    for v, moves in enumerate(grid.step):
-        for (w, c, _), rays in zip(moves, grid.rays[v]):
-            nbr.append(w), cost.append(c)
-            for i, sgn in rays:
-                lray.append(i), lsign.append(sgn)
-            lptr.append(len(lray))
-        indptr.append(len(nbr))
-    return (np.asarray(indptr, dtype=np.int64), np.asarray(nbr, dtype=np.int64), np.asarray(cost, dtype=np.float64),
-            np.asarray(lptr, dtype=np.int64), np.asarray(lray, dtype=np.int64), np.asarray(lsign, dtype=np.int64))
-
-
 def class_search_compiled(grid: CoarseGrid, start: int, goal: int, k: int) -> tuple[list[PathClass], int]:
     """``coarse_grid.class_search`` compiled (same arguments, same result).
 
@@ -116,9 +101,7 @@ def class_search_compiled(grid: CoarseGrid, start: int, goal: int, k: int) -> tu
     """
     if grid.blocked[start] or grid.blocked[goal]:
         return [], 0
-    if grid.__dict__.get("_csr") is None:
-        grid.__dict__["_csr"] = _arrays(grid)
-    indptr, nbr, cost, lptr, lray, lsign = grid.__dict__["_csr"]
+    indptr, nbr, cost, lptr, lray, lsign = grid.indptr, grid.nbr, grid.cost, grid.lptr, grid.lray, grid.lsign
     rng = np.random.default_rng(_SEED)
     r1 = rng.integers(-(2 ** 63), 2 ** 63 - 1, size=max(len(grid.refs), 1), dtype=np.int64)
     r2 = rng.integers(-(2 ** 63), 2 ** 63 - 1, size=max(len(grid.refs), 1), dtype=np.int64)
