@@ -39,6 +39,9 @@ def main() -> None:
     print(f"{'objects':>7} {'teams':>5} {'status':>10} {'deliv':>5} {'left':>4} {'rounds':>6} {'sim s':>8} "
           f"{'wall s':>7} {'cpu s':>7} {'plan/round wall mean':>20} {'max':>6} {'cpu mean':>8} {'max':>6} "
           f"{'verified':>8}")
+    # Load the compiled kernels (numba's disk cache; compiled on the very first run) before timing,
+    # so the first round's planning is not charged with it.
+    solve(World.model_validate(teams_scene(4, 4, args.seed, radius=0.3)))
     for item in args.sizes.split(","):
         n, k = (int(v) for v in item.split(":"))
         world = World.model_validate(teams_scene(n, k, args.seed, radius=0.3))

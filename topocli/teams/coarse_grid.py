@@ -198,18 +198,21 @@ class PathClass:
     crossings: tuple[int, ...] = ()  # times the path crosses each ray, either way
 
 
-def path_letters(grid: CoarseGrid, cells: list[int]) -> tuple[tuple[int, ...], tuple[int, ...]]:
-    """The H vector of the path through ``cells`` and how often it crosses each ray (either
-    way), from the rays of its moves."""
+def move_letters(grid: CoarseGrid, moves: list[int]) -> tuple[tuple[int, ...], tuple[int, ...]]:
+    """The H vector of a path made of ``moves`` (indices into the grid's CSR moves) and how often
+    it crosses each ray (either way)."""
     n = len(grid.refs)
-    h, count = [0] * n, [0] * n
-    for a, b in zip(cells[:-1], cells[1:]):
-        e = grid.move(a, b)
-        for j in range(int(grid.lptr[e]), int(grid.lptr[e + 1])):
-            i = int(grid.lray[j])
-            h[i] += int(grid.lsign[j])
-            count[i] += 1
-    return tuple(h), tuple(count)
+    e = np.asarray(moves, dtype=np.int64)
+    lo, cnt = grid.lptr[e], grid.lptr[e + 1] - grid.lptr[e]
+    idx = np.repeat(lo, cnt) + (np.arange(int(cnt.sum())) - np.repeat(np.cumsum(cnt) - cnt, cnt))
+    h = np.bincount(grid.lray[idx], weights=grid.lsign[idx], minlength=n)
+    count = np.bincount(grid.lray[idx], minlength=n)
+    return tuple(int(v) for v in np.rint(h)), tuple(int(v) for v in count)
+
+
+def path_letters(grid: CoarseGrid, cells: list[int]) -> tuple[tuple[int, ...], tuple[int, ...]]:
+    """``move_letters`` of the path through ``cells``."""
+    return move_letters(grid, [grid.move(a, b) for a, b in zip(cells[:-1], cells[1:])])
 
 
 def class_search(grid: CoarseGrid, start: int, goal: int, k: int) -> tuple[list[PathClass], int]:

@@ -23,7 +23,7 @@ import numpy as np
 from numba import njit, types
 from numba.typed import Dict
 
-from topocli.teams.coarse_grid import CoarseGrid, PathClass, path_letters
+from topocli.teams.coarse_grid import CoarseGrid, PathClass, move_letters
 
 _KEY = types.UniTuple(types.int64, 3)
 _SEED = 20261216
@@ -38,6 +38,7 @@ def _search(indptr, nbr, cost, lptr, lray, lsign, r1, r2, hv, start, goal, k):  
     h2s = [np.int64(0)]
     best = [0.0]
     parent = [-1]
+    via = [-1]  # the move into each state
     done = [False]
     index[(np.int64(start), np.int64(0), np.int64(0))] = 0
     expanded_at = np.zeros(n_cells, dtype=np.int64)
@@ -76,6 +77,7 @@ def _search(indptr, nbr, cost, lptr, lray, lsign, r1, r2, hv, start, goal, k):  
                     continue
                 best[t] = ng
                 parent[t] = sid
+                via[t] = e
             else:
                 t = len(cells)
                 index[key] = t
@@ -84,12 +86,15 @@ def _search(indptr, nbr, cost, lptr, lray, lsign, r1, r2, hv, start, goal, k):  
                 h2s.append(n2)
                 best.append(ng)
                 parent.append(sid)
+                via.append(e)
                 done.append(False)
             heapq.heappush(heap, (ng + hv[w], -ng, np.int64(counter), np.int64(t)))
             counter += 1
     out_cells = np.array(cells, dtype=np.int64)
     out_parent = np.array(parent, dtype=np.int64)
-    return np.array(found, dtype=np.int64), np.array(found_g, dtype=np.float64), out_cells, out_parent, expanded
+    out_via = np.array(via, dtype=np.int64)
+    return (np.array(found, dtype=np.int64), np.array(found_g, dtype=np.float64), out_cells, out_parent, out_via,
+            expanded)
 
 
 def class_search_compiled(grid: CoarseGrid, start: int, goal: int, k: int) -> tuple[list[PathClass], int]:
@@ -107,15 +112,16 @@ def class_search_compiled(grid: CoarseGrid, start: int, goal: int, k: int) -> tu
     r2 = rng.integers(-(2 ** 63), 2 ** 63 - 1, size=max(len(grid.refs), 1), dtype=np.int64)
     gx, gy = grid.centre(goal)
     hv = np.hypot(grid.points[:, 0] - gx, grid.points[:, 1] - gy)  # type: ignore[index]
-    found, found_g, cells, parent, expanded = _search(indptr, nbr, cost, lptr, lray, lsign, r1, r2, hv,
+    found, found_g, cells, parent, via, expanded = _search(indptr, nbr, cost, lptr, lray, lsign, r1, r2, hv,
                                                       int(start), int(goal), int(k))
     out = []
     for sid, g in zip(found.tolist(), found_g.tolist()):
-        path = []
+        path, moves = [], []
         while sid >= 0:
             path.append(int(cells[sid]))
+            moves.append(int(via[sid]))
             sid = int(parent[sid])
         path.reverse()
-        h, crossings = path_letters(grid, path)
+        h, crossings = move_letters(grid, moves[:-1])
         out.append(PathClass(cost=g, h=h, cells=path, crossings=crossings))
     return out, int(expanded)
