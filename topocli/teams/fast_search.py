@@ -10,8 +10,8 @@ letters.
 
 Signatures: the H vector of the path so far is carried as two 64-bit linear hashes
 ``sum_i H_i R_i`` (wrapping arithmetic, fixed seeded R), updated by one addition per crossed ray.
-Two different vectors share both hashes with probability about 2^-128 per pair; the wrapper
-recomputes every found class's H vector exactly from the rays its moves cross, so a class reported is always
+Two different vectors share both hashes with probability about 2^-128 per pair; every found
+class's H vector is recomputed exactly from the rays its moves cross, so a class reported is always
 right (a collision could only hide a class).
 """
 
@@ -23,14 +23,14 @@ import numpy as np
 from numba import njit, types
 from numba.typed import Dict
 
-from topocli.teams.coarse_grid import CoarseGrid, PathClass, move_letters
+from topocli.teams.coarse_grid import CoarseGrid, PathClass
 
 _KEY = types.UniTuple(types.int64, 3)
 _SEED = 20261216
 
 
 @njit(cache=True)
-def _search(indptr, nbr, cost, lptr, lray, lsign, r1, r2, hv, start, goal, k):  # pragma: no cover - compiled
+def _search(indptr, nbr, cost, lptr, lray, lsign, r1, r2, hv, start, goal, k, n_rays):  # pragma: no cover - compiled
     n_cells = len(indptr) - 1
     index = Dict.empty(key_type=_KEY, value_type=types.int64)
     cells = [start]
@@ -90,11 +90,25 @@ def _search(indptr, nbr, cost, lptr, lray, lsign, r1, r2, hv, start, goal, k):  
                 done.append(False)
             heapq.heappush(heap, (ng + hv[w], -ng, np.int64(counter), np.int64(t)))
             counter += 1
-    out_cells = np.array(cells, dtype=np.int64)
-    out_parent = np.array(parent, dtype=np.int64)
-    out_via = np.array(via, dtype=np.int64)
-    return (np.array(found, dtype=np.int64), np.array(found_g, dtype=np.float64), out_cells, out_parent, out_via,
-            expanded)
+    # Each found path: its cells (flat, goal first) and its H vector and crossings from the rays
+    # of the moves it took.
+    n_found = len(found)
+    H = np.zeros((n_found, n_rays), dtype=np.int64)
+    C = np.zeros((n_found, n_rays), dtype=np.int64)
+    flat = []
+    ptr = np.zeros(n_found + 1, dtype=np.int64)
+    for q in range(n_found):
+        sid = found[q]
+        while sid >= 0:
+            flat.append(cells[sid])
+            e = via[sid]
+            if e >= 0:
+                for j in range(lptr[e], lptr[e + 1]):
+                    H[q, lray[j]] += lsign[j]
+                    C[q, lray[j]] += 1
+            sid = parent[sid]
+        ptr[q + 1] = len(flat)
+    return np.array(found_g, dtype=np.float64), np.array(flat, dtype=np.int64), ptr, H, C, expanded
 
 
 def class_search_compiled(grid: CoarseGrid, start: int, goal: int, k: int) -> tuple[list[PathClass], int]:
@@ -112,16 +126,10 @@ def class_search_compiled(grid: CoarseGrid, start: int, goal: int, k: int) -> tu
     r2 = rng.integers(-(2 ** 63), 2 ** 63 - 1, size=max(len(grid.refs), 1), dtype=np.int64)
     gx, gy = grid.centre(goal)
     hv = np.hypot(grid.points[:, 0] - gx, grid.points[:, 1] - gy)  # type: ignore[index]
-    found, found_g, cells, parent, via, expanded = _search(indptr, nbr, cost, lptr, lray, lsign, r1, r2, hv,
-                                                      int(start), int(goal), int(k))
+    found_g, flat, ptr, H, C, expanded = _search(indptr, nbr, cost, lptr, lray, lsign, r1, r2, hv, int(start), int(goal),
+                                                 int(k), len(grid.refs))
     out = []
-    for sid, g in zip(found.tolist(), found_g.tolist()):
-        path, moves = [], []
-        while sid >= 0:
-            path.append(int(cells[sid]))
-            moves.append(int(via[sid]))
-            sid = int(parent[sid])
-        path.reverse()
-        h, crossings = move_letters(grid, moves[:-1])
-        out.append(PathClass(cost=g, h=h, cells=path, crossings=crossings))
+    for q, g in enumerate(found_g.tolist()):
+        cells = flat[ptr[q]:ptr[q + 1]][::-1].tolist()
+        out.append(PathClass(cost=g, h=tuple(H[q].tolist()), cells=cells, crossings=tuple(C[q].tolist())))
     return out, int(expanded)

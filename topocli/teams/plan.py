@@ -125,12 +125,16 @@ def plan_in(rect: Rect, scene: Scene, classes: int, rect_is_window: bool = False
         else:
             plausible.append(ch)
     if plausible:
-        shapes, rays = cable_shapes(c[close], r[close], scene.clearance), cable_rays(ray_points)
+        shapes = cable_shapes(c[close], r[close], scene.clearance)
     # The best TRIES pairs, then the best TRIES whose loose cable already fits (taut <= loose).
     fits = [ch for ch in plausible[TRIES:] if left[ch.a].cost + right[ch.b].cost <= scene.cable_length]
     for ch in plausible[:TRIES] + fits[:TRIES]:
         loose = np.vstack([grid.centres(left[ch.a].cells)[::-1], grid.centres(right[ch.b].cells)[1:]])
-        taut = taut_cable(loose, rays, shapes)
+        # Shortcuts join points of the loose curve, so the taut one stays in its bounding box:
+        # only rays starting in that box (below its top, within its x-range) can be crossed.
+        lo, hi = loose.min(axis=0), loose.max(axis=0)
+        near_rays = ray_points[(ray_points[:, 0] >= lo[0]) & (ray_points[:, 0] <= hi[0]) & (ray_points[:, 1] <= hi[1])]
+        taut = taut_cable(loose, cable_rays(near_rays), shapes)
         objs = [int(mine[j]) for j in ch.enclosed]
         length = polyline_length(taut)
         if length > scene.cable_length:

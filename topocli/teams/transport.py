@@ -114,7 +114,10 @@ def pull_catches(cable: np.ndarray, centres: np.ndarray, radii: np.ndarray, carr
 def cable_shapes(centres: np.ndarray, radii: np.ndarray, clearance: float) -> list:
     """The disks the taut cable keeps clear of, grown by half the ``clearance``, as one union
     (built once per box and shared by every pair tried in it)."""
-    disks = [Point(c).buffer(r + clearance * 0.5, 16) for c, r in zip(centres, radii)]
+    # 16-gons around the grown circle (vertex radius / cos(pi / 16), so the polygon covers it):
+    # 4x cheaper to union and test than 64-gons.
+    grow = 1.0 / math.cos(math.pi / 16.0)
+    disks = [Point(c).buffer((r + clearance * 0.5) * grow, 4) for c, r in zip(centres, radii)]
     return [shapely.union_all(disks)] if disks else []
 
 
