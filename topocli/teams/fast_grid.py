@@ -29,7 +29,8 @@ def cell_points(cx, cy, widths, heights, disks, reach, frac):  # pragma: no cove
     for v in range(n):
         low = np.inf
         for i in range(m):
-            g = math.hypot(cx[v] - disks[i, 0], cy[v] - disks[i, 1]) - reach[i]
+            dx, dy = cx[v] - disks[i, 0], cy[v] - disks[i, 1]
+            g = math.sqrt(dx * dx + dy * dy) - reach[i]
             g0[i] = g
             if g < low:
                 low = g
@@ -43,7 +44,8 @@ def cell_points(cx, cy, widths, heights, disks, reach, frac):  # pragma: no cove
                 gap = np.inf
                 for i in range(m):
                     if g0[i] <= cut:
-                        g = math.hypot(x - disks[i, 0], y - disks[i, 1]) - reach[i]
+                        dx, dy = x - disks[i, 0], y - disks[i, 1]
+                        g = math.sqrt(dx * dx + dy * dy) - reach[i]
                         if g < gap:
                             gap = g
                 if gap > best + 1e-12:
@@ -59,10 +61,17 @@ def segments_clear(p, q, disks, reach):  # pragma: no cover - compiled
     for k in range(len(p)):
         dx, dy = q[k, 0] - p[k, 0], q[k, 1] - p[k, 1]
         L2 = max(dx * dx + dy * dy, 1e-300)
+        xlo, xhi = min(p[k, 0], q[k, 0]), max(p[k, 0], q[k, 0])
+        ylo, yhi = min(p[k, 1], q[k, 1]), max(p[k, 1], q[k, 1])
         for i in range(len(disks)):
-            t = ((disks[i, 0] - p[k, 0]) * dx + (disks[i, 1] - p[k, 1]) * dy) / L2
+            ri = reach[i]
+            cx, cy = disks[i, 0], disks[i, 1]
+            if cx < xlo - ri or cx > xhi + ri or cy < ylo - ri or cy > yhi + ri:
+                continue  # outside the segment's box grown by the reach
+            t = ((cx - p[k, 0]) * dx + (cy - p[k, 1]) * dy) / L2
             t = min(max(t, 0.0), 1.0)
-            if math.hypot(p[k, 0] + t * dx - disks[i, 0], p[k, 1] + t * dy - disks[i, 1]) < reach[i]:
+            ex, ey = p[k, 0] + t * dx - cx, p[k, 1] + t * dy - cy
+            if ex * ex + ey * ey < ri * ri:
                 out[k] = False
                 break
     return out
