@@ -271,3 +271,30 @@ def test_a_full_basket_is_the_reason_an_object_is_left():
     assert "would drag R2 with it" in left["B3"] and "full" not in left["B3"]
     assert sum(o.basket == "red_bin" for o in result.objects) == 1
     assert sum(o.basket == "blue_bin" for o in result.objects) == 2
+
+
+def test_dynamics_without_teams_is_bad_input(tmp_path):
+    out = tmp_path / "run"
+    res = CliRunner().invoke(app, ["separate", str(ROOT / "maps" / "separate" / "fig6_17.yaml"), "--dynamics",
+                                   "--out", str(out)])
+    assert res.exit_code == 2 and "--dynamics" in res.output
+    assert not out.exists()
+
+
+@pytest.mark.slow
+def test_dynamics_option_simulates_every_transport_and_verifies_it():
+    """--dynamics: every round's transport in the LCP dynamics, recorded and checked (a record
+    whose simulated cable left an enclosed disk behind fails the check)."""
+    from topocli.teams.models import TeamsRequest
+    from topocli.teams.verify import verify_teams
+
+    world = World.model_validate(yaml.safe_load(SMALL.read_text()))
+    result = solve(world, TeamsRequest(dynamics=True))
+    records = [r for t in result.teams for r in t.history]
+    assert records and all(r.dynamics is not None for r in records)
+    check = next(c for c in result.verification.checks if c.name == "dynamics_transports")
+    clean = all(set(r.dynamics.carried_out) == set(r.enclosed) and not r.dynamics.others_moved for r in records)
+    assert check.passed == clean
+    records[0].dynamics.carried_out = []
+    ver = verify_teams(world, result.objects, result.teams, result.left)
+    assert not next(c for c in ver.checks if c.name == "dynamics_transports").passed

@@ -33,6 +33,9 @@ def _frame(ax: Any, result: TeamsResult, world: World, upto: int | None, title: 
             x0, y0, x1, y1 = r.workspace
             ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, fill=now, fc="#ffff99", ec="#d4b000",
                                    alpha=0.35 if now else 0.15, lw=0.6))
+            if now and r.window is not None:  # the edge window the round planned in
+                wx0, wy0, wx1, wy1 = r.window
+                ax.add_patch(Rectangle((wx0, wy0), wx1 - wx0, wy1 - wy0, fill=False, ec="#ff7f0e", lw=0.8, ls="--"))
             cable = np.vstack([np.asarray(r.left_path)[::-1], np.asarray(r.right_path)[1:]])
             ax.plot(cable[:, 0], cable[:, 1], color="#2ca02c", lw=1.2 if now else 0.4, alpha=1.0 if now else 0.5)
             for path in r.transit + r.transport:
