@@ -252,10 +252,20 @@ def test_eight_teams_deliver_every_object():
     windows) stalled with 72 of 100 delivered."""
     from topocli.teams.scenes import teams_scene
 
+    from topocli.teams.solve import team_specs
+    from topocli.teams.workspace import owners
+
     world = World.model_validate(teams_scene(100, 8, 1, radius=0.3))
+    c = np.array([o.center for o in world.obstacles])
+    r = np.array([o.radius for o in world.obstacles])
+    specs = team_specs(world, c, r, 1.0)
+    first = owners(c, team_workspaces(c, r, specs, 1.0, list(range(8)), 2 * (0.3 + 0.1 + 1.0)))
+    outside = [o.id for o, k in zip(world.obstacles, first) if k < 0]
+    assert outside == ["B71"]  # in no workspace at round 1: the recomputed workspaces take it later
     result = solve(world)
     assert result.status == "complete" and result.verification.passed
     assert result.totals.delivered == 100 and result.totals.wrong_colour == 0
+    assert next(o for o in result.objects if o.id == "B71").basket is not None
     assert any(r.window is not None for t in result.teams for r in t.history)
 
 

@@ -17,7 +17,9 @@ whose segment passes that close to an object, is blocked.
 The search is the project engine's algorithm (A* over (cell, signature), classes popped in
 increasing cost, each cell expanded at most k times, the same argument for the pruning), written
 again here because ``topocli.search.engine`` takes a uniform grid with one cost per direction,
-while coarse cells have sizes of their own.
+while coarse cells have sizes of their own. ``class_search`` here is the Python reference; the
+planner runs its compiled twin ``fast_search.class_search_compiled`` (tests compare them), and
+the cell points and move clearances come from ``fast_grid``.
 """
 
 from __future__ import annotations

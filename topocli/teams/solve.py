@@ -7,7 +7,6 @@ Rounds repeat until no object is left or no team can take one (the rest are repo
 
 from __future__ import annotations
 
-import math
 import time
 from collections.abc import Callable
 
