@@ -17,7 +17,9 @@ whose segment passes that close to an object, is blocked.
 The search is the project engine's algorithm (A* over (cell, signature), classes popped in
 increasing cost, each cell expanded at most k times, the same argument for the pruning), written
 again here because ``topocli.search.engine`` takes a uniform grid with one cost per direction,
-while coarse cells have sizes of their own.
+while coarse cells have sizes of their own. ``class_search`` here is the Python reference; the
+planner runs its compiled twin ``fast_search.class_search_compiled`` (tests compare them), and
+the cell points and move clearances come from ``fast_grid``.
 """
 
 from __future__ import annotations
@@ -26,6 +28,8 @@ import heapq
 from dataclasses import dataclass, field
 
 import numpy as np
+
+from topocli.teams.fast_grid import FRACTIONS, cell_points, segments_clear
 
 BITS = 8
 OFFSET = 1 << (BITS - 1)
@@ -48,13 +52,39 @@ def decode(code: int, n: int) -> tuple[int, ...]:
 @dataclass
 class CoarseGrid:
     """Cells ``(col, row)`` as index ``row * nc + col`` over column edges ``xs`` and row edges
-    ``ys`` (frame coordinates); ``step[v]`` lists ``(neighbour, cost, code delta)``."""
+    ``ys`` (frame coordinates). The moves are CSR arrays: the moves of cell v are
+    ``indptr[v]:indptr[v + 1]`` into ``nbr`` (neighbour) and ``cost``; the rays move e crosses
+    are ``lptr[e]:lptr[e + 1]`` into ``lray`` (ray index) and ``lsign`` (+1 rightwards, -1
+    leftwards)."""
 
     xs: np.ndarray
     ys: np.ndarray
     refs: np.ndarray
     blocked: np.ndarray
-    step: list[list[tuple[int, float, int]]] = field(default_factory=list)
+    points: np.ndarray
+    indptr: np.ndarray
+    nbr: np.ndarray
+    cost: np.ndarray
+    lptr: np.ndarray
+    lray: np.ndarray
+    lsign: np.ndarray
+    _step: list | None = field(default=None, repr=False, compare=False)
+
+    @property
+    def step(self) -> list[list[tuple[int, float, int]]]:
+        """Per cell, its moves ``(neighbour, cost, code delta)`` (the Python reference's form,
+        built on first use)."""
+        if self._step is None:
+            nbr, cost, lptr, lray, lsign = (a.tolist() for a in (self.nbr, self.cost, self.lptr, self.lray, self.lsign))
+            self._step = [[(nbr[e], cost[e], sum(lsign[j] << (BITS * lray[j]) for j in range(lptr[e], lptr[e + 1])))
+                           for e in range(int(self.indptr[v]), int(self.indptr[v + 1]))]
+                          for v in range(len(self.indptr) - 1)]
+        return self._step
+
+    def move(self, a: int, b: int) -> int:
+        """Index of the move from cell a to cell b."""
+        lo, hi = int(self.indptr[a]), int(self.indptr[a + 1])
+        return lo + int(np.flatnonzero(self.nbr[lo:hi] == b)[0])
 
     @property
     def nc(self) -> int:
@@ -63,8 +93,6 @@ class CoarseGrid:
     @property
     def nr(self) -> int:
         return len(self.ys) - 1
-
-    points: np.ndarray | None = None
 
     def centre(self, v: int) -> tuple[float, float]:
         """The cable's point in cell v (see the module docstring)."""
@@ -91,16 +119,6 @@ class CoarseGrid:
 
     def code_zero(self) -> int:
         return encode([0] * len(self.refs))
-
-
-def _segment_distances(p: np.ndarray, q: np.ndarray, c: np.ndarray) -> np.ndarray:
-    """Distance from each segment p_k q_k to each point c_i: (segments, points)."""
-    d = q - p
-    L2 = np.maximum((d * d).sum(axis=1), 1e-300)
-    w = c[None, :, :] - p[:, None, :]
-    t = np.clip((w * d[:, None, :]).sum(axis=2) / L2[:, None], 0.0, 1.0)
-    near = p[:, None, :] + t[..., None] * d[:, None, :]
-    return np.hypot(near[..., 0] - c[None, :, 0], near[..., 1] - c[None, :, 1])
 
 
 def build_coarse_grid(rect: tuple[float, float, float, float], refs: np.ndarray, disks: np.ndarray,
@@ -130,53 +148,46 @@ def build_coarse_grid(rect: tuple[float, float, float, float], refs: np.ndarray,
     reach = np.asarray(radii, dtype=float) + clearance
     if len(disks):
         W, H = np.meshgrid(np.diff(xs), np.diff(ys))
-        frac = np.linspace(-0.4, 0.4, 5)
-        best_gap = np.full(len(cent), -np.inf)
-        best = cent.copy()
-        for fx in frac:  # the 25 candidate points of every cell at once
-            for fy in frac:
-                cand = cent + np.stack([W.ravel() * fx, H.ravel() * fy], axis=1)
-                gap = (np.hypot(cand[:, None, 0] - disks[None, :, 0], cand[:, None, 1] - disks[None, :, 1])
-                       - reach[None, :]).min(axis=1)
-                better = gap > best_gap + 1e-12
-                best[better], best_gap[better] = cand[better], gap[better]
-        cent = best
+        px, py, best_gap = cell_points(cent[:, 0].copy(), cent[:, 1].copy(), W.ravel().copy(), H.ravel().copy(),
+                                       disks, reach, FRACTIONS)
+        cent = np.stack([px, py], axis=1)
         blocked = best_gap < 0
     else:
         blocked = np.zeros(len(cent), dtype=bool)
-    grid = CoarseGrid(xs=xs, ys=ys, refs=refs, blocked=blocked, step=[[] for _ in range(nc * nr)], points=cent)
-    # Which refs sit on each column boundary (index into xs), for the crossing letters.
-    on_line: dict[int, list[int]] = {}
-    for i, (zx, _) in enumerate(refs):
-        k = int(np.searchsorted(xs, zx))
-        if k < len(xs) and xs[k] == zx:
-            on_line.setdefault(k, []).append(i)
-    # Moves: right (c -> c+1) and up (r -> r+1), each added both ways.
-    src, dst, delta = [], [], []
-    for r in range(nr):
-        for c in range(nc):
-            v = r * nc + c
-            if c + 1 < nc:
-                code = 0
-                for i in on_line.get(c + 1, ()):
-                    if refs[i, 1] <= ys[r]:  # the row lies above zeta_i: the move crosses its ray
-                        code += 1 << (BITS * i)
-                src.append(v), dst.append(v + 1), delta.append(code)
-            if r + 1 < nr:
-                src.append(v), dst.append(v + nc), delta.append(0)
-    src_a, dst_a = np.asarray(src, dtype=int), np.asarray(dst, dtype=int)
-    if len(src_a) == 0:
-        return grid
-    ok = ~(blocked[src_a] | blocked[dst_a])
-    if len(disks):
-        dist = _segment_distances(cent[src_a], cent[dst_a], disks)
-        ok &= ~(dist < reach[None, :]).any(axis=1)
-    cost = np.hypot(*(cent[dst_a] - cent[src_a]).T)
-    for a, b, w, d, good in zip(src_a.tolist(), dst_a.tolist(), cost.tolist(), delta, ok.tolist()):
-        if good:
-            grid.step[a].append((b, w, d))
-            grid.step[b].append((a, w, -d))
-    return grid
+    V = np.arange(nc * nr, dtype=np.int64).reshape(nr, nc)
+    # Moves: right (c -> c+1) then up (r -> r+1), row-major; each is added both ways below.
+    src = np.concatenate([V[:, :-1].ravel(), V[:-1, :].ravel()])
+    dst = np.concatenate([V[:, 1:].ravel(), V[1:, :].ravel()])
+    # A right move across column boundary k in row r crosses the ray of every ref on x = xs[k]
+    # with zeta_i.y <= ys[r] (the row lies above zeta_i): letters (undirected move, ray).
+    k_of = np.searchsorted(xs, refs[:, 0])
+    on = np.flatnonzero((k_of > 0) & (k_of < nc) & (xs[np.minimum(k_of, nc)] == refs[:, 0]))
+    r0 = np.searchsorted(ys[:nr], refs[on, 1], side="left")
+    n_rows = nr - r0
+    ray_of = np.repeat(on, n_rows)
+    rows = np.repeat(r0, n_rows) + (np.arange(n_rows.sum()) - np.repeat(np.cumsum(n_rows) - n_rows, n_rows))
+    und = rows * (nc - 1) + (k_of[ray_of] - 1)
+    by = np.lexsort((ray_of, und))
+    und, ray_of = und[by], ray_of[by]
+    ok = ~(blocked[src] | blocked[dst])
+    if len(disks) and len(src):
+        ok &= segments_clear(cent[src], cent[dst], disks, reach)
+    keep = np.flatnonzero(ok)
+    d_src = np.concatenate([src[keep], dst[keep]])
+    d_dst = np.concatenate([dst[keep], src[keep]])
+    d_und = np.concatenate([keep, keep])
+    d_sign = np.concatenate([np.ones(len(keep), np.int64), -np.ones(len(keep), np.int64)])
+    order = np.argsort(d_src, kind="stable")
+    d_src, d_dst, d_und, d_sign = d_src[order], d_dst[order], d_und[order], d_sign[order]
+    indptr = np.concatenate([[0], np.cumsum(np.bincount(d_src, minlength=nc * nr))]).astype(np.int64)
+    cost = np.hypot(*(cent[d_dst] - cent[d_src]).T) if len(d_src) else np.zeros(0)
+    count = np.bincount(und, minlength=len(src))[d_und] if len(src) else np.zeros(0, np.int64)
+    first = np.searchsorted(und, d_und)
+    gather = np.repeat(first, count) + (np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count))
+    return CoarseGrid(xs=xs, ys=ys, refs=refs, blocked=blocked, points=cent, indptr=indptr,
+                      nbr=d_dst.astype(np.int64), cost=cost.astype(np.float64),
+                      lptr=np.concatenate([[0], np.cumsum(count)]).astype(np.int64),
+                      lray=ray_of[gather].astype(np.int64), lsign=np.repeat(d_sign, count).astype(np.int64))
 
 
 @dataclass
@@ -189,17 +200,21 @@ class PathClass:
     crossings: tuple[int, ...] = ()  # times the path crosses each ray, either way
 
 
-def _crossings(grid: CoarseGrid, cells: list[int]) -> tuple[int, ...]:
-    """How often the path through ``cells`` crosses each ray, in either direction."""
-    zero = grid.code_zero()
+def move_letters(grid: CoarseGrid, moves: list[int]) -> tuple[tuple[int, ...], tuple[int, ...]]:
+    """The H vector of a path made of ``moves`` (indices into the grid's CSR moves) and how often
+    it crosses each ray (either way)."""
     n = len(grid.refs)
-    count = [0] * n
-    for a, b in zip(cells[:-1], cells[1:]):
-        d = next(d for w, _, d in grid.step[a] if w == b)
-        if d:
-            for i, v in enumerate(decode(zero + d, n)):
-                count[i] += abs(v)
-    return tuple(count)
+    e = np.asarray(moves, dtype=np.int64)
+    lo, cnt = grid.lptr[e], grid.lptr[e + 1] - grid.lptr[e]
+    idx = np.repeat(lo, cnt) + (np.arange(int(cnt.sum())) - np.repeat(np.cumsum(cnt) - cnt, cnt))
+    h = np.bincount(grid.lray[idx], weights=grid.lsign[idx], minlength=n)
+    count = np.bincount(grid.lray[idx], minlength=n)
+    return tuple(int(v) for v in np.rint(h)), tuple(int(v) for v in count)
+
+
+def path_letters(grid: CoarseGrid, cells: list[int]) -> tuple[tuple[int, ...], tuple[int, ...]]:
+    """``move_letters`` of the path through ``cells``."""
+    return move_letters(grid, [grid.move(a, b) for a, b in zip(cells[:-1], cells[1:])])
 
 
 def class_search(grid: CoarseGrid, start: int, goal: int, k: int) -> tuple[list[PathClass], int]:
@@ -250,7 +265,7 @@ def class_search(grid: CoarseGrid, start: int, goal: int, k: int) -> tuple[list[
                 cells.append(node[0])
                 node = parent[node]
             cells.reverse()
-            found.append(PathClass(cost=g, h=decode(code, n), cells=cells, crossings=_crossings(grid, cells)))
+            found.append(PathClass(cost=g, h=decode(code, n), cells=cells, crossings=path_letters(grid, cells)[1]))
             continue
         for w, cost, d in grid.step[v]:
             nkey = (w, code + d)
