@@ -67,6 +67,8 @@ with _numba_blas_probe_skipped():
 
 _I64 = types.int64
 FOUND, PAUSED, ENDED, CHUNK = 0, 1, 2, 3
+_TABLE0_BITS = 12
+_TABLE0 = 1 << _TABLE0_BITS
 @njit(cache=True)
 def _vector_hash(v):
     """FNV-style hash of an H vector (collisions are resolved by probing)."""
@@ -156,11 +158,11 @@ def _intern(letters, lo, hi, homology, n, parent, last, repeat, children, vecs, 
 @njit(cache=True)
 def new_state(N, n_rays, homology, start, start_letters, target_letters, has_target, excl_ptr, excl_vals, h,
               count_cells):
-    """A fresh search state: word table, g and parent maps, heap and stack, seen classes,
+    """A fresh search state: word table, state table (g and parent), heap and stack, seen classes,
     excluded ids, per-cell visit and expansion counts, integer counters and the frontier.
 
     Counters: expanded, pushed, pruned, truncated, exhausted, max_cost_reached, target id, heap
-    size, stack size."""
+    size, stack size, state table entries."""
     parent = List.empty_list(types.int64)
     parent.append(-1)
     last = List.empty_list(types.int64)
@@ -172,7 +174,7 @@ def new_state(N, n_rays, homology, start, start_letters, target_letters, has_tar
     vecs.append(np.zeros(n_rays, dtype=np.int64))
     vindex = Dict.empty(key_type=types.int64, value_type=types.int64)
     vindex[_vector_hash(vecs[0])] = 0
-    scal = np.zeros(9, dtype=np.int64)
+    scal = np.zeros(10, dtype=np.int64)
     scal[6] = -1
     if has_target:
         scal[6] = _intern(target_letters, 0, len(target_letters), homology, n_rays, parent, last, repeat,
@@ -181,30 +183,33 @@ def new_state(N, n_rays, homology, start, start_letters, target_letters, has_tar
     for e in range(len(excl_ptr) - 1):
         excluded[_intern(excl_vals, excl_ptr[e], excl_ptr[e + 1], homology, n_rays, parent, last, repeat,
                          children, vecs, vindex)] = True
-    g = Dict.empty(key_type=types.int64, value_type=types.float64)
-    par = Dict.empty(key_type=types.int64, value_type=types.int64)
-    # Open list: a binary heap and the equal-f stack over growable arrays (f, -g, key); numba's
+    # The state table (see ``_slot``) in ``table[0]``, its entry count in scal[9].
+    table = List.empty_list(types.int64[::1])
+    table.append(_new_table(_TABLE0))
+    # Open list: a heap and the equal-f stack over growable arrays of (f, -g, key); numba's
     # heapq on a typed List is about ten times slower than on these.
     fl = List.empty_list(types.float64[::1])
     il = List.empty_list(types.int64[::1])
-    for _ in range(2):
-        fl.append(np.empty(1024))
-        fl.append(np.empty(1024))
-        il.append(np.empty(1024, dtype=np.int64))
+    il.append(np.empty(3 * 1024, dtype=np.int64))  # the heap (see _heap_push)
+    fl.append(np.empty(1024))  # the stack: f, -g, key
+    fl.append(np.empty(1024))
+    il.append(np.empty(1024, dtype=np.int64))
     w0 = _intern(start_letters, 0, len(start_letters), homology, n_rays, parent, last, repeat, children,
                  vecs, vindex)
     if repeat[w0]:
         scal[3] = -1  # a start signature with a repeat: step() ends at once under no_repeat
     key0 = w0 * N + start
-    g[key0] = 0.0
-    par[key0] = -1
-    scal[7] = _heap_push(fl[0], fl[1], il[0], 0, h[start], -0.0, key0)
+    t0 = table[0]
+    i0 = _slot(t0, key0, _home(w0, start))
+    t0[3 * i0], t0.view(np.float64)[3 * i0 + 1], t0[3 * i0 + 2] = key0, 0.0, -1
+    scal[9] = 1
+    scal[7] = _heap_push(il[0].view(np.float64), il[0], 0, h[start], -0.0, key0)
     scal[1] = 1
     seen = Dict.empty(key_type=types.int64, value_type=types.boolean)
     visits = np.zeros(N, dtype=np.int32)
     counts = np.zeros(N if count_cells else 0, dtype=np.int64)
     frontier = np.zeros(1)
-    return (parent, last, repeat, children, vecs, vindex, g, par, fl, il, seen, excluded, visits, counts,
+    return (parent, last, repeat, children, vecs, vindex, table, fl, il, seen, excluded, visits, counts,
             scal, frontier)
 
 
@@ -218,39 +223,47 @@ def _before(af, ag, ak, bf, bg, bk):
     return ak < bk
 
 
-@njit(cache=True)
-def _heap_push(hf, hg, hk, n, f, g, k):
-    """Push (f, g, k) on the binary heap of size ``n`` (capacity checked by the caller)."""
+# The open list's heap: 4-ary, entries (f, -g, key) interleaved in one int64 array (f and -g
+# through its float64 view), so that a level's four children share one or two cache lines; the
+# order is the tuple order above, a total order (no two entries are equal), so the states come
+# off in exactly the order of the Python reference's binary heapq.
+@njit(cache=True, inline="always")
+def _heap_push(hv, hi, n, f, g, k):
+    """Push (f, g, k) on the heap of size ``n`` (capacity checked by the caller)."""
     pos = n
     while pos > 0:
-        p = (pos - 1) >> 1
-        if not _before(f, g, k, hf[p], hg[p], hk[p]):
+        p = (pos - 1) >> 2
+        if not _before(f, g, k, hv[3 * p], hv[3 * p + 1], hi[3 * p + 2]):
             break
-        hf[pos], hg[pos], hk[pos] = hf[p], hg[p], hk[p]
+        hi[3 * pos], hi[3 * pos + 1], hi[3 * pos + 2] = hi[3 * p], hi[3 * p + 1], hi[3 * p + 2]
         pos = p
-    hf[pos], hg[pos], hk[pos] = f, g, k
+    hv[3 * pos], hv[3 * pos + 1], hi[3 * pos + 2] = f, g, k
     return n + 1
 
 
-@njit(cache=True)
-def _heap_pop(hf, hg, hk, n):
+@njit(cache=True, inline="always")
+def _heap_pop(hv, hi, n):
     """Pop the least entry of the heap of size ``n``: ``(f, g, k, new size)``."""
-    f, g, k = hf[0], hg[0], hk[0]
+    f, g, k = hv[0], hv[1], hi[2]
     n -= 1
     if n > 0:
-        lf, lg, lk = hf[n], hg[n], hk[n]
+        lf, lg, lk = hv[3 * n], hv[3 * n + 1], hi[3 * n + 2]
         pos = 0
         while True:
-            c = 2 * pos + 1
+            c = 4 * pos + 1
             if c >= n:
                 break
-            if c + 1 < n and _before(hf[c + 1], hg[c + 1], hk[c + 1], hf[c], hg[c], hk[c]):
-                c += 1
-            if not _before(hf[c], hg[c], hk[c], lf, lg, lk):
+            best = c
+            bf, bg, bk = hv[3 * c], hv[3 * c + 1], hi[3 * c + 2]
+            for j in range(c + 1, min(c + 4, n)):
+                jf, jg, jk = hv[3 * j], hv[3 * j + 1], hi[3 * j + 2]
+                if _before(jf, jg, jk, bf, bg, bk):
+                    best, bf, bg, bk = j, jf, jg, jk
+            if not _before(bf, bg, bk, lf, lg, lk):
                 break
-            hf[pos], hg[pos], hk[pos] = hf[c], hg[c], hk[c]
-            pos = c
-        hf[pos], hg[pos], hk[pos] = lf, lg, lk
+            hi[3 * pos], hi[3 * pos + 1], hi[3 * pos + 2] = hi[3 * best], hi[3 * best + 1], hi[3 * best + 2]
+            pos = best
+        hv[3 * pos], hv[3 * pos + 1], hi[3 * pos + 2] = lf, lg, lk
     return f, g, k, n
 
 
@@ -261,25 +274,77 @@ def _grown(a):
     return b
 
 
+# The g and parent maps of the states: one open-addressing hash table, at most half full, of
+# (key, g, parent key) records interleaved in one int64 array (g through its float64 view; key
+# -1 marks a free slot). numba's typed Dict costs about 0.1 us per lookup (a call into its C
+# hash table per probe), and the search does about 4 per pushed state. A state (w, v) has its
+# home slot at hash(w) + v, so the states of one signature around a cell (the 8 neighbours the
+# search looks up next) lie in a few cache lines; a taken slot is followed by double hashing
+# (an odd step from the key's own hash, which reaches every slot of the power-of-two table), so
+# that two signatures' runs do not merge into clusters.
+_MULT = np.uint64(0x9E3779B97F4A7C15)
+
+
 @njit(cache=True)
-def _path(par, key, N):
+def _new_table(n):
+    t = np.empty(3 * n, dtype=np.int64)
+    t[0::3] = -1
+    return t
+
+
+@njit(cache=True, inline="always")
+def _home(w, v):
+    """The unmasked home slot of state (w, v)."""
+    return np.int64((np.uint64(w) * _MULT) >> np.uint64(24)) + v
+
+
+@njit(cache=True, inline="always")
+def _slot(t, key, home):
+    """The slot of ``key`` in table ``t`` (its own, or the free one where it goes)."""
+    mask = len(t) // 3 - 1
+    i = home & mask
+    k = t[3 * i]
+    if k == key or k == -1:
+        return i
+    step = np.int64((np.uint64(key) * _MULT) >> np.uint64(33)) | 1
+    while True:
+        i = (i + step) & mask
+        k = t[3 * i]
+        if k == key or k == -1:
+            return i
+
+
+@njit(cache=True)
+def _rehashed(t, N):
+    """The table at twice the size, every entry re-inserted."""
+    nt = _new_table(2 * (len(t) // 3))
+    for j in range(0, len(t), 3):
+        key = t[j]
+        if key != -1:
+            i = _slot(nt, key, _home(key // N, key % N))
+            nt[3 * i], nt[3 * i + 1], nt[3 * i + 2] = key, t[j + 1], t[j + 2]
+    return nt
+
+
+@njit(cache=True)
+def _path(t, key, N):
     n = 0
     kk = key
     while kk != -1:
         n += 1
-        kk = par[kk]
+        kk = t[3 * _slot(t, kk, _home(kk // N, kk % N)) + 2]
     out = np.empty(n, dtype=np.int64)
     kk = key
     for i in range(n - 1, -1, -1):
         out[i] = kk % N
-        kk = par[kk]
+        kk = t[3 * _slot(t, kk, _home(kk // N, kk % N)) + 2]
     return out
 
 
 @njit(cache=True, nogil=True)  # nogil: the CLI's progress thread and separate's threads run meanwhile
 def step(mask, offs, costs, let_idx, let_ptr, let_vals, h, is_goal, tail_idx, tail_ptr, tail_vals, group_of,
          modulo_ones, n_groups, class_key, n_rays, k, prune, no_repeat, max_states, eps, homology, resumable,
-         chunk_mask, bound, parent, last, repeat, children, vecs, vindex, g, par, fl, il, seen, excluded, visits,
+         chunk_mask, bound, parent, last, repeat, children, vecs, vindex, table, fl, il, seen, excluded, visits,
          counts, scal, frontier):
     """Run the search from ``state`` (the arguments after ``bound``) until something to report.
 
@@ -292,8 +357,12 @@ def step(mask, offs, costs, let_idx, let_ptr, let_vals, h, is_goal, tail_idx, ta
     count = len(counts) > 0
     push_bound = np.inf if resumable else bound
     target = scal[6]
-    hf, hg, hk, sf, sg, sk = fl[0], fl[1], il[0], fl[2], fl[3], il[1]
+    hi, sf, sg, sk = il[0], fl[0], fl[1], il[1]
+    hv = hi.view(np.float64)
     hn, sn = scal[7], scal[8]
+    tt = table[0]
+    tv = tt.view(np.float64)
+    used = scal[9]
     if scal[3] == -1:
         scal[3] = 0
         if no_repeat:
@@ -309,24 +378,26 @@ def step(mask, offs, costs, let_idx, let_ptr, let_vals, h, is_goal, tail_idx, ta
             sn -= 1
             f, ng, key = sf[sn], sg[sn], sk[sn]
         elif hn > 0:
-            f, ng, key, hn = _heap_pop(hf, hg, hk, hn)
+            f, ng, key, hn = _heap_pop(hv, hi, hn)
         else:
             scal[4] = 1 - scal[5]
             break
         gk = -ng
-        if gk > g[key]:
+        v = key % N
+        w = key // N
+        if gk > tv[3 * _slot(tt, key, _home(w, v)) + 1]:
             continue
         if f > bound:
             if resumable:
-                if hn == len(hf):
-                    hf, hg, hk = _grown(hf), _grown(hg), _grown(hk)
-                hn = _heap_push(hf, hg, hk, hn, f, ng, key)
+                if 3 * hn == len(hi):
+                    hi = _grown(hi)
+                    hv = hi.view(np.float64)
+                hn = _heap_push(hv, hi, hn, f, ng, key)
                 frontier[0] = f
                 code = PAUSED
             else:
                 scal[5] = 1
             break
-        v = key % N
         if prune:
             if visits[v] >= k:
                 pruned += 1
@@ -338,7 +409,7 @@ def step(mask, offs, costs, let_idx, let_ptr, let_vals, h, is_goal, tail_idx, ta
         expanded += 1
         if count:
             counts[v] += 1
-        w = key // N
+        hw = _home(w, 0)
         hit = False
         if is_goal[v]:
             wf = w
@@ -367,7 +438,7 @@ def step(mask, offs, costs, let_idx, let_ptr, let_vals, h, is_goal, tail_idx, ta
                         cost = gk
                         goal = v
                         found_w = wf
-                        path = _path(par, key, N)
+                        path = _path(tt, key, N)
         f_flat = f + eps
         m = mask[v]
         li = v * 8
@@ -392,28 +463,40 @@ def step(mask, offs, costs, let_idx, let_ptr, let_vals, h, is_goal, tail_idx, ta
                 scal[5] = 1
                 continue
             k2 = w2 * N + u
-            old = g.get(k2, np.inf)
-            if g2 < old - eps:
-                g[k2] = g2
-                par[k2] = key
-                if f2 <= f_flat:
-                    if sn == len(sf):
-                        sf, sg, sk = _grown(sf), _grown(sg), _grown(sk)
-                    sf[sn], sg[sn], sk[sn] = f2, -g2, k2
-                    sn += 1
-                else:
-                    if hn == len(hf):
-                        hf, hg, hk = _grown(hf), _grown(hg), _grown(hk)
-                    hn = _heap_push(hf, hg, hk, hn, f2, -g2, k2)
-                pushed += 1
+            home = hw + u if w2 == w else _home(w2, u)
+            i2 = _slot(tt, k2, home)
+            if tt[3 * i2] == -1:
+                if 6 * (used + 1) > len(tt):
+                    tt = _rehashed(tt, N)
+                    tv = tt.view(np.float64)
+                    i2 = _slot(tt, k2, home)
+                tt[3 * i2] = k2
+                used += 1
+            elif not g2 < tv[3 * i2 + 1] - eps:
+                continue
+            tv[3 * i2 + 1] = g2
+            tt[3 * i2 + 2] = key
+            if f2 <= f_flat:
+                if sn == len(sf):
+                    sf, sg, sk = _grown(sf), _grown(sg), _grown(sk)
+                sf[sn], sg[sn], sk[sn] = f2, -g2, k2
+                sn += 1
+            else:
+                if 3 * hn == len(hi):
+                    hi = _grown(hi)
+                    hv = hi.view(np.float64)
+                hn = _heap_push(hv, hi, hn, f2, -g2, k2)
+            pushed += 1
         if hit:
             break
         if not (expanded & chunk_mask):
             code = CHUNK
             break
     scal[0], scal[1], scal[2] = expanded, pushed, pruned
-    fl[0], fl[1], il[0], fl[2], fl[3], il[1] = hf, hg, hk, sf, sg, sk
+    il[0], fl[0], fl[1], il[1] = hi, sf, sg, sk
     scal[7], scal[8] = hn, sn
+    table[0] = tt
+    scal[9] = used
     return code, cost, goal, found_w, path
 
 

@@ -43,12 +43,21 @@ class GridGraph:
     occupancy: Occupancy
     connectivity: int
     rays: RaySet
-    mask: list[int]
+    mask_array: np.ndarray
     letters: dict[int, tuple[int, ...]]
     crosses: bytearray
     moves: list[RefPointMove] = field(default_factory=list)
     _moves: list | None = field(default=None, init=False, repr=False, compare=False)
     _arrays: tuple | None = field(default=None, init=False, repr=False, compare=False)
+    _mask: list | None = field(default=None, init=False, repr=False, compare=False)
+
+    @property
+    def mask(self) -> list[int]:
+        """``mask_array`` as a list (what the Python loops index; built on first use, since the
+        compiled engine reads only the array)."""
+        if self._mask is None:
+            self._mask = self.mask_array.tolist()
+        return self._mask
 
     @property
     def nx(self) -> int:
@@ -108,13 +117,13 @@ class GridGraph:
             ptr = np.zeros(len(keys) + 1, dtype=np.int64)
             np.cumsum(lens, out=ptr[1:])
             vals = np.fromiter((x for t in self.letters.values() for x in t), dtype=np.int64, count=int(ptr[-1]))
-            self._arrays = (np.asarray(self.mask, dtype=np.int64), np.asarray(self.offsets(), dtype=np.int64),
+            self._arrays = (self.mask_array, np.asarray(self.offsets(), dtype=np.int64),
                             np.asarray(self.step_costs(), dtype=np.float64), idx, ptr, vals)
         return self._arrays
 
     def edges(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """All directed edges as arrays (src, dst, cost), for scipy's shortest paths."""
-        mask = np.asarray(self.mask, dtype=np.int64)
+        mask = self.mask_array
         offs, costs = self.offsets(), self.step_costs()
         src, dst, cost = [], [], []
         for d in range(8):
@@ -245,16 +254,22 @@ def build_grid_graph(world, occupancy: Occupancy, connectivity: int = 8) -> Grid
     points, moves = clear_ref_points(reference_points(world), world, vertex_xy,
                                       world.ray_direction, r)
     rays = RaySet(points, world.ray_direction)
-    # Letters of the four "forward" directions (0, 1, 4, 5), all at once, mirrored for the others.
+    # Letters of the four "forward" directions (0, 1, 4, 5), all at once, mirrored for the others,
+    # of the edges out of the cells near a ray's line (see ``_near_a_ray``): no other edge can
+    # cross one, and the exact test of ``edge_crossings`` decides for these.
     offs = np.asarray([dc + dr * nx for dc, dr in DIRECTIONS], dtype=np.int64)
-    src = [np.nonzero(mask >> d & 1)[0] for d in (0, 1, 4, 5)]
+    near = _near_a_ray(vertex_xy, rays, r)
+    near_mask = np.zeros(nx * ny, dtype=np.int64)
+    near_mask[free_idx[near]] = mask[free_idx[near]]
+    src = [np.flatnonzero(near_mask >> d & 1) for d in (0, 1, 4, 5)]
     dirs = np.concatenate([np.full(len(s), d, dtype=np.int64) for s, d in zip(src, (0, 1, 4, 5))])
     src_all = np.concatenate(src).astype(np.int64)
     dst_all = src_all + offs[dirs]
 
-    cells = np.arange(nx * ny)
-    centre = np.stack([x0 + (cells % nx + 0.5) * r, y0 + (cells // nx + 0.5) * r], axis=1)
-    seg, letter = rays.edge_crossings(centre[src_all], centre[dst_all])
+    def centre(v: np.ndarray) -> np.ndarray:
+        return np.stack([x0 + (v % nx + 0.5) * r, y0 + (v // nx + 0.5) * r], axis=1)
+
+    seg, letter = rays.edge_crossings(centre(src_all), centre(dst_all))
     forward = group_letters(seg, letter)
     idx = np.fromiter(forward.keys(), dtype=np.int64, count=len(forward))
     a_key = (src_all[idx] * 8 + dirs[idx]).tolist()
@@ -267,4 +282,19 @@ def build_grid_graph(world, occupancy: Occupancy, connectivity: int = 8) -> Grid
     crossing[dst_all[idx]] = 1
     crosses = bytearray(crossing.tobytes())
     return GridGraph(occupancy=occupancy, connectivity=connectivity, rays=rays,
-                     mask=mask.tolist(), letters=letters, crosses=crosses, moves=moves)
+                     mask_array=mask, letters=letters, crosses=crosses, moves=moves)
+
+
+def _near_a_ray(xy: np.ndarray, rays: RaySet, resolution: float) -> np.ndarray:
+    """Whether each cell centre ``xy`` is near enough to a ray's line for an edge out of it to
+    cross the line: an edge moves the lateral coordinate ``d x p`` by at most
+    ``resolution * (|dx| + |dy|)``; the margin adds a tenth of a cell, far above float rounding."""
+    if rays.n == 0 or len(xy) == 0:
+        return np.zeros(len(xy), dtype=bool)
+    dx, dy = rays.direction
+    lat = dx * xy[:, 1] - dy * xy[:, 0]
+    lines = np.sort(dx * rays.points[:, 1] - dy * rays.points[:, 0])
+    reach = resolution * (abs(dx) + abs(dy) + 0.1)
+    i = np.clip(np.searchsorted(lines, lat), 1, len(lines)) - 1
+    nearest = np.minimum(np.abs(lat - lines[i]), np.abs(lat - lines[np.minimum(i + 1, len(lines) - 1)]))
+    return nearest <= reach
