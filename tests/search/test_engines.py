@@ -198,3 +198,17 @@ def test_python_dijkstra_gives_scipy_s_floats_exactly(name, connectivity):
         ref = dijkstra(m, directed=True, indices=np.asarray(sources), min_only=True)
         assert np.isfinite(ours).sum() > 50
         np.testing.assert_array_equal(ours, ref)
+
+
+def test_engines_agree_past_the_kernel_s_first_table_and_heap_sizes():
+    """The compiled engine's state table and heap start small and grow (rehash, copy): a search
+    of many more states than their first sizes finds what the Python reference finds, with the
+    same counters, so neither growth loses or reorders a state."""
+    from topocli.search import fast
+
+    w = load_world(ROOT / "maps/bench/random400_20.yaml")
+    graph = build_graph(w, 4.0, None, 0.0)
+    s, g = graph.vertex_at(w.robots[0].start), graph.vertex_at(w.robots[0].goal)
+    py, nb = both(graph, s, g, k=6, invariant="homology", heuristic="none")
+    assert nb[1][1] > 8 * fast._TABLE0, "the search is too small to grow the tables"
+    assert py == nb
