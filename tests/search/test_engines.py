@@ -212,3 +212,28 @@ def test_engines_agree_past_the_kernel_s_first_table_and_heap_sizes():
     py, nb = both(graph, s, g, k=6, invariant="homology", heuristic="none")
     assert nb[1][1] > 8 * fast._TABLE0, "the search is too small to grow the tables"
     assert py == nb
+
+
+@pytest.mark.parametrize("name", ["maps/bench/random400_20.yaml", "maps/real/ros/turtlebot3_world.yaml",
+                                  "maps/real/movingai/den312d.map"])
+def test_numpy_rounds_and_their_continuation_give_scipy_s_floats_exactly(name):
+    # plain_distances runs wave_distances on large grids, continued by the Python Dijkstra when
+    # it runs out of rounds: both must give scipy's floats to the last bit (see the test above)
+    import numpy as np
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import dijkstra
+
+    from topocli.search.distances import python_distances, wave_distances
+
+    graph = build_graph(load_world(ROOT / name), None, 8, 0.0)
+    free = np.nonzero(graph.free)[0]
+    src, dst, cost = graph.edges()
+    m = csr_matrix((cost, (src, dst)), shape=(graph.n_cells, graph.n_cells))
+    for sources in ([int(free[-1])], [int(free[0]), int(free[len(free) // 2])]):
+        ref = dijkstra(m, directed=True, indices=np.asarray(sources), min_only=True)
+        full, done = wave_distances(graph, sources, 10**6)
+        assert done and np.isfinite(full).sum() > 1000
+        np.testing.assert_array_equal(full, ref)
+        partial, done = wave_distances(graph, sources, 20)
+        assert not done
+        np.testing.assert_array_equal(python_distances(graph, sources, partial), ref)
