@@ -88,6 +88,15 @@ def test_a_small_search_runs_without_numba_or_matplotlib(tmp_path):
     assert not mods & {"numba", "matplotlib", "cvxpy", "scipy"}, sorted(mods & {"numba", "matplotlib", "cvxpy", "scipy"})
 
 
+def test_a_small_search_on_a_large_grid_needs_no_scipy(tmp_path):
+    # 160,000 cells, K = 1: the Python engine, whose heuristic on a grid this size ran scipy's
+    # Dijkstra (0.6 s to import); the numpy rounds of distances.wave_distances replace it
+    mods = imported_after(["classes", "maps/bench/random400_20.yaml", "-k", "1", "--no-plot",
+                           "--out", str(tmp_path / "run")])
+    assert (tmp_path / "run" / "plan.json").is_file()
+    assert not mods & {"numba", "scipy"}, sorted(mods & {"numba", "scipy"})
+
+
 def spawn(args: list[str], cwd: Path) -> subprocess.Popen:
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     return subprocess.Popen([sys.executable, "-m", "topocli", *args], cwd=cwd, env=env,
