@@ -5,10 +5,12 @@ and homology (H vectors interned by hash with probing). Tests check both engines
 
 Why by hand and compiled: this loop is the whole cost of `topocli classes`, and pure Python
 tops out near 100,000 expansions per second; no library offers A* over a lazily built product
-graph with interned words. The search state lives in numba typed containers made by
-``new_state``; ``step`` runs until a class is found, the bound pauses or ends the search, the
-budget or the graph is exhausted, or ``chunk_mask + 1`` expansions have passed (so the caller
-can re-read a live bound and report progress), and can be called again to continue.
+graph with interned words. The search state is made by ``new_state``: the signature tables
+in numba typed containers, g and parents in an open-addressing table and the open list in a
+4-ary heap over plain arrays (see ``_slot`` and ``_heap_push``). ``step`` runs until a class
+is found, the bound pauses or ends the search, the budget or the graph is exhausted, or
+``chunk_mask + 1`` expansions have passed (so the caller can re-read a live bound and report
+progress), and can be called again to continue.
 The compiled code is cached on disk (``cache=True``), so only the first run pays for it.
 """
 
