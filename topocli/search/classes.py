@@ -11,7 +11,7 @@ from pydantic import BaseModel, Field
 
 from topocli.errors import InputError
 from topocli.result import Check, ResultBase, Status, Verification
-from topocli.search.engine import SMALL_SEARCH, AugmentedSearch, FoundClass
+from topocli.search.engine import SMALL_SEARCH, AugmentedSearch, FoundClass, no_repeat_signatures
 from topocli.search.graph import GridGraph, build_grid_graph
 from topocli.topology.homotopy import format_word, hurewicz, parse_word
 from topocli.verify import check_path, winding_check
@@ -158,10 +158,12 @@ def compiled_search_likely(world: World, req: ClassesRequest) -> bool:
     """Whether ``find_classes`` will most likely run the compiled kernel (its engine is "auto":
     see ``engine.SMALL_SEARCH``), estimated before the grid is built, so that the CLI imports
     numba in the background only when it will be used. A wrong guess costs time, never results."""
-    if req.target is not None or req.exclude or req.no_repeat:
-        return True
     res = req.resolution or world.default_resolution()
     cells = math.ceil(world.workspace.width / res) * math.ceil(world.workspace.height / res)
+    if req.no_repeat:  # the bound of AugmentedSearch.expansion_bound without pruning
+        return no_repeat_signatures(req.invariant, len(world.obstacles)) * cells > SMALL_SEARCH
+    if req.target is not None or req.exclude or not req.prune:
+        return True
     return req.k * cells > SMALL_SEARCH
 
 
