@@ -117,17 +117,21 @@ def test_unreachable_room_seen_through_a_slit_ends_the_run(tmp_path):
 
 
 def test_stalled_when_no_goal_is_left_below_the_coverage(tmp_path):
-    """A laser that returns almost nothing (97 % missed returns): the robots run out of goals
+    """A 0.3 m laser, about the robot's clearance from unknown cells (radius + 0.75 cell): a
+    robot never knows enough around a cell ahead to move there, so the robots run out of goals
     they can reach long before the coverage, and the run ends stalled (not truncated), saying
-    why and what is left."""
+    why and what is left. (A laser that misses 97 % of its returns stalled here before the
+    Willow fix; now the robots look at the crumbs that closed their way and finish.)"""
     path = tmp_path / "rooms.yaml"
     path.write_text(ROOMS)
     world, known = load_explore_world(path)
-    run = solve(world, ExploreRequest(strategy="frontier", miss_rate=0.97, seed=1, **SMALL), known)
+    run = solve(world, ExploreRequest(strategy="frontier", **dict(SMALL, range=0.3)), known)
     res = run.result
     assert res.status == "stalled", res.notes
     assert res.iterations < SMALL["max_iterations"]
     assert res.remaining.cells > 0
-    assert "goal" in res.notes[0]
+    left = res.remaining
+    assert left.cells == left.dropped + left.closed_off + left.unseen
+    assert "reach" in res.notes[0]
     assert res.coverage[-1][1] < 0.99
     assert res.verification.passed

@@ -22,12 +22,11 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import ndimage
 
-from topocli.explore.routes import Route, descend, distances_from, route_along
+from topocli.explore.routes import MoveGrid, Route, descend, distances_from, route_along
 from topocli.explore.space import EIGHT, View
 from topocli.explore.outcome import PlanOutcome
-from topocli.search.graph import build_grid_graph
 from topocli.world.grid import Occupancy
-from topocli.world.model import World, Workspace
+from topocli.world.model import Workspace
 
 
 @dataclass(frozen=True)
@@ -73,7 +72,7 @@ class FrontierExplorer:
 
     def __init__(self, workspace: Workspace, params: FrontierParams) -> None:
         self.params = params
-        self.world = World(name="frontier", workspace=workspace)
+        self.workspace = workspace
         self.arrived: list[int] = []
         self.routes: dict[int, Route] = {}
 
@@ -96,8 +95,7 @@ class FrontierExplorer:
         cells = [view.cell(pos) for pos in positions]
         for c in cells:
             free[c] = True
-        graph = build_grid_graph(self.world, Occupancy(blocked=~free, origin=view.origin,
-                                                       resolution=view.resolution), 8)
+        graph = MoveGrid.of(Occupancy(blocked=~free, origin=view.origin, resolution=view.resolution))
         labels, n, sizes = frontiers(view, p.min_frontier_size)
         flat = labels.ravel()
         fr_cells = np.flatnonzero(flat > 0)
@@ -118,6 +116,7 @@ class FrontierExplorer:
             best_cost[r, fr_lab[pick]] = dc[pick]
             best_cell[r, fr_lab[pick]] = fr_cells[pick]
         utility = sizes.copy()
+        best_xy = view.xy(np.maximum(best_cell, 0)).tolist()   # once, not per pair in the loop below
         routes: dict[int, Route] = {}
         idle: list[int] = []
         todo = set(range(n_robots))
@@ -143,12 +142,11 @@ class FrontierExplorer:
                     target = int(best_cell[r, f])
             path = descend(graph, dists[r], target)
             routes[r] = route_along(graph, tuple(map(float, positions[r])), path, goal=target)
-            tx, ty = view.xy(target)
+            tx, ty = view.xy(target).tolist()
             for f2 in range(1, n + 1):
-                c2 = best_cell[r, f2]
-                if c2 < 0:
+                if best_cell[r, f2] < 0:
                     continue
-                x2, y2 = view.xy(int(c2))
+                x2, y2 = best_xy[r][f2]
                 d = math.hypot(x2 - tx, y2 - ty)
                 if p.coordinate and d < p.sensor_range:
                     utility[f2] *= d / p.sensor_range

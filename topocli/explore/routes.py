@@ -8,10 +8,47 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from topocli.search.fast import grid_distances, grid_distances_until
-from topocli.search.graph import GridGraph
+from topocli.search.graph import DIRECTIONS, GridGraph, _allowed_moves
+from topocli.world.grid import Occupancy
 
 
-def distances_from(graph: GridGraph, source: int, targets=None) -> np.ndarray:
+@dataclass
+class MoveGrid:
+    """The moves of a planning grid without rays or letters (the frontier baseline plans on
+    grid distances only): the same moves as ``search.graph.build_grid_graph`` (its own
+    ``_allowed_moves``: diagonals need both side cells), at a fraction of the cost of a full
+    graph, which builds every edge's letters and a Python list of the masks each cycle."""
+
+    occupancy: Occupancy
+    mask: np.ndarray
+
+    @classmethod
+    def of(cls, occupancy: Occupancy) -> "MoveGrid":
+        return cls(occupancy=occupancy, mask=_allowed_moves(~occupancy.blocked, 8))
+
+    @property
+    def nx(self) -> int:
+        return self.occupancy.shape[1]
+
+    def kernel_arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(mask, offsets, step costs)`` as ``GridGraph.kernel_arrays`` gives them."""
+        r = self.occupancy.resolution
+        offs = np.asarray([dc + dr * self.nx for dc, dr in DIRECTIONS], dtype=np.int64)
+        costs = np.asarray([r if i < 4 else r * math.sqrt(2.0) for i in range(8)], dtype=np.float64)
+        return self.mask, offs, costs
+
+    def coords(self, v: int | np.ndarray) -> np.ndarray:
+        """Centre of cell(s) v."""
+        v = np.asarray(v)
+        x0, y0 = self.occupancy.origin
+        r = self.occupancy.resolution
+        return np.stack([x0 + (v % self.nx + 0.5) * r, y0 + (v // self.nx + 0.5) * r], axis=-1)
+
+
+Grid = GridGraph | MoveGrid
+
+
+def distances_from(graph: Grid, source: int, targets=None) -> np.ndarray:
     """Grid distance (m) from ``source`` to every cell (inf where unreachable); with
     ``targets``, exact for the targets and every cell nearer than the farthest of them (the
     search stops there), which is all ``descend`` needs to reach a target."""
@@ -22,7 +59,7 @@ def distances_from(graph: GridGraph, source: int, targets=None) -> np.ndarray:
     return grid_distances_until(mask, offs, costs, src, np.asarray(targets, dtype=np.int64))
 
 
-def descend(graph: GridGraph, dist: np.ndarray, target: int) -> list[int]:
+def descend(graph: Grid, dist: np.ndarray, target: int) -> list[int]:
     """The shortest path from the distances' source to ``target`` (vertices, source first),
     following decreasing distance back from the target (lowest direction index on ties)."""
     mask, offs, costs = graph.kernel_arrays()[:3]
@@ -82,7 +119,7 @@ class Route:
         return passed
 
 
-def route_along(graph: GridGraph, start_xy: tuple[float, float], vertices: list[int],
+def route_along(graph: Grid, start_xy: tuple[float, float], vertices: list[int],
                 goal: int | None = None) -> Route:
     """A route from ``start_xy`` through the centres of ``vertices`` (the first may be the
     start's own cell, whose centre is then skipped)."""

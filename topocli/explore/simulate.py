@@ -60,9 +60,10 @@ class Truth:
 def reachable_cells(blocked: np.ndarray, starts_rc: list[tuple[int, int]], radius: float,
                     resolution: float) -> np.ndarray:
     """Free cells the robot's disk can cover from the starts: the centres reachable under the
-    planning inflation, widened by the robot's radius."""
+    planning inflation (moves as on the planning graph: a diagonal needs both side cells, so
+    4-connected), widened by the robot's radius."""
     centres = clear_of(blocked, planning_radius(radius, resolution) / resolution)
-    labels, _ = ndimage.label(centres, structure=EIGHT)
+    labels, _ = ndimage.label(centres)
     keep = sorted({int(labels[rc]) for rc in starts_rc if labels[rc] > 0})
     reach = np.isin(labels, keep)
     return inflate(reach, radius / resolution + 0.5) & ~blocked
@@ -186,7 +187,8 @@ def simulate(explorer: Explorer, truth: Truth, starts: np.ndarray, known: np.nda
         else:
             pending = []
             t0 = time.perf_counter()
-            view = build_view(amap.state, dropped, radius_cells, truth.origin, res, cfg.min_unknown_cells)
+            here = [(int(math.floor((y - oy) / res)), int(math.floor((x - ox) / res))) for x, y in pos]
+            view = build_view(amap.state, dropped, radius_cells, truth.origin, res, cfg.min_unknown_cells, here)
             newly = _drop_failed(view, arrivals, radius_cells)
             if newly is not None:
                 grew = False
@@ -198,7 +200,8 @@ def simulate(explorer: Explorer, truth: Truth, starts: np.ndarray, known: np.nda
                         dropped |= mask
                         grew = True
                 if grew:  # else the view would come out the same
-                    view = build_view(amap.state, dropped, radius_cells, truth.origin, res, cfg.min_unknown_cells)
+                    view = build_view(amap.state, dropped, radius_cells, truth.origin, res, cfg.min_unknown_cells,
+                                      here)
             if not view.goals.any():
                 status, reason = _end(cov, cfg.coverage, "no unknown cell is next to a cell the robots can reach")
                 break

@@ -8,15 +8,16 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+from scipy import ndimage
 
 from topocli.errors import InputError
 from topocli.explore.frontier import FrontierExplorer, FrontierParams
 from topocli.explore.model import (Cycle, Dropped, ExploreRequest, ExploreResult, Remaining, RobotTrack,
                                    StrategyResult)
-from topocli.explore.occupancy import UNKNOWN, MapModel
+from topocli.explore.occupancy import FREE, UNKNOWN, MapModel
 from topocli.explore.sensor import Laser
 from topocli.explore.simulate import SimConfig, SimRecord, Truth, reachable_cells, simulate
-from topocli.explore.space import clear_of, planning_radius
+from topocli.explore.space import EIGHT, clear_of, planning_radius
 from topocli.explore.topological import TopologicalExplorer, TopoParams
 from topocli.explore.verify import verify_run
 from topocli.result import Check, Verification
@@ -198,9 +199,7 @@ def _strategy_result(name, world, rec: SimRecord, truth: Truth, team: Team, know
                                  distance=d))
     checks = verify_run(rec, truth, known, laser, cfg.model, team.radius, cfg.speed, cfg.coverage,
                         world.workspace, dists)
-    left = truth.target & (rec.state == UNKNOWN)
-    n_left = int(left.sum())
-    n_dropped = int((left & rec.dropped_mask).sum())
+    remaining = remaining_causes(rec.state, truth.target, rec.dropped_mask)
     notes = [rec.reason]
     if rec.blocked_moves:
         notes.append(f"{rec.blocked_moves} moves refused by the bumper (they would have entered a true obstacle)")
@@ -213,7 +212,7 @@ def _strategy_result(name, world, rec: SimRecord, truth: Truth, team: Team, know
         robots=tracks, groups=rec.events,
         cycles=[Cycle(**c) for c in rec.cycles],
         dropped=[Dropped(**d) for d in rec.dropped],
-        remaining=Remaining(cells=n_left, dropped=n_dropped, unseen=n_left - n_dropped),
+        remaining=remaining,
         sensor={"range": laser.range, "fov": laser.fov, "beams": laser.beams, "range_noise": laser.range_noise,
                 "miss_rate": laser.miss_rate},
         grid={"resolution": res, "nx": int(truth.blocked.shape[1]), "ny": int(truth.blocked.shape[0]),
@@ -225,6 +224,19 @@ def _strategy_result(name, world, rec: SimRecord, truth: Truth, team: Team, know
                                                     "sweep; exact clearances with scipy's k-d tree"))
     result.finalize()
     return result
+
+
+def remaining_causes(state: np.ndarray, target: np.ndarray, dropped: np.ndarray) -> Remaining:
+    """The reachable cells still unknown at the end, by cause: dropped after a failed approach;
+    closed off (their unknown area borders known free cells, so the laser saw up to it, but no
+    robot could reach a cell to look from); never seen up to (no known free cell beside it)."""
+    left = target & (state == UNKNOWN)
+    rest = left & ~dropped
+    labels, n = ndimage.label(rest, structure=EIGHT)
+    seen_up_to = np.unique(labels[ndimage.binary_dilation(state == FREE, structure=EIGHT) & rest])
+    closed = int(np.isin(labels, seen_up_to[seen_up_to > 0]).sum()) if n else 0
+    n_left, n_dropped = int(left.sum()), int((left & dropped).sum())
+    return Remaining(cells=n_left, dropped=n_dropped, closed_off=closed, unseen=n_left - n_dropped - closed)
 
 
 def _both(results: dict[str, StrategyResult]) -> ExploreResult:

@@ -92,6 +92,7 @@ class View:
     target: np.ndarray             # the unknown cells that may be goals (not dropped)
     origin: tuple[float, float]
     resolution: float
+    filtered: bool = False         # crumbs (small unknown components) were left out of the goals
     _candidate: np.ndarray | None = None
 
     @property
@@ -137,19 +138,44 @@ class View:
 
 
 def build_view(state: np.ndarray, dropped: np.ndarray, radius_cells: float, origin, resolution: float,
-               min_unknown_cells: int = 1) -> View:
+               min_unknown_cells: int = 1, robots: list[tuple[int, int]] | None = None) -> View:
     """The planning picture of ``state``; ``dropped`` unknown cells are no goals (they are kept
-    out of the free space all the same), nor, while larger ones remain, unknown components of
-    fewer than ``min_unknown_cells`` cells (crumbs between laser beams).
+    out of the free space all the same), nor, while larger ones have goals, unknown components
+    of fewer than ``min_unknown_cells`` cells (crumbs between laser beams).
 
     Goal cells are free cells within ``radius_cells + 1.5`` cells of a frontier cell (a known
     free cell next to a target unknown cell): the robot there sees into the unknown beside it.
     A goal belongs to the component beside its nearest frontier cell (the highest label when
-    several meet there).
+    several meet there). With ``robots`` (the cells the robots stand in) goals are only the
+    cells the robots can reach through the free space, and the crumbs stay goals while no
+    larger component has a goal they can reach: a crumb may be what closes the passage to a
+    larger unknown area (the Willow study, README), and must then be looked at.
     """
     free = traversable(state, radius_cells)
+    reach = None
+    if robots is not None:
+        # Moves between cells follow the planning graph: diagonals need both side cells free,
+        # so the graph's components are the free space's 4-connected components.
+        lab4, _ = ndimage.label(_with(free, robots))
+        reach = np.isin(lab4, sorted({int(lab4[c]) for c in robots if lab4[c] > 0})) & free
+    view = _view(state, dropped, free, reach, radius_cells, origin, resolution, min_unknown_cells)
+    if min_unknown_cells > 1 and reach is not None and not view.goals.any() and view.filtered:
+        view = _view(state, dropped, free, reach, radius_cells, origin, resolution, 1)
+    return view
+
+
+def _with(free: np.ndarray, cells: list[tuple[int, int]]) -> np.ndarray:
+    out = free.copy()
+    for c in cells:
+        out[c] = True
+    return out
+
+
+def _view(state: np.ndarray, dropped: np.ndarray, free: np.ndarray, reach: np.ndarray | None,
+          radius_cells: float, origin, resolution: float, min_unknown_cells: int) -> View:
     target = (state == UNKNOWN) & ~dropped
     labels, n = ndimage.label(target, structure=EIGHT)
+    filtered = False
     if n and min_unknown_cells > 1:
         sizes = np.bincount(labels.ravel(), minlength=n + 1)
         big = sizes >= min_unknown_cells
@@ -157,6 +183,7 @@ def build_view(state: np.ndarray, dropped: np.ndarray, radius_cells: float, orig
         if big.any() and not big[1:].all():
             target &= big[labels]
             labels, n = ndimage.label(target, structure=EIGHT)
+            filtered = True
     ny, nx = state.shape
     border = np.zeros(n + 1, dtype=bool)
     for edge in (labels[0], labels[-1], labels[:, 0], labels[:, -1]):
@@ -169,9 +196,8 @@ def build_view(state: np.ndarray, dropped: np.ndarray, radius_cells: float, orig
         # a solid obstacle, walled in by obstacle cells, is never a goal).
         beside = ndimage.maximum_filter(labels, size=3, mode="constant", cval=0)
         frontier = (state == FREE) & (beside > 0)
-        reach = radius_cells + 1.5
-        offsets = _disk_offsets(reach)
-        near = free & dilate(frontier, _disk(offsets))
+        offsets = _disk_offsets(radius_cells + 1.5)
+        near = (free if reach is None else reach) & dilate(frontier, _disk(offsets))
         rows, cols = np.nonzero(near)
         f = np.full(len(rows), -1, dtype=np.int64)
         # The nearest frontier cell of each goal: offsets in order of distance, first hit wins.
@@ -185,7 +211,7 @@ def build_view(state: np.ndarray, dropped: np.ndarray, radius_cells: float, orig
         goal_frontier[rows * nx + cols] = f
     return View(state=state, free=free, goal_comp=goal_comp, goal_frontier=goal_frontier,
                 comp_labels=labels, n_comps=n, touches_border=border, target=target,
-                origin=tuple(origin), resolution=resolution)
+                origin=tuple(origin), resolution=resolution, filtered=filtered)
 
 
 def _disk_offsets(reach: float) -> list[tuple[int, int]]:
