@@ -82,12 +82,13 @@ def run(path: Path, strategy: str, options: dict) -> dict:
     return {"spread": {t: spread(rec.poses, t) for t in SPREAD_AT}, "status": res.status, "iterations": res.iterations, "coverage": res.coverage[-1][1],
             "distance": sum(r.distance for r in res.robots), "cycles": len(rec.cycle_seconds),
             "cycle_mean": float(cyc.mean()), "cycle_max": float(cyc.max()), "cpu": cpu, "wall": wall,
-            "verified": res.verification.passed}
+            "verified": res.verification.passed, "remaining": res.remaining}
 
 
 SPREAD_AT = (50, 100, 200)
 HEADER = ("| scene | strategy | status | iterations | thesis | coverage | robot distance m | cycles | "
           "cycle mean s | cycle max s | CPU s | wall s | iterations/s (CPU) | verified | "
+          "unknown left: dropped / closed off / unseen | "
           + " | ".join(f"spread m @{t}" for t in SPREAD_AT) + " |")
 
 
@@ -119,6 +120,7 @@ def main() -> None:
               f"{r['coverage']:.3f} | {r['distance']:.0f} | {r['cycles']} | {r['cycle_mean']:.3f} | "
               f"{r['cycle_max']:.3f} | {r['cpu']:.1f} | {r['wall']:.1f} | {r['iterations'] / r['cpu']:.1f} | "
               f"{'yes' if r['verified'] else 'NO'} | "
+              f"{r['remaining'].dropped} / {r['remaining'].closed_off} / {r['remaining'].unseen} | "
               + " | ".join(f"{r['spread'][t]:.1f}" for t in SPREAD_AT) + " |", flush=True)
 
 

@@ -50,7 +50,10 @@ def planning_graph(view: View, tracker: ObstacleTracker, workspace: Workspace,
     free = view.free.copy()
     for cell in also_free:
         free[cell] = True
-    graph = build_grid_graph(world, Occupancy(blocked=~free, origin=view.origin, resolution=view.resolution), 8)
+    # Planning cells keep radius + 0.75 cell from everything unknown or blocked, so a diagonal
+    # between two of them is safe whatever its side cells are (the Willow study, README).
+    graph = build_grid_graph(world, Occupancy(blocked=~free, origin=view.origin, resolution=view.resolution), 8,
+                             cut_corners=True)
     goal_v = np.flatnonzero(view.goal_comp.ravel() >= 0)
     comps = view.goal_comp.ravel()[goal_v] - 1
     tails = goal_tails(view, graph.rays, goal_v)

@@ -15,16 +15,16 @@ from topocli.world.grid import Occupancy
 @dataclass
 class MoveGrid:
     """The moves of a planning grid without rays or letters (the frontier baseline plans on
-    grid distances only): the same moves as ``search.graph.build_grid_graph`` (its own
-    ``_allowed_moves``: diagonals need both side cells), at a fraction of the cost of a full
-    graph, which builds every edge's letters and a Python list of the masks each cycle."""
+    grid distances only): the same moves as ``search.graph.build_grid_graph`` with
+    ``cut_corners`` (its own ``_allowed_moves``), at a fraction of the cost of a full graph,
+    which builds every edge's letters and a Python list of the masks each cycle."""
 
     occupancy: Occupancy
     mask: np.ndarray
 
     @classmethod
     def of(cls, occupancy: Occupancy) -> "MoveGrid":
-        return cls(occupancy=occupancy, mask=_allowed_moves(~occupancy.blocked, 8))
+        return cls(occupancy=occupancy, mask=_allowed_moves(~occupancy.blocked, 8, cut_corners=True))
 
     @property
     def nx(self) -> int:

@@ -60,10 +60,10 @@ class Truth:
 def reachable_cells(blocked: np.ndarray, starts_rc: list[tuple[int, int]], radius: float,
                     resolution: float) -> np.ndarray:
     """Free cells the robot's disk can cover from the starts: the centres reachable under the
-    planning inflation (moves as on the planning graph: a diagonal needs both side cells, so
-    4-connected), widened by the robot's radius."""
+    planning inflation (8-connected: the planners' moves between such centres may cut corners,
+    as a move between two of them keeps the radius), widened by the robot's radius."""
     centres = clear_of(blocked, planning_radius(radius, resolution) / resolution)
-    labels, _ = ndimage.label(centres)
+    labels, _ = ndimage.label(centres, structure=EIGHT)
     keep = sorted({int(labels[rc]) for rc in starts_rc if labels[rc] > 0})
     reach = np.isin(labels, keep)
     return inflate(reach, radius / resolution + 0.5) & ~blocked

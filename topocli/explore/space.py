@@ -154,10 +154,9 @@ def build_view(state: np.ndarray, dropped: np.ndarray, radius_cells: float, orig
     free = traversable(state, radius_cells)
     reach = None
     if robots is not None:
-        # Moves between cells follow the planning graph: diagonals need both side cells free,
-        # so the graph's components are the free space's 4-connected components.
-        lab4, _ = ndimage.label(_with(free, robots))
-        reach = np.isin(lab4, sorted({int(lab4[c]) for c in robots if lab4[c] > 0})) & free
+        # The planning graph's moves: 8 neighbours (a diagonal may cut a corner, see findpaths).
+        lab, _ = ndimage.label(_with(free, robots), structure=EIGHT)
+        reach = np.isin(lab, sorted({int(lab[c]) for c in robots if lab[c] > 0})) & free
     view = _view(state, dropped, free, reach, radius_cells, origin, resolution, min_unknown_cells)
     if min_unknown_cells > 1 and reach is not None and not view.goals.any() and view.filtered:
         view = _view(state, dropped, free, reach, radius_cells, origin, resolution, 1)

@@ -125,8 +125,10 @@ class GridGraph:
         return np.concatenate(src), np.concatenate(dst), np.concatenate(cost)
 
 
-def _allowed_moves(free: np.ndarray, connectivity: int) -> np.ndarray:
-    """Bit mask of allowed moves per cell; diagonals need both side cells free."""
+def _allowed_moves(free: np.ndarray, connectivity: int, cut_corners: bool = False) -> np.ndarray:
+    """Bit mask of allowed moves per cell; diagonals need both side cells free unless
+    ``cut_corners`` (free cells already keep a margin from every obstacle, as the explorer's
+    planning cells do)."""
     ny, nx = free.shape
     pad = np.zeros((ny + 2, nx + 2), dtype=bool)
     pad[1:-1, 1:-1] = free
@@ -137,7 +139,7 @@ def _allowed_moves(free: np.ndarray, connectivity: int) -> np.ndarray:
     mask = np.zeros((ny, nx), dtype=np.int64)
     for d, (dc, dr) in enumerate(DIRECTIONS[:connectivity]):
         ok = free & at(dc, dr)
-        if d >= 4:
+        if d >= 4 and not cut_corners:
             ok &= at(dc, 0) & at(0, dr)
         mask |= ok.astype(np.int64) << d
     return mask.ravel()
@@ -229,15 +231,18 @@ def _any_vertex_on_ray(z: np.ndarray, d: tuple[float, float], xy: np.ndarray, or
     return False
 
 
-def build_grid_graph(world, occupancy: Occupancy, connectivity: int = 8) -> GridGraph:
+def build_grid_graph(world, occupancy: Occupancy, connectivity: int = 8, cut_corners: bool = False) -> GridGraph:
     """The grid graph of ``occupancy`` with the world's rays and every edge's letters.
 
     Reference points that would put a vertex on a ray (or two rays on one line) are moved
-    inside their obstacle, across the ray direction, and the moves are reported.
+    inside their obstacle, across the ray direction, and the moves are reported. With
+    ``cut_corners`` a diagonal move needs only its two end cells free (for free cells that
+    keep a margin of more than 0.71 cell from every obstacle, as the explorer's do, so the
+    move between their centres keeps it too).
     """
     free = ~occupancy.blocked
     ny, nx = free.shape
-    mask = _allowed_moves(free, connectivity)
+    mask = _allowed_moves(free, connectivity, cut_corners)
     x0, y0 = occupancy.origin
     r = occupancy.resolution
     free_idx = np.nonzero(free.ravel())[0]
