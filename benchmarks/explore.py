@@ -88,7 +88,7 @@ def run(path: Path, strategy: str, options: dict) -> dict:
 SPREAD_AT = (50, 100, 200)
 HEADER = ("| scene | strategy | status | iterations | thesis | coverage | robot distance m | cycles | "
           "cycle mean s | cycle max s | CPU s | wall s | iterations/s (CPU) | verified | "
-          "unknown left: dropped / closed off / unseen | "
+          "unknown left: dropped / at a frontier / unseen | "
           + " | ".join(f"spread m @{t}" for t in SPREAD_AT) + " |")
 
 
@@ -120,7 +120,7 @@ def main() -> None:
               f"{r['coverage']:.3f} | {r['distance']:.0f} | {r['cycles']} | {r['cycle_mean']:.3f} | "
               f"{r['cycle_max']:.3f} | {r['cpu']:.1f} | {r['wall']:.1f} | {r['iterations'] / r['cpu']:.1f} | "
               f"{'yes' if r['verified'] else 'NO'} | "
-              f"{r['remaining'].dropped} / {r['remaining'].closed_off} / {r['remaining'].unseen} | "
+              f"{r['remaining'].dropped} / {r['remaining'].at_frontier} / {r['remaining'].unseen} | "
               + " | ".join(f"{r['spread'][t]:.1f}" for t in SPREAD_AT) + " |", flush=True)
 
 

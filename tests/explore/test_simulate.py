@@ -131,7 +131,7 @@ def test_stalled_when_no_goal_is_left_below_the_coverage(tmp_path):
     assert res.iterations < SMALL["max_iterations"]
     assert res.remaining.cells > 0
     left = res.remaining
-    assert left.cells == left.dropped + left.closed_off + left.unseen
+    assert left.cells == left.dropped + left.at_frontier + left.unseen
     assert "reach" in res.notes[0]
     assert res.coverage[-1][1] < 0.99
     assert res.verification.passed

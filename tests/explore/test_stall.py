@@ -59,7 +59,7 @@ def test_goals_are_the_cells_the_robots_can_reach():
 
 def test_remaining_cells_by_cause():
     state = np.full((10, 12), FREE, np.int8)
-    state[1:3, 1:3] = UNKNOWN            # beside known free cells: closed off
+    state[1:3, 1:3] = UNKNOWN            # beside known free cells: at a frontier
     state[5:9, 5:9] = OBSTACLE
     state[6:8, 6:8] = UNKNOWN            # inside an obstacle ring: never seen up to
     state[1:3, 8:10] = UNKNOWN           # dropped after a failed approach
@@ -67,6 +67,6 @@ def test_remaining_cells_by_cause():
     dropped = np.zeros(state.shape, bool)
     dropped[1:3, 8:10] = True
     r = remaining_causes(state, target, dropped)
-    assert (r.cells, r.dropped, r.closed_off, r.unseen) == (12, 4, 4, 4)
+    assert (r.cells, r.dropped, r.at_frontier, r.unseen) == (12, 4, 4, 4)
     target[1, 1] = False                 # cells outside the reachable set do not count
-    assert remaining_causes(state, target, dropped).closed_off == 3
+    assert remaining_causes(state, target, dropped).at_frontier == 3

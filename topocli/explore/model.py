@@ -71,9 +71,10 @@ class Dropped(BaseModel):
 class Remaining(BaseModel):
     cells: int = Field(description="reachable cells still unknown at the end")
     dropped: int = Field(description="of them, dropped after a failed approach")
-    closed_off: int = Field(0, description="of them (not dropped), in unknown areas beside known free cells that "
-                                           "no robot could reach: every way there passes within the robot's "
-                                           "radius plus 0.75 cell of an unknown or obstacle cell")
+    at_frontier: int = Field(0, description="of them (not dropped), in unknown areas beside known free cells (a "
+                                            "frontier); when the run stalled, areas whose frontier no robot could "
+                                            "reach: every way there passes within the robot's radius plus 0.75 "
+                                            "cell of an unknown or obstacle cell")
     unseen: int = Field(description="of them (not dropped), in unknown areas beside no known free cell")
 
 

@@ -228,15 +228,16 @@ def _strategy_result(name, world, rec: SimRecord, truth: Truth, team: Team, know
 
 def remaining_causes(state: np.ndarray, target: np.ndarray, dropped: np.ndarray) -> Remaining:
     """The reachable cells still unknown at the end, by cause: dropped after a failed approach;
-    closed off (their unknown area borders known free cells, so the laser saw up to it, but no
-    robot could reach a cell to look from); never seen up to (no known free cell beside it)."""
+    at a frontier (their unknown area borders known free cells: the laser saw up to it; at a
+    stalled end no robot could reach a cell to look from); unseen (no known free cell beside
+    their area)."""
     left = target & (state == UNKNOWN)
     rest = left & ~dropped
     labels, n = ndimage.label(rest, structure=EIGHT)
     seen_up_to = np.unique(labels[ndimage.binary_dilation(state == FREE, structure=EIGHT) & rest])
     closed = int(np.isin(labels, seen_up_to[seen_up_to > 0]).sum()) if n else 0
     n_left, n_dropped = int(left.sum()), int((left & dropped).sum())
-    return Remaining(cells=n_left, dropped=n_dropped, closed_off=closed, unseen=n_left - n_dropped - closed)
+    return Remaining(cells=n_left, dropped=n_dropped, at_frontier=closed, unseen=n_left - n_dropped - closed)
 
 
 def _both(results: dict[str, StrategyResult]) -> ExploreResult:
