@@ -70,3 +70,22 @@ def test_remaining_cells_by_cause():
     assert (r.cells, r.dropped, r.at_frontier, r.unseen) == (12, 4, 4, 4)
     target[1, 1] = False                 # cells outside the reachable set do not count
     assert remaining_causes(state, target, dropped).at_frontier == 3
+
+
+def test_planning_moves_cut_corners_on_both_strategies_graphs():
+    """Willow's chair room was reachable only through diagonals between planning cells whose
+    side cells are not planning cells: both strategies' graphs take them (same masks), and
+    the core's default graph still does not."""
+    from topocli.explore.routes import MoveGrid
+    from topocli.search.graph import build_grid_graph
+    from topocli.world.grid import Occupancy
+    from topocli.world.model import World, Workspace
+
+    free = np.zeros((4, 4), bool)
+    free[1, 1] = free[2, 2] = True               # diagonal neighbours, both side cells blocked
+    occ = Occupancy(blocked=~free, origin=(0.0, 0.0), resolution=0.1)
+    world = World(name="w", workspace=Workspace(xmin=0, ymin=0, xmax=0.4, ymax=0.4))
+    cut = build_grid_graph(world, occ, 8, cut_corners=True)
+    assert np.asarray(cut.mask)[1 * 4 + 1] == 1 << 4          # (1, 1) -> (2, 2) only
+    assert np.array_equal(MoveGrid.of(occ).mask, np.asarray(cut.mask))
+    assert np.asarray(build_grid_graph(world, occ, 8).mask)[1 * 4 + 1] == 0
