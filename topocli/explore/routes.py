@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from topocli.search.fast import grid_distances, grid_distances_until
-from topocli.search.graph import DIRECTIONS, GridGraph, _allowed_moves
+from topocli.search.graph import DIRECTIONS, GridGraph, allowed_moves
 from topocli.world.grid import Occupancy
 
 
@@ -16,7 +16,7 @@ from topocli.world.grid import Occupancy
 class MoveGrid:
     """The moves of a planning grid without rays or letters (the frontier baseline plans on
     grid distances only): the same moves as ``search.graph.build_grid_graph`` with
-    ``cut_corners`` (its own ``_allowed_moves``), at a fraction of the cost of a full graph,
+    ``cut_corners`` (its own ``allowed_moves``), at a fraction of the cost of a full graph,
     which builds every edge's letters and a Python list of the masks each cycle."""
 
     occupancy: Occupancy
@@ -24,7 +24,7 @@ class MoveGrid:
 
     @classmethod
     def of(cls, occupancy: Occupancy) -> "MoveGrid":
-        return cls(occupancy=occupancy, mask=_allowed_moves(~occupancy.blocked, 8, cut_corners=True))
+        return cls(occupancy=occupancy, mask=allowed_moves(~occupancy.blocked, 8, cut_corners=True))
 
     @property
     def nx(self) -> int:

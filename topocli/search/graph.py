@@ -134,7 +134,7 @@ class GridGraph:
         return np.concatenate(src), np.concatenate(dst), np.concatenate(cost)
 
 
-def _allowed_moves(free: np.ndarray, connectivity: int, cut_corners: bool = False) -> np.ndarray:
+def allowed_moves(free: np.ndarray, connectivity: int, cut_corners: bool = False) -> np.ndarray:
     """Bit mask of allowed moves per cell; diagonals need both side cells free unless
     ``cut_corners`` (free cells already keep a margin from every obstacle, as the explorer's
     planning cells do)."""
@@ -251,7 +251,7 @@ def build_grid_graph(world, occupancy: Occupancy, connectivity: int = 8, cut_cor
     """
     free = ~occupancy.blocked
     ny, nx = free.shape
-    mask = _allowed_moves(free, connectivity, cut_corners)
+    mask = allowed_moves(free, connectivity, cut_corners)
     x0, y0 = occupancy.origin
     r = occupancy.resolution
     free_idx = np.nonzero(free.ravel())[0]
