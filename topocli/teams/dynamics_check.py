@@ -23,7 +23,8 @@ from topocli.world.model import World
 
 
 def simulate_round(world: World, teams: list[TeamOutcome], team: str, rnd: int, segments: int = 40, dt: float = 1e-3,
-                   speed: float = 1.0, robot_mass: float = 50.0, f_max: float = 150.0) -> dict:
+                   speed: float = 1.0, robot_mass: float = 50.0, f_max: float = 150.0,
+                   keep_trajectory: bool = False) -> dict:
     """Simulate the transport of round ``rnd`` of ``team`` with the cable dynamics.
 
     Returns
@@ -56,6 +57,12 @@ def simulate_round(world: World, teams: list[TeamOutcome], team: str, rnd: int, 
     t0 = time.perf_counter()
     out = sim.run(3.0 * length / speed + 20.0, arrive_tol=0.5)
     wall = time.perf_counter() - t0
+    if keep_trajectory:
+        extra = {"trajectory": out.trajectory.arrays(), "ids": [ob.id for ob in obs], "centres0": centres,
+                 "radii": radii, "paths": paths, "workspace": rec.workspace, "enclosed": list(rec.enclosed),
+                 "cable0": np.asarray(rec.cable, dtype=float), "side": side}
+    else:
+        extra = {}
     final = scene.objects(out.q)
     # "left the workspace": the centre is below the workspace's base edge in the team's frame
     frame = Frame(SIDES[side])
@@ -67,4 +74,4 @@ def simulate_round(world: World, teams: list[TeamOutcome], team: str, rnd: int, 
              if oid not in rec.enclosed and float(np.hypot(*(c1 - c0))) > 0.1]
     return {"simulated": out.time, "wall": wall, "steps": out.steps, "finished": out.finished,
             "enclosed": len(rec.enclosed), "carried_out": len(carried), "carried_ids": carried, "others_moved": moved,
-            "max_contacts": out.stats["max_contacts"], "objects": len(obs)}
+            "max_contacts": out.stats["max_contacts"], "objects": len(obs), **extra}

@@ -72,10 +72,28 @@ def polyline_length(points: np.ndarray) -> float:
     return float(np.hypot(*np.diff(p, axis=0).T).sum()) if len(p) > 1 else 0.0
 
 
+#: How far (m) beyond the disks' reach the robots pull the loop's top below the workspace's base
+#: edge before heading to the basket (see ``transport_paths``).
+PULL_MARGIN = 1.0
+
+
+def pull_depth(cable: np.ndarray, base_y: float, reach: float) -> float:
+    """Frame y the robots pull straight down to: the loop's top (the cable's highest point) ends
+    ``reach + PULL_MARGIN`` below the workspace's base edge ``base_y``, so the loop, translated
+    down as the kinematic model (and ``verify``'s pull sweep) assumes, has left the workspace
+    with every disk inside it. ``reach`` is the largest enclosed radius."""
+    top = float(np.asarray(cable, dtype=float)[:, 1].max())
+    return base_y - (top - base_y) - reach - PULL_MARGIN
+
+
 def transport_paths(g_left: np.ndarray, g_right: np.ndarray, lane_y: float, m_left: np.ndarray,
                     m_right: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Frame paths of the two robots from g_l, g_r: straight down to ``lane_y`` (the workspace's
-    bottom edge), then to the basket's mouth corners."""
+    """Frame paths of the two robots from g_l, g_r: straight down to ``lane_y`` (``pull_depth``:
+    the whole loop below the workspace's bottom edge), then to the basket's mouth corners.
+
+    g_l and g_r lie on the base edge, so stopping there would not move the loop at all: the
+    dynamics (``dynamics_check``) showed the robots then drag the loop sideways towards the
+    basket's narrower mouth, which squeezes the disks out of it or leaves them in the workspace."""
     left = np.array([g_left, [g_left[0], lane_y], m_left])
     right = np.array([g_right, [g_right[0], lane_y], m_right])
     return left, right
