@@ -8,9 +8,10 @@ and 400 / 8 among them.
 ``--dynamics N`` also runs the first N transports of the 100/4 scene through the LCP cable
 dynamics (topocli.teams.dynamics_check; the first call compiles the kernels, about a minute of
 CPU, cached on disk afterwards) and prints their cost beside the kinematic model's.
-``--dynamics-all`` runs the 100/4 scene with ``TeamsRequest(dynamics=True)`` (``separate --teams
+``--dynamics-all`` runs the 36/4 and 100/4 scenes with ``TeamsRequest(dynamics=True)`` (``separate --teams
 --dynamics``: every transport simulated and checked) and prints how many transports the
-dynamics carried as planned and what that cost.
+dynamics carried as planned (per transport: enclosed, carried out, other disks moved) and what
+that cost.
 
 Targets (issue 13): 100/4 under 10 min wall on 2 cores; each round's planning under 1 s.
 """
@@ -39,7 +40,7 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--classes", type=int, default=30)
     ap.add_argument("--dynamics", type=int, default=0, help="transports of 100/4 to simulate with the LCP dynamics")
-    ap.add_argument("--dynamics-all", action="store_true", help="100/4 with every transport simulated (--dynamics)")
+    ap.add_argument("--dynamics-all", action="store_true", help="36/4 and 100/4 with every transport simulated (--dynamics)")
     args = ap.parse_args()
     print(f"{'objects':>7} {'teams':>5} {'status':>10} {'deliv':>5} {'left':>4} {'rounds':>6} {'sim s':>8} "
           f"{'wall s':>7} {'cpu s':>7} {'plan/round wall mean':>20} {'max':>6} {'cpu mean':>8} {'max':>6} "
@@ -67,22 +68,33 @@ def main() -> None:
         _dynamics_all(args.seed, args.classes)
 
 
-def _dynamics_all(seed: int, classes: int) -> None:
-    """100/4 with every transport through the cable dynamics (``separate --teams --dynamics``)."""
-    world = World.model_validate(teams_scene(100, 4, seed, radius=0.3))
-    c0, w0 = _cpu(), time.perf_counter()
-    r = solve(world, TeamsRequest(classes=classes, dynamics=True))
-    wall, cpu = time.perf_counter() - w0, _cpu() - c0
-    recs = [h for t in r.teams for h in t.history]
-    clean = sum(set(h.dynamics.carried_out) == set(h.enclosed) and not h.dynamics.others_moved for h in recs)
-    carried = sum(len(h.dynamics.carried_out) for h in recs)
-    enclosed = sum(len(h.enclosed) for h in recs)
-    moved = sum(len(h.dynamics.others_moved) for h in recs)
-    print(f"\n100/4 --dynamics: {r.status}, {len(recs)} transports, {clean} carried exactly as planned; "
-          f"{carried} of {enclosed} enclosed disks carried out, {moved} other disks moved; "
-          f"simulated {sum(h.dynamics.simulated for h in recs):.0f} s; dynamics {r.stats.dynamics_cpu_seconds:.1f} s CPU "
-          f"({r.stats.dynamics_cpu_seconds / max(len(recs), 1):.2f} per transport); whole run {wall:.1f} s wall, "
-          f"{cpu:.1f} s CPU")
+def _dynamics_all(seed: int, classes: int, sizes: str = "36:4,100:4") -> None:
+    """Scenes with every transport through the cable dynamics (``separate --teams --dynamics``):
+    per transport how many enclosed disks the dynamics carried out and which other disks moved,
+    then a summary line per scene."""
+    for item in sizes.split(","):
+        n, k = (int(v) for v in item.split(":"))
+        world = World.model_validate(teams_scene(n, k, seed, radius=0.3))
+        c0, w0 = _cpu(), time.perf_counter()
+        r = solve(world, TeamsRequest(classes=classes, dynamics=True))
+        wall, cpu = time.perf_counter() - w0, _cpu() - c0
+        recs = [(t.id, h) for t in r.teams for h in t.history]
+        print(f"\n{n}/{k} --dynamics, per transport:\n{'team':>7} {'round':>5} {'enclosed':>8} {'carried':>7} "
+              f"{'as planned':>10}  others moved")
+        for team, h in recs:
+            ok = set(h.dynamics.carried_out) == set(h.enclosed) and not h.dynamics.others_moved
+            print(f"{team:>7} {h.round:>5} {len(h.enclosed):>8} {len(h.dynamics.carried_out):>7} {str(ok):>10}  "
+                  f"{' '.join(h.dynamics.others_moved)}")
+        clean = sum(set(h.dynamics.carried_out) == set(h.enclosed) and not h.dynamics.others_moved for _, h in recs)
+        carried = sum(len(h.dynamics.carried_out) for _, h in recs)
+        enclosed = sum(len(h.enclosed) for _, h in recs)
+        moved = sum(len(h.dynamics.others_moved) for _, h in recs)
+        print(f"{n}/{k} --dynamics: {r.status}, {r.totals.delivered} delivered, {r.totals.left} left, "
+              f"{r.totals.rounds} rounds, {len(recs)} transports, {clean} carried exactly as planned; "
+              f"{carried} of {enclosed} enclosed disks carried out, {moved} other disks moved; "
+              f"simulated {sum(h.dynamics.simulated for _, h in recs):.0f} s; dynamics "
+              f"{r.stats.dynamics_cpu_seconds:.1f} s CPU ({r.stats.dynamics_cpu_seconds / max(len(recs), 1):.2f} per "
+              f"transport); whole run {wall:.1f} s wall, {cpu:.1f} s CPU")
 
 
 def _dynamics(seed: int, count: int) -> None:

@@ -308,3 +308,53 @@ def test_dynamics_option_simulates_every_transport_and_verifies_it():
     records[0].dynamics.carried_out = []
     ver = verify_teams(world, result.objects, result.teams, result.left)
     assert not next(c for c in ver.checks if c.name == "dynamics_transports").passed
+
+
+def test_dynamics_pull_the_whole_loop_below_the_base_edge_first():
+    """g_l, g_r lie on the base edge: the paths the dynamics follow first pull both ends straight
+    down until the loop's top (the cable's highest point in the team's frame) is below that edge by
+    more than the disks' radius, as the kinematic model and verify's pull sweep assume, then go to
+    the planned mouth corners."""
+    from topocli.teams.dynamics_check import pull_first_paths
+    from topocli.teams.scenes import teams_scene
+
+    world = World.model_validate(teams_scene(36, 4, 1, radius=0.3))
+    result = solve(world)
+    for team in result.teams:
+        frame = Frame(SIDES[team.side])
+        for rec in team.history:
+            base = frame.rect_to_frame(rec.workspace)[1]
+            top = frame.to_frame(np.asarray(rec.cable))[:, 1].max()
+            for path, planned in zip(pull_first_paths(rec, team.side, 0.3), rec.transport):
+                p = frame.to_frame(path)
+                assert abs(p[1, 0] - p[0, 0]) < 1e-6  # straight down (frame -y)
+                assert top - (p[0, 1] - p[1, 1]) <= base - 0.3 - 0.5  # the loop translated by the pull
+                assert np.allclose(path[-1], planned[-1]) and np.allclose(path[0], planned[0])
+
+
+def test_sweep_margin_catches_a_disk_beside_the_cable():
+    """A disk 0.8 m beside a vertical cable segment is not under the pull, but the dynamics sweep
+    it: with the measured margin (the default under --dynamics) the planner counts it as caught."""
+    from topocli.teams.models import TeamsRequest
+    from topocli.teams.transport import SWEEP_MARGIN, pull_catches
+
+    cable = np.array([[0.0, 0.0], [0.0, 5.0], [3.0, 5.0], [3.0, 0.0]])
+    centres, radii = np.array([[1.5, 3.0], [-1.1, 3.0]]), np.array([0.3, 0.3])
+    assert pull_catches(cable, centres, radii, {0}) == []
+    assert pull_catches(cable, centres, radii, {0}, margin=SWEEP_MARGIN) == [1]
+    assert TeamsRequest(dynamics=True).effective_sweep_margin() == SWEEP_MARGIN
+    assert TeamsRequest().effective_sweep_margin() == 0.0
+
+
+@pytest.mark.slow
+def test_dynamics_carry_out_a_transport_the_old_pull_left_in_the_workspace():
+    """100/4 scene, team bottom, round 4: with the robots stopping on the base edge the dynamics
+    carried none of its 4 enclosed disks out; pulling the loop out first carries all 4 and moves
+    no other disk."""
+    from topocli.teams.dynamics_check import simulate_round
+    from topocli.teams.scenes import teams_scene
+
+    world = World.model_validate(teams_scene(100, 4, 1, radius=0.3))
+    result = solve(world)
+    out = simulate_round(world, result.teams, "bottom", 4)
+    assert out["enclosed"] == 4 and out["carried_out"] == 4 and out["others_moved"] == []

@@ -18,6 +18,7 @@ from topocli.dynamics.model import Scene, chain_from_polyline, pack_state
 from topocli.dynamics.simulator import Simulator
 from topocli.teams.frame import SIDES, Frame
 from topocli.teams.models import RoundRecord, TeamOutcome
+from topocli.teams.transport import pull_depth
 from topocli.teams.verify import UP
 from topocli.world.model import World
 
@@ -50,7 +51,8 @@ def simulate_round(world: World, teams: list[TeamOutcome], team: str, rnd: int, 
     scene = Scene(L=L, m=0.3 * L, m_left=robot_mass, m_right=robot_mass, r_end=0.2, radii=radii,
                   m_obj=density * np.pi * radii ** 2, c_v=0.5, c_s=5.0)
     g = Gains.critically_damped(robot_mass, 1.5, f_max, speed, max_lag=max(1.0, 2.0 * speed / 1.5))
-    paths = tuple(np.asarray(p, dtype=float) for p in rec.transport)
+    reach = max((ob.radius for ob in obs if ob.id in rec.enclosed), default=0.0)
+    paths = pull_first_paths(rec, side, reach)
     q0 = pack_state(chain_q, centres)
     sim = Simulator(scene, q0, np.zeros_like(q0), dt, paths, (g, g), tuple(up), frame_every=0.5)
     length = max(float(np.hypot(*np.diff(p, axis=0).T).sum()) for p in paths)
@@ -75,3 +77,25 @@ def simulate_round(world: World, teams: list[TeamOutcome], team: str, rnd: int, 
     return {"simulated": out.time, "wall": wall, "steps": out.steps, "finished": out.finished,
             "enclosed": len(rec.enclosed), "carried_out": len(carried), "carried_ids": carried, "others_moved": moved,
             "max_contacts": out.stats["max_contacts"], "objects": len(obs), **extra}
+
+
+
+def pull_first_paths(rec: RoundRecord, side: str, reach: float) -> tuple[np.ndarray, np.ndarray]:
+    """The robots' paths (world) the dynamics follow for round ``rec``: both cable ends straight
+    down (the team's frame -y) by ``transport.pull_depth``, then to the basket's mouth corners as
+    planned.
+
+    g_l, g_r lie on the workspace's base edge, so the planned paths' first leg (down to that edge)
+    has no length: followed as planned, the robots drag a long loop sideways towards the basket's
+    narrower mouth and leave its disks in the workspace (on the 100/4 scene 26 of 100 enclosed
+    disks). The kinematic model (and verify's pull sweep) translates the loop down out of the
+    workspace first; these paths do that. ``reach`` is the largest enclosed radius."""
+    frame = Frame(SIDES[side])
+    up = np.asarray(UP[side], dtype=float)
+    base = frame.rect_to_frame(rec.workspace)[1]
+    drop = pull_depth(frame.to_frame(np.asarray(rec.cable, dtype=float)), base, reach)
+    out = []
+    for p in rec.transport:
+        p = np.asarray(p, dtype=float)
+        out.append(np.vstack([p[:1], p[:1] - up * drop, p[2:]]))
+    return out[0], out[1]

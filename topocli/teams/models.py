@@ -5,6 +5,7 @@ from __future__ import annotations
 from pydantic import BaseModel, ConfigDict, Field
 
 from topocli.result import ResultBase, measured
+from topocli.teams.transport import SWEEP_MARGIN
 
 Point = tuple[float, float]
 SCHEMA = "topocli.separate-teams/1"
@@ -22,6 +23,15 @@ class TeamsRequest(BaseModel):
     max_rounds: int = Field(500, ge=1, description="rounds after which the run stops (status truncated)")
     dynamics: bool = Field(False, description="also simulate every transport with the LCP cable dynamics and "
                                               "verify its outcome")
+    sweep_margin: float | None = Field(None, ge=0, description="m: a disk this close to the taut cable counts as "
+                                       "swept by the pull (the LCP dynamics do not translate the loop rigidly); "
+                                       "default 1.0 with dynamics (measured, transport.SWEEP_MARGIN), else 0")
+
+    def effective_sweep_margin(self) -> float:
+        """``sweep_margin``, or its default: ``SWEEP_MARGIN`` with ``dynamics``, else 0."""
+        if self.sweep_margin is not None:
+            return self.sweep_margin
+        return SWEEP_MARGIN if self.dynamics else 0.0
 
 
 class ObjectOutcome(BaseModel):

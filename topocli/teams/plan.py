@@ -62,6 +62,7 @@ class Scene:
     clearance: float
     delta: dict[str, float]
     capacity: dict[str, int]
+    sweep_margin: float = 0.0  # pull_catches' margin (TeamsRequest.effective_sweep_margin)
 
 
 def plan_in(rect: Rect, scene: Scene, classes: int, rect_is_window: bool = False,
@@ -141,7 +142,7 @@ def plan_in(rect: Rect, scene: Scene, classes: int, rect_is_window: bool = False
             for o in objs:
                 shortest[o] = min(shortest.get(o, np.inf), length)
             continue
-        hit = pull_catches(taut, c, r, set(objs))
+        hit = pull_catches(taut, c, r, set(objs), margin=scene.sweep_margin)
         if hit:
             names = ", ".join(sorted(scene.ids[j] for j in hit))
             for o in objs:

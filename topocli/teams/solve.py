@@ -17,7 +17,7 @@ from topocli.teams.models import (SCHEMA, LeftObject, ObjectOutcome, RoundRecord
                                   TransportDynamics,
                                   TeamsResult, TeamsStats, Totals)
 from topocli.teams.plan import Plan, Scene, plan_in
-from topocli.teams.transport import basket_slots, delta_to, mouth, polyline_length, pull_depth, transport_paths
+from topocli.teams.transport import basket_slots, delta_to, mouth, polyline_length, transport_paths
 from topocli.teams.validate import check_teams_world
 from topocli.teams.verify import verify_teams
 from topocli.teams.windows import windows_for
@@ -166,7 +166,7 @@ def solve(world: World, request: TeamsRequest | None = None,
                 scene = Scene(centres=fr.to_frame(centres[rem]), radii=radii[rem], kinds=[kinds[i] for i in rem],
                               ids=[obs[i].id for i in rem],
                               owned=np.flatnonzero(own == k), cable_length=t.cable_length, clearance=req.clearance,
-                              delta=delta,
+                              delta=delta, sweep_margin=req.effective_sweep_margin(),
                               capacity={c: len(slots[bid]) - used[bid] for c, bid in zip(("red", "blue"), t.baskets)})
                 plan, why = _plan_team(rect_f, scene, req, stats, targets)
                 for j, text in why.items():
@@ -194,8 +194,7 @@ def solve(world: World, request: TeamsRequest | None = None,
             via = fr.to_world(np.array([[lf[0][0], rect_f[1]], lf[0]]))
             transit = [np.vstack([robots[k][0], via]), np.vstack([robots[k][1], via])]
             m_l, m_r, _ = mouth(baskets[bid].polygon, fr)
-            lane = pull_depth(cable, rect_f[1], max(float(obs[i].radius) for i in objs))
-            tl, tr = transport_paths(lf[-1], rf[-1], lane, m_l, m_r)
+            tl, tr = transport_paths(lf[-1], rf[-1], rect_f[1], m_l, m_r)
             for i in objs:
                 final[i] = slots[bid][used[bid]]
                 used[bid] += 1

@@ -72,43 +72,50 @@ def polyline_length(points: np.ndarray) -> float:
     return float(np.hypot(*np.diff(p, axis=0).T).sum()) if len(p) > 1 else 0.0
 
 
-#: How far (m) beyond the disks' reach the robots pull the loop's top below the workspace's base
-#: edge before heading to the basket (see ``transport_paths``).
+#: How close (m) to the taut cable a disk that is not enclosed may lie before ``pull_catches``
+#: counts it as caught. The LCP dynamics (``dynamics_check``) do not translate the loop rigidly:
+#: pulled by its ends, a taut loop whose cable runs along the base edge to a far corner slides
+#: along itself towards the middle between the robots and sweeps disks beside it. On the 100/4
+#: scene (seed 1) the disks so moved lay up to 1.5 m from the planned cable; 1.0 m keeps all but 2 of
+#: 46 transports clean there, 1.6 m leaves 18 objects unplanned (benchmarks/teams.py
+#: --dynamics-all prints the per-transport outcome).
+SWEEP_MARGIN = 1.0
+
+#: How far (m) beyond the disks' reach the dynamics check pulls the loop's top below the
+#: workspace's base edge before the robots head to the basket (see ``pull_depth``).
 PULL_MARGIN = 1.0
 
 
 def pull_depth(cable: np.ndarray, base_y: float, reach: float) -> float:
-    """Frame y the robots pull straight down to: the loop's top (the cable's highest point) ends
-    ``reach + PULL_MARGIN`` below the workspace's base edge ``base_y``, so the loop, translated
-    down as the kinematic model (and ``verify``'s pull sweep) assumes, has left the workspace
-    with every disk inside it. ``reach`` is the largest enclosed radius."""
+    """How far (m) the robots pull both cable ends straight down (frame -y) from the base edge
+    ``base_y`` for the loop's top (the cable's highest point) to end ``reach + PULL_MARGIN`` below
+    that edge: the loop, translated down as the kinematic model (and ``verify``'s pull sweep)
+    assumes, has then left the workspace with every disk inside it. ``reach`` is the largest
+    enclosed radius."""
     top = float(np.asarray(cable, dtype=float)[:, 1].max())
-    return base_y - (top - base_y) - reach - PULL_MARGIN
+    return (top - base_y) + reach + PULL_MARGIN
 
 
 def transport_paths(g_left: np.ndarray, g_right: np.ndarray, lane_y: float, m_left: np.ndarray,
                     m_right: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Frame paths of the two robots from g_l, g_r: straight down to ``lane_y`` (``pull_depth``:
-    the whole loop below the workspace's bottom edge), then to the basket's mouth corners.
-
-    g_l and g_r lie on the base edge, so stopping there would not move the loop at all: the
-    dynamics (``dynamics_check``) showed the robots then drag the loop sideways towards the
-    basket's narrower mouth, which squeezes the disks out of it or leaves them in the workspace."""
+    """Frame paths of the two robots from g_l, g_r: straight down to ``lane_y`` (the workspace's
+    bottom edge), then to the basket's mouth corners."""
     left = np.array([g_left, [g_left[0], lane_y], m_left])
     right = np.array([g_right, [g_right[0], lane_y], m_right])
     return left, right
 
 
-def pull_catches(cable: np.ndarray, centres: np.ndarray, radii: np.ndarray, carried: set[int]) -> list[int]:
+def pull_catches(cable: np.ndarray, centres: np.ndarray, radii: np.ndarray, carried: set[int],
+                 margin: float = 0.0) -> list[int]:
     """The disks (indices) not in ``carried`` that pulling the cable (frame coordinates) straight
     down (-y) would catch. Each segment p q sweeps the region below it within its x-range; a disk
     meets that region when its centre lies in it, or it comes within its radius of the segment or
-    of the vertical rays down from p and q."""
+    of the vertical rays down from p and q, each grown by ``margin``."""
     p, q = cable[:-1], cable[1:]
     keep = np.array([i not in carried for i in range(len(centres))], dtype=bool)
     if not keep.any() or len(p) == 0:
         return []
-    c, r = centres[keep], radii[keep]
+    c, r = centres[keep], radii[keep] + margin
     lo, hi = np.minimum(p[:, 0], q[:, 0]), np.maximum(p[:, 0], q[:, 0])
     cx, cy = c[:, 0:1], c[:, 1:2]  # (objects, 1) against (segments,)
     dx = q[:, 0] - p[:, 0]
