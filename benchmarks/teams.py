@@ -80,12 +80,14 @@ def _dynamics_all(seed: int, classes: int, sizes: str = "36:4,100:4") -> None:
         wall, cpu = time.perf_counter() - w0, _cpu() - c0
         recs = [(t.id, h) for t in r.teams for h in t.history]
         print(f"\n{n}/{k} --dynamics, per transport:\n{'team':>7} {'round':>5} {'enclosed':>8} {'carried':>7} "
-              f"{'as planned':>10}  others moved")
+              f"{'arrived':>8} {'as planned':>10}  others moved")
         for team, h in recs:
             ok = set(h.dynamics.carried_out) == set(h.enclosed) and not h.dynamics.others_moved
-            print(f"{team:>7} {h.round:>5} {len(h.enclosed):>8} {len(h.dynamics.carried_out):>7} {str(ok):>10}  "
-                  f"{' '.join(h.dynamics.others_moved)}")
-        clean = sum(set(h.dynamics.carried_out) == set(h.enclosed) and not h.dynamics.others_moved for _, h in recs)
+            ok = ok and h.dynamics.finished
+            print(f"{team:>7} {h.round:>5} {len(h.enclosed):>8} {len(h.dynamics.carried_out):>7} "
+                  f"{str(h.dynamics.finished):>8} {str(ok):>10}  {' '.join(h.dynamics.others_moved)}")
+        clean = sum(set(h.dynamics.carried_out) == set(h.enclosed) and not h.dynamics.others_moved
+                    and h.dynamics.finished for _, h in recs)
         carried = sum(len(h.dynamics.carried_out) for _, h in recs)
         enclosed = sum(len(h.enclosed) for _, h in recs)
         moved = sum(len(h.dynamics.others_moved) for _, h in recs)
@@ -95,6 +97,9 @@ def _dynamics_all(seed: int, classes: int, sizes: str = "36:4,100:4") -> None:
               f"simulated {sum(h.dynamics.simulated for _, h in recs):.0f} s; dynamics "
               f"{r.stats.dynamics_cpu_seconds:.1f} s CPU ({r.stats.dynamics_cpu_seconds / max(len(recs), 1):.2f} per "
               f"transport); whole run {wall:.1f} s wall, {cpu:.1f} s CPU")
+        failed = [c.name for c in r.verification.checks if not c.passed]
+        if failed:
+            print(f"        failed checks: {', '.join(failed)}")
 
 
 def _dynamics(seed: int, count: int) -> None:

@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from shapely.geometry import LineString, Point
 from typer.testing import CliRunner
 
 from topocli.cli import app
@@ -325,11 +326,16 @@ def test_dynamics_pull_the_whole_loop_below_the_base_edge_first():
         for rec in team.history:
             base = frame.rect_to_frame(rec.workspace)[1]
             top = frame.to_frame(np.asarray(rec.cable))[:, 1].max()
-            for path, planned in zip(pull_first_paths(rec, team.side, 0.3), rec.transport):
+            corners = LineString([rec.transport[0][-1], rec.transport[1][-1]])
+            length = LineString(rec.cable).length
+            paths = pull_first_paths(rec, team.side, 0.3)
+            for path, planned in zip(paths, rec.transport):
                 p = frame.to_frame(path)
                 assert abs(p[1, 0] - p[0, 0]) < 1e-6  # straight down (frame -y)
                 assert top - (p[0, 1] - p[1, 1]) <= base - 0.3 - 0.5  # the loop translated by the pull
-                assert np.allclose(path[-1], planned[-1]) and np.allclose(path[0], planned[0])
+                assert np.allclose(path[0], planned[0]) and corners.distance(Point(path[-1])) < 1e-6
+            # the taut cable can span the robots' end points (on the basket's mouth)
+            assert np.hypot(*(paths[0][-1] - paths[1][-1])) <= 0.8 * length + 1e-6
 
 
 def test_sweep_margin_catches_a_disk_beside_the_cable():

@@ -89,13 +89,24 @@ def pull_first_paths(rec: RoundRecord, side: str, reach: float) -> tuple[np.ndar
     has no length: followed as planned, the robots drag a long loop sideways towards the basket's
     narrower mouth and leave its disks in the workspace (on the 100/4 scene 26 of 100 enclosed
     disks). The kinematic model (and verify's pull sweep) translates the loop down out of the
-    workspace first; these paths do that. ``reach`` is the largest enclosed radius."""
+    workspace first; these paths do that. ``reach`` is the largest enclosed radius.
+
+    The simulated cable is the taut one (``rec.cable``'s length): when that is shorter than the
+    mouth is wide (a loop around one disk near the base edge), the robots cannot stand on both
+    mouth corners, so they end on the mouth's top edge, symmetric about its middle, 0.8 cable
+    lengths apart."""
     frame = Frame(SIDES[side])
     up = np.asarray(UP[side], dtype=float)
     base = frame.rect_to_frame(rec.workspace)[1]
     drop = pull_depth(frame.to_frame(np.asarray(rec.cable, dtype=float)), base, reach)
+    ends = np.array([np.asarray(p, dtype=float)[-1] for p in rec.transport])
+    span = float(np.hypot(*(ends[1] - ends[0])))
+    length = float(np.hypot(*np.diff(np.asarray(rec.cable, dtype=float), axis=0).T).sum())
+    if span > 0.8 * length:
+        mid = ends.mean(axis=0)
+        ends = mid + (ends - mid) * (0.8 * length / span)
     out = []
-    for p in rec.transport:
+    for p, end in zip(rec.transport, ends):
         p = np.asarray(p, dtype=float)
-        out.append(np.vstack([p[:1], p[:1] - up * drop, p[2:]]))
+        out.append(np.vstack([p[:1], p[:1] - up * drop, p[2:-1], end[None, :]]))
     return out[0], out[1]
