@@ -18,12 +18,14 @@ from topocli.dynamics.model import Scene, chain_from_polyline, pack_state
 from topocli.dynamics.simulator import Simulator
 from topocli.teams.frame import SIDES, Frame
 from topocli.teams.models import RoundRecord, TeamOutcome
+from topocli.teams.transport import pull_depth
 from topocli.teams.verify import UP
 from topocli.world.model import World
 
 
 def simulate_round(world: World, teams: list[TeamOutcome], team: str, rnd: int, segments: int = 40, dt: float = 1e-3,
-                   speed: float = 1.0, robot_mass: float = 50.0, f_max: float = 150.0) -> dict:
+                   speed: float = 1.0, robot_mass: float = 50.0, f_max: float = 150.0,
+                   keep_trajectory: bool = False) -> dict:
     """Simulate the transport of round ``rnd`` of ``team`` with the cable dynamics.
 
     Returns
@@ -49,13 +51,20 @@ def simulate_round(world: World, teams: list[TeamOutcome], team: str, rnd: int, 
     scene = Scene(L=L, m=0.3 * L, m_left=robot_mass, m_right=robot_mass, r_end=0.2, radii=radii,
                   m_obj=density * np.pi * radii ** 2, c_v=0.5, c_s=5.0)
     g = Gains.critically_damped(robot_mass, 1.5, f_max, speed, max_lag=max(1.0, 2.0 * speed / 1.5))
-    paths = tuple(np.asarray(p, dtype=float) for p in rec.transport)
+    reach = max((ob.radius for ob in obs if ob.id in rec.enclosed), default=0.0)
+    paths = pull_first_paths(rec, side, reach)
     q0 = pack_state(chain_q, centres)
     sim = Simulator(scene, q0, np.zeros_like(q0), dt, paths, (g, g), tuple(up), frame_every=0.5)
     length = max(float(np.hypot(*np.diff(p, axis=0).T).sum()) for p in paths)
     t0 = time.perf_counter()
     out = sim.run(3.0 * length / speed + 20.0, arrive_tol=0.5)
     wall = time.perf_counter() - t0
+    if keep_trajectory:
+        extra = {"trajectory": out.trajectory.arrays(), "ids": [ob.id for ob in obs], "centres0": centres,
+                 "radii": radii, "paths": paths, "workspace": rec.workspace, "enclosed": list(rec.enclosed),
+                 "cable0": np.asarray(rec.cable, dtype=float), "side": side}
+    else:
+        extra = {}
     final = scene.objects(out.q)
     # "left the workspace": the centre is below the workspace's base edge in the team's frame
     frame = Frame(SIDES[side])
@@ -67,4 +76,37 @@ def simulate_round(world: World, teams: list[TeamOutcome], team: str, rnd: int, 
              if oid not in rec.enclosed and float(np.hypot(*(c1 - c0))) > 0.1]
     return {"simulated": out.time, "wall": wall, "steps": out.steps, "finished": out.finished,
             "enclosed": len(rec.enclosed), "carried_out": len(carried), "carried_ids": carried, "others_moved": moved,
-            "max_contacts": out.stats["max_contacts"], "objects": len(obs)}
+            "max_contacts": out.stats["max_contacts"], "objects": len(obs), **extra}
+
+
+
+def pull_first_paths(rec: RoundRecord, side: str, reach: float) -> tuple[np.ndarray, np.ndarray]:
+    """The robots' paths (world) the dynamics follow for round ``rec``: both cable ends straight
+    down (the team's frame -y) by ``transport.pull_depth``, then to the basket's mouth corners as
+    planned.
+
+    g_l, g_r lie on the workspace's base edge, so the planned paths' first leg (down to that edge)
+    has no length: followed as planned, the robots drag a long loop sideways towards the basket's
+    narrower mouth and leave its disks in the workspace (on the 100/4 scene 26 of 100 enclosed
+    disks). The kinematic model (and verify's pull sweep) translates the loop down out of the
+    workspace first; these paths do that. ``reach`` is the largest enclosed radius.
+
+    The simulated cable is the taut one (``rec.cable``'s length): when that is shorter than the
+    mouth is wide (a loop around one disk near the base edge), the robots cannot stand on both
+    mouth corners, so they end on the mouth's top edge, symmetric about its middle, 0.8 cable
+    lengths apart."""
+    frame = Frame(SIDES[side])
+    up = np.asarray(UP[side], dtype=float)
+    base = frame.rect_to_frame(rec.workspace)[1]
+    drop = pull_depth(frame.to_frame(np.asarray(rec.cable, dtype=float)), base, reach)
+    ends = np.array([np.asarray(p, dtype=float)[-1] for p in rec.transport])
+    span = float(np.hypot(*(ends[1] - ends[0])))
+    length = float(np.hypot(*np.diff(np.asarray(rec.cable, dtype=float), axis=0).T).sum())
+    if span > 0.8 * length:
+        mid = ends.mean(axis=0)
+        ends = mid + (ends - mid) * (0.8 * length / span)
+    out = []
+    for p, end in zip(rec.transport, ends):
+        p = np.asarray(p, dtype=float)
+        out.append(np.vstack([p[:1], p[:1] - up * drop, p[2:-1], end[None, :]]))
+    return out[0], out[1]

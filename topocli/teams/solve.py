@@ -166,7 +166,7 @@ def solve(world: World, request: TeamsRequest | None = None,
                 scene = Scene(centres=fr.to_frame(centres[rem]), radii=radii[rem], kinds=[kinds[i] for i in rem],
                               ids=[obs[i].id for i in rem],
                               owned=np.flatnonzero(own == k), cable_length=t.cable_length, clearance=req.clearance,
-                              delta=delta,
+                              delta=delta, sweep_margin=req.effective_sweep_margin(),
                               capacity={c: len(slots[bid]) - used[bid] for c, bid in zip(("red", "blue"), t.baskets)})
                 plan, why = _plan_team(rect_f, scene, req, stats, targets)
                 for j, text in why.items():
