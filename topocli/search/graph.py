@@ -10,6 +10,7 @@ search looks letters up only there.
 from __future__ import annotations
 
 import math
+from itertools import chain
 from fractions import Fraction
 from dataclasses import dataclass, field
 
@@ -112,11 +113,11 @@ class GridGraph:
         if self._arrays is None:
             idx = np.full(self.n_cells * 8, -1, dtype=np.int64)
             keys = np.fromiter(self.letters.keys(), dtype=np.int64, count=len(self.letters))
-            lens = np.fromiter((len(t) for t in self.letters.values()), dtype=np.int64, count=len(self.letters))
+            lens = np.fromiter(map(len, self.letters.values()), dtype=np.int64, count=len(self.letters))
             idx[keys] = np.arange(len(keys), dtype=np.int64)
             ptr = np.zeros(len(keys) + 1, dtype=np.int64)
             np.cumsum(lens, out=ptr[1:])
-            vals = np.fromiter((x for t in self.letters.values() for x in t), dtype=np.int64, count=int(ptr[-1]))
+            vals = np.fromiter(chain.from_iterable(self.letters.values()), dtype=np.int64, count=int(ptr[-1]))
             self._arrays = (self.mask_array, np.asarray(self.offsets(), dtype=np.int64),
                             np.asarray(self.step_costs(), dtype=np.float64), idx, ptr, vals)
         return self._arrays
@@ -138,6 +139,14 @@ def allowed_moves(free: np.ndarray, connectivity: int, cut_corners: bool = False
     """Bit mask of allowed moves per cell; diagonals need both side cells free unless
     ``cut_corners`` (free cells already keep a margin from every obstacle, as the explorer's
     planning cells do)."""
+    full = np.zeros(free.shape, dtype=np.int64)
+    # Only the bounding box of the free cells can hold a move (every cell outside it is blocked,
+    # as the padding is): the explorer's free region is a small part of a large map.
+    rows, cols = np.flatnonzero(free.any(axis=1)), np.flatnonzero(free.any(axis=0))
+    if len(rows) == 0:
+        return full.ravel()
+    box = (slice(rows[0], rows[-1] + 1), slice(cols[0], cols[-1] + 1))
+    free = free[box]
     ny, nx = free.shape
     pad = np.zeros((ny + 2, nx + 2), dtype=bool)
     pad[1:-1, 1:-1] = free
@@ -145,13 +154,13 @@ def allowed_moves(free: np.ndarray, connectivity: int, cut_corners: bool = False
     def at(dc: int, dr: int) -> np.ndarray:
         return pad[1 + dr:1 + dr + ny, 1 + dc:1 + dc + nx]
 
-    mask = np.zeros((ny, nx), dtype=np.int64)
+    mask = full[box]
     for d, (dc, dr) in enumerate(DIRECTIONS[:connectivity]):
         ok = free & at(dc, dr)
         if d >= 4 and not cut_corners:
             ok &= at(dc, 0) & at(0, dr)
         mask |= ok.astype(np.int64) << d
-    return mask.ravel()
+    return full.ravel()
 
 
 def clear_ref_points(world_points: np.ndarray, world, vertices: np.ndarray, direction,
@@ -263,10 +272,9 @@ def build_grid_graph(world, occupancy: Occupancy, connectivity: int = 8, cut_cor
     # of the edges out of the cells near a ray's line (see ``_near_a_ray``): no other edge can
     # cross one, and the exact test of ``edge_crossings`` decides for these.
     offs = np.asarray([dc + dr * nx for dc, dr in DIRECTIONS], dtype=np.int64)
-    near = _near_a_ray(vertex_xy, rays, r)
-    near_mask = np.zeros(nx * ny, dtype=np.int64)
-    near_mask[free_idx[near]] = mask[free_idx[near]]
-    src = [np.flatnonzero(near_mask >> d & 1) for d in (0, 1, 4, 5)]
+    near_v = free_idx[_near_a_ray(vertex_xy, rays, r)]   # ascending, as free_idx is
+    near_m = mask[near_v]
+    src = [near_v[(near_m >> d & 1) != 0] for d in (0, 1, 4, 5)]
     dirs = np.concatenate([np.full(len(s), d, dtype=np.int64) for s, d in zip(src, (0, 1, 4, 5))])
     src_all = np.concatenate(src).astype(np.int64)
     dst_all = src_all + offs[dirs]
