@@ -33,8 +33,19 @@ def dilate(mask: np.ndarray, structure: np.ndarray) -> np.ndarray:
     the map sizes here, where it runs a few times per planning cycle."""
     k = structure.shape[0] // 2
     out = np.zeros(mask.shape, dtype=bool)
-    if not mask.any():
+    rows, cols = np.flatnonzero(mask.any(axis=1)), np.flatnonzero(mask.any(axis=0))
+    if len(rows) == 0:
         return out
+    # The dilation lies within k cells of the set's bounding box: work in that window only.
+    box = (slice(max(rows[0] - k, 0), rows[-1] + k + 1), slice(max(cols[0] - k, 0), cols[-1] + k + 1))
+    out[box] = _dilate_window(mask[box], structure)
+    return out
+
+
+def _dilate_window(mask: np.ndarray, structure: np.ndarray) -> np.ndarray:
+    """``dilate`` of the whole of ``mask`` (outside it counts as empty)."""
+    k = structure.shape[0] // 2
+    out = np.zeros(mask.shape, dtype=bool)
     src = mask.astype(np.uint8)
     rows_by_width: dict[int, list[int]] = {}
     for dr in range(-k, k + 1):
@@ -65,10 +76,22 @@ def clear_of(blocked: np.ndarray, radius_cells: float) -> np.ndarray:
     """Cells farther than ``radius_cells`` from every blocked cell and from the outside of the
     grid (the workspace's edge is a wall)."""
     k = int(np.ceil(radius_cells)) + 1
-    padded = np.pad(blocked, k, constant_values=True)
     if radius_cells <= 0:
-        return ~padded[k:-k, k:-k]
-    return ~dilate(padded, kernel(radius_cells))[k:-k, k:-k]
+        return ~blocked
+    structure = kernel(radius_cells)
+    h = structure.shape[0] // 2
+    out = np.zeros(blocked.shape, dtype=bool)
+    rows, cols = np.flatnonzero(~blocked.all(axis=1)), np.flatnonzero(~blocked.all(axis=0))
+    if len(rows) == 0:
+        return out
+    # Only cells in the bounding box of the unblocked ones can be clear; each depends on the
+    # cells within h of it, so the dilation runs over that box plus h (clipped to the padded grid).
+    padded = np.pad(blocked, k, constant_values=True)
+    r0, r1, c0, c1 = rows[0] + k, rows[-1] + k + 1, cols[0] + k, cols[-1] + k + 1
+    a, c = max(r0 - h, 0), max(c0 - h, 0)
+    window = padded[a:min(r1 + h, padded.shape[0]), c:min(c1 + h, padded.shape[1])]
+    out[r0 - k:r1 - k, c0 - k:c1 - k] = ~dilate(window, structure)[r0 - a:r1 - a, c0 - c:c1 - c]
+    return out
 
 
 def traversable(state: np.ndarray, radius_cells: float) -> np.ndarray:
