@@ -33,11 +33,10 @@ def dilate(mask: np.ndarray, structure: np.ndarray) -> np.ndarray:
     the map sizes here, where it runs a few times per planning cycle."""
     k = structure.shape[0] // 2
     out = np.zeros(mask.shape, dtype=bool)
-    rows, cols = np.flatnonzero(mask.any(axis=1)), np.flatnonzero(mask.any(axis=0))
-    if len(rows) == 0:
+    box = _box(mask, k)
+    if box is None:
         return out
     # The dilation lies within k cells of the set's bounding box: work in that window only.
-    box = (slice(max(rows[0] - k, 0), rows[-1] + k + 1), slice(max(cols[0] - k, 0), cols[-1] + k + 1))
     out[box] = _dilate_window(mask[box], structure)
     return out
 
@@ -81,13 +80,13 @@ def clear_of(blocked: np.ndarray, radius_cells: float) -> np.ndarray:
     structure = kernel(radius_cells)
     h = structure.shape[0] // 2
     out = np.zeros(blocked.shape, dtype=bool)
-    rows, cols = np.flatnonzero(~blocked.all(axis=1)), np.flatnonzero(~blocked.all(axis=0))
-    if len(rows) == 0:
+    box = _box(~blocked, 0)
+    if box is None:
         return out
     # Only cells in the bounding box of the unblocked ones can be clear; each depends on the
     # cells within h of it, so the dilation runs over that box plus h (clipped to the padded grid).
     padded = np.pad(blocked, k, constant_values=True)
-    r0, r1, c0, c1 = rows[0] + k, rows[-1] + k + 1, cols[0] + k, cols[-1] + k + 1
+    r0, r1, c0, c1 = box[0].start + k, box[0].stop + k, box[1].start + k, box[1].stop + k
     a, c = max(r0 - h, 0), max(c0 - h, 0)
     window = padded[a:min(r1 + h, padded.shape[0]), c:min(c1 + h, padded.shape[1])]
     out[r0 - k:r1 - k, c0 - k:c1 - k] = ~dilate(window, structure)[r0 - a:r1 - a, c0 - c:c1 - c]
@@ -180,12 +179,28 @@ def build_view(state: np.ndarray, dropped: np.ndarray, radius_cells: float, orig
     reach = None
     if robots is not None:
         # The planning graph's moves: 8 neighbours (a diagonal may cut a corner, see findpaths).
-        lab, _ = ndimage.label(_with(free, robots), structure=EIGHT)
-        reach = np.isin(lab, sorted({int(lab[c]) for c in robots if lab[c] > 0})) & free
+        movable = _with(free, robots)
+        reach = np.zeros(free.shape, dtype=bool)
+        box = _box(movable, 0)
+        if box is not None:
+            # Components of the few movable cells, labelled within their bounding box only.
+            lab, _ = ndimage.label(movable[box], structure=EIGHT)
+            r0, c0 = box[0].start, box[1].start
+            ids = sorted({int(lab[r - r0, c - c0]) for r, c in robots if lab[r - r0, c - c0] > 0})
+            reach[box] = np.isin(lab, ids) & free[box]
     view = _view(state, dropped, free, reach, radius_cells, origin, resolution, min_unknown_cells)
     if min_unknown_cells > 1 and reach is not None and not view.goals.any() and view.filtered:
         view = _view(state, dropped, free, reach, radius_cells, origin, resolution, 1)
     return view
+
+
+def _box(mask: np.ndarray, margin: int) -> tuple[slice, slice] | None:
+    """The bounding box of ``mask``'s cells plus ``margin`` cells (clipped to the grid), or None."""
+    rows, cols = np.flatnonzero(mask.any(axis=1)), np.flatnonzero(mask.any(axis=0))
+    if len(rows) == 0:
+        return None
+    return (slice(max(rows[0] - margin, 0), rows[-1] + margin + 1),
+            slice(max(cols[0] - margin, 0), cols[-1] + margin + 1))
 
 
 def _with(free: np.ndarray, cells: list[tuple[int, int]]) -> np.ndarray:
@@ -218,7 +233,12 @@ def _view(state: np.ndarray, dropped: np.ndarray, free: np.ndarray, reach: np.nd
     if n:
         # Frontier cells: known free cells next to a target unknown cell (so the unknown inside
         # a solid obstacle, walled in by obstacle cells, is never a goal).
-        beside = ndimage.maximum_filter(labels, size=3, mode="constant", cval=0)
+        # The highest label around each cell, needed at the known free cells only: computed
+        # over their bounding box plus one cell (the rest stays 0).
+        beside = np.zeros(labels.shape, dtype=labels.dtype)
+        box = _box(state == FREE, 1)
+        if box is not None:
+            beside[box] = ndimage.maximum_filter(labels[box], size=3, mode="constant", cval=0)
         frontier = (state == FREE) & (beside > 0)
         offsets = _disk_offsets(radius_cells + 1.5)
         near = (free if reach is None else reach) & dilate(frontier, _disk(offsets))
