@@ -68,6 +68,13 @@ def main() -> None:
         _dynamics_all(args.seed, args.classes)
 
 
+def _as_planned(h) -> bool:
+    """Whether the dynamics carried a round's transport out as planned: its enclosed disks
+    carried out, no other disk moved, the robots arrived."""
+    d = h.dynamics
+    return set(d.carried_out) == set(h.enclosed) and not d.others_moved and d.finished
+
+
 def _dynamics_all(seed: int, classes: int, sizes: str = "36:4,100:4") -> None:
     """Scenes with every transport through the cable dynamics (``separate --teams --dynamics``):
     per transport how many enclosed disks the dynamics carried out and which other disks moved,
@@ -82,12 +89,10 @@ def _dynamics_all(seed: int, classes: int, sizes: str = "36:4,100:4") -> None:
         print(f"\n{n}/{k} --dynamics, per transport:\n{'team':>7} {'round':>5} {'enclosed':>8} {'carried':>7} "
               f"{'arrived':>8} {'as planned':>10}  others moved")
         for team, h in recs:
-            ok = set(h.dynamics.carried_out) == set(h.enclosed) and not h.dynamics.others_moved
-            ok = ok and h.dynamics.finished
+            ok = _as_planned(h)
             print(f"{team:>7} {h.round:>5} {len(h.enclosed):>8} {len(h.dynamics.carried_out):>7} "
                   f"{str(h.dynamics.finished):>8} {str(ok):>10}  {' '.join(h.dynamics.others_moved)}")
-        clean = sum(set(h.dynamics.carried_out) == set(h.enclosed) and not h.dynamics.others_moved
-                    and h.dynamics.finished for _, h in recs)
+        clean = sum(_as_planned(h) for _, h in recs)
         carried = sum(len(h.dynamics.carried_out) for _, h in recs)
         enclosed = sum(len(h.enclosed) for _, h in recs)
         moved = sum(len(h.dynamics.others_moved) for _, h in recs)

@@ -16,16 +16,21 @@ ROOT = Path(__file__).resolve().parents[2]
 HEAVY = ("matplotlib", "cvxpy", "numba", "scipy")
 
 
-def imported_after(args: list[str]) -> set[str]:
-    """Top-level packages imported by running `topocli ARGS` in a fresh interpreter."""
+def submodules_after(args: list[str]) -> set[str]:
+    """Every module (dotted names) imported by running `topocli ARGS` in a fresh interpreter."""
     code = ("import sys\nfrom topocli.__main__ import main\n"
             "try:\n    main(sys.argv[1:])\nexcept SystemExit:\n    pass\n"
-            "sys.stderr.write('\\nMODULES ' + ' '.join(sorted({m.split('.')[0] for m in sys.modules})))\n")
+            "sys.stderr.write('\\nMODULES ' + ' '.join(sorted(sys.modules)))\n")
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     r = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True, cwd=ROOT, env=env)
     line = [ln for ln in r.stderr.splitlines() if ln.startswith("MODULES ")]
     assert line, r.stderr
     return set(line[-1].split()[1:])
+
+
+def imported_after(args: list[str]) -> set[str]:
+    """Top-level packages imported by running `topocli ARGS` in a fresh interpreter."""
+    return {m.split(".")[0] for m in submodules_after(args)}
 
 
 @pytest.mark.parametrize("args,heavy", [
@@ -39,18 +44,6 @@ def test_startup_does_not_import_heavy_libraries(args, heavy):
     mods = imported_after(args)
     assert "topocli" in mods and "typer" in mods
     assert not mods & set(heavy), f"`topocli {' '.join(args)}` imported {sorted(mods & set(heavy))}"
-
-
-def submodules_after(args: list[str]) -> set[str]:
-    """Every module (dotted names) imported by running `topocli ARGS` in a fresh interpreter."""
-    code = ("import sys\nfrom topocli.__main__ import main\n"
-            "try:\n    main(sys.argv[1:])\nexcept SystemExit:\n    pass\n"
-            "sys.stderr.write('\\nMODULES ' + ' '.join(sorted(sys.modules)))\n")
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
-    r = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True, cwd=ROOT, env=env)
-    line = [ln for ln in r.stderr.splitlines() if ln.startswith("MODULES ")]
-    assert line, r.stderr
-    return set(line[-1].split()[1:])
 
 
 def test_a_small_grid_map_with_its_plot_needs_no_scipy_numba_or_matplotlib(tmp_path):
