@@ -102,11 +102,14 @@ def classes(
 
 
 def _import_kernel() -> None:
-    """Import the compiled search kernel (numba), in a background thread, while the grid is
-    built; only when the search will most likely use it (a small search runs in Python)."""
+    """Load the compiled search kernel (its AOT module, else numba's JIT), in a background
+    thread, while the grid is built; only when the search will most likely use it (a small
+    search runs in Python)."""
+    from topocli.search import kernel
+
     try:
-        import topocli.search.fast  # noqa: F401
-    except ImportError:  # numba missing: the search runs the Python engine
+        kernel.load()
+    except ImportError:  # no AOT module and no numba: the search runs the Python engine
         pass
 
 

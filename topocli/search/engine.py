@@ -5,7 +5,8 @@ decoupled and sequential planners of ``separate`` (one class per goal edge and b
 a live bound, resumable class searches) and ``explore`` (a start signature, goals grouped by
 unknown region). The variations are parameters of :class:`AugmentedSearch`; the algorithm,
 the state encoding and the tie-breaking are written once, in the Python reference
-(``_run_python``) and in the numba kernel (``topocli.search.fast``) that tests check equal.
+(``_run_python``) and in the compiled kernel (``topocli.search.fast``; numba, ahead of time or JIT,
+see ``topocli.search.kernel``) that tests check equal.
 
 State encoding and order
     A state is ``signature_id * n_cells + vertex`` (one int); the signature is the reduced
@@ -191,13 +192,12 @@ def no_repeat_signatures(invariant: str, n: int) -> int:
     return sum(math.perm(n, m) * 2 ** m for m in range(n + 1))
 
 
-def numba_available() -> bool:
-    """Whether the compiled engine can run (numba importable)."""
-    try:
-        import numba  # noqa: F401  (heavy: imported only when a search asks)
-    except ImportError:
-        return False
-    return True
+def compiled_available() -> bool:
+    """Whether the compiled engine can run: its AOT module is built and current, or numba is
+    importable (``topocli.search.kernel``)."""
+    from topocli.search import kernel
+
+    return kernel.available()
 
 
 class AugmentedSearch:
@@ -320,14 +320,14 @@ class AugmentedSearch:
                     and not self.no_repeat and self.word_heuristic is None and not any(self.modulo_ones))
 
     def uses_compiled(self) -> bool:
-        """Whether iterating runs the numba kernel."""
+        """Whether iterating runs the compiled kernel (ahead of time or numba's JIT)."""
         if self.engine == "python" or self.word_heuristic is not None:
             return False
         if self.engine == "compiled":
             return True
         if self.small():
             return False
-        return numba_available()
+        return compiled_available()
 
     def small(self) -> bool:
         """Whether ``engine="auto"`` runs this search in Python (see ``SMALL_SEARCH``)."""
@@ -369,9 +369,9 @@ class AugmentedSearch:
         if h != "exact":
             raise ValueError(f"unknown heuristic {h!r}")
         if self.uses_compiled():
-            from topocli.search import fast  # numba: imported only when a compiled search runs
+            from topocli.search import kernel
 
-            return fast.grid_distances(*g.kernel_arrays()[:3], np.asarray(self.goals, dtype=np.int64))
+            return kernel.load().grid_distances(*g.kernel_arrays()[:3], np.asarray(self.goals, dtype=np.int64))
         return plain_distances(g, self.goals)
 
     def _signature(self, wf: int, group: int | None) -> tuple[int, ...]:
@@ -534,14 +534,15 @@ class AugmentedSearch:
 
     # -- the compiled kernel ------------------------------------------------------------------
     def _run_compiled(self) -> Iterator[FoundClass | None]:
-        from topocli.search import fast  # numba: imported only when a compiled search runs
+        from topocli.search import kernel
 
+        kern = kernel.load()  # the AOT module, or numba's JIT (imported only when a compiled search runs)
         graph = self.graph
         N = graph.n_cells
         mask, offs, costs, let_idx, let_ptr, let_vals = graph.kernel_arrays()
         flat = self._flat_goal_letters
         tail_idx, tail_ptr, tail_vals = ((flat.idx, flat.ptr, flat.vals) if flat is not None
-                                         else fast.flat_letters(self.goal_letters, N))
+                                         else kernel.flat_letters(self.goal_letters, N))
         is_goal = np.zeros(N, dtype=np.bool_)
         is_goal[np.asarray(self.goals, dtype=np.int64)] = True
         group_of = np.zeros(N, dtype=np.int64)
@@ -549,44 +550,45 @@ class AugmentedSearch:
             group_of[v] = gr
         modulo = np.asarray(self.modulo_ones or [False], dtype=np.bool_)
         homology = self.invariant == "homology"
+        n_rays = graph.rays.n
         target = np.asarray(self.letters_of(self.target) if self.target is not None else (), dtype=np.int64)
-        excl_ptr, excl_vals = fast.flat_words([self.letters_of(w) for w in sorted(self.exclude)])
+        excl_ptr, excl_vals = kernel.flat_words([self.letters_of(w) for w in sorted(self.exclude)])
         h = np.asarray(self.heuristic_values(), dtype=np.float64)
-        state = fast.new_state(N, np.int64(graph.rays.n), homology, np.int64(self.start),
+        state = kern.new_state(np.int64(N), np.int64(n_rays), homology, np.int64(self.start),
                                np.asarray(self.start_letters, dtype=np.int64), target, self.target is not None,
-                               excl_ptr, excl_vals, h, bool(self.count_cells))
-        scal = state[-2]
+                               excl_ptr, excl_vals, h, bool(self.count_cells), let_ptr, tail_ptr)
+        scal = state[-1]
         if self.count_cells:
-            self.cell_counts = state[-3]
+            self.cell_counts = state[-2]
         stats = self.stats
         opts = (mask, offs, costs, let_idx, let_ptr, let_vals, h, is_goal, tail_idx, tail_ptr, tail_vals,
                 group_of, modulo, np.int64(len(modulo)), np.int64(CLASS_KEYS.index(self.class_key)),
-                np.int64(graph.rays.n), np.int64(self.k or 0), self.pruning(), bool(self.no_repeat),
+                np.int64(n_rays), np.int64(self.k or 0), self.pruning(), bool(self.no_repeat),
                 np.int64(self.max_states if self.max_states is not None else np.iinfo(np.int64).max),
                 1e-9 * graph.occupancy.resolution, homology, bool(self.resumable),
                 np.int64(_CHUNK_LIVE if self.live_bound else _CHUNK))
         table = self.table
-        parent, last, vecs = state[0], state[1], state[4]
         while True:
             b = float(self.bound.value)
-            code, cost, v, wf, path = fast.step(*opts, b, *state)
+            out = kern.step(*opts, b, *state)
+            code, cost, v, wf, path = out[:5]
+            state = out[5:]
             stats.expanded, stats.pushed, stats.pruned = int(scal[0]), int(scal[1]), int(scal[2])
             stats.truncated, stats.exhausted, stats.max_cost_reached = bool(scal[3]), bool(scal[4]), bool(scal[5])
-            if code == fast.FOUND:
+            if code == kernel.FOUND:
                 if homology:
-                    wid = table.intern_direct(fast.vector_array(wf, vecs).tolist())
+                    wid = table.intern_direct(kern.vector_array(np.int64(wf), state[2], np.int64(n_rays)).tolist())
                 else:
-                    wid = table.intern(fast.word_of(int(wf), parent, last))
+                    wid = table.intern(tuple(kern.word_array(np.int64(wf), state[0]).tolist()))
                 stats.found += 1
                 yield self._found(float(cost), wid, int(v), path.tolist())
                 if self._done():
                     return
-            elif code == fast.PAUSED:
-                self.frontier = float(state[-1][0])
+            elif code == kernel.PAUSED:
+                self.frontier = kernel.frontier(scal)
                 yield None
-            elif code == fast.CHUNK:
+            elif code == kernel.CHUNK:
                 if self.progress is not None and not stats.expanded & _PROGRESS:
                     self.progress(stats.expanded)
             else:
                 return
-

@@ -5,13 +5,16 @@ and homology (H vectors interned by hash with probing). Tests check both engines
 
 Why by hand and compiled: this loop is the whole cost of `topocli classes`, and pure Python
 tops out near 100,000 expansions per second; no library offers A* over a lazily built product
-graph with interned words. The search state is made by ``new_state``: the signature tables
-in numba typed containers, g and parents in an open-addressing table and the open list in a
-4-ary heap over plain arrays (see ``_slot`` and ``_heap_push``). ``step`` runs until a class
-is found, the bound pauses or ends the search, the budget or the graph is exhausted, or
-``chunk_mask + 1`` expansions have passed (so the caller can re-read a live bound and report
-progress), and can be called again to continue.
-The compiled code is cached on disk (``cache=True``), so only the first run pays for it.
+graph with interned words. The search state, made by ``new_state``, is a tuple of plain numpy
+arrays and nothing else (so that the same source also compiles ahead of time into an extension
+module that needs no numba to run, ``topocli.search.aot``): the signature table, hash maps of
+open addressing for the trie's children, the H vectors, the classes seen and the excluded ones,
+g and parents in their own table (see ``_slot``), the open list in a 4-ary heap (see
+``_heap_push``) and the equal-f stack. ``step`` runs until a class is found, the bound pauses or
+ends the search, the budget or the graph is exhausted, or ``chunk_mask + 1`` expansions have
+passed (so the caller can re-read a live bound and report progress), and returns the state
+(arrays that grew are new objects) to call it again with.
+The JIT-compiled code is cached on disk (``cache=True``), so only the first run pays for it.
 """
 
 from __future__ import annotations
@@ -63,14 +66,20 @@ def _numba_blas_probe_skipped():
 
 with _numba_blas_probe_skipped():
     import numba.np.arraymath  # noqa: F401  (the registry that probes for BLAS; see above)
-    from numba import njit, types
-    from numba.typed import Dict, List
+    from numba import njit
 
+from topocli.search.kernel import _FRONTIER, CHUNK, ENDED, FOUND, PAUSED  # noqa: E402
 
-_I64 = types.int64
-FOUND, PAUSED, ENDED, CHUNK = 0, 1, 2, 3
 _TABLE0_BITS = 12
 _TABLE0 = 1 << _TABLE0_BITS
+# scal, the state's counters (int64): expanded, pushed, pruned, truncated, exhausted,
+# max_cost_reached, target id, heap size, stack size, state table entries; then the signature
+# count, children and seen map entries, the room (signatures one expansion can add at most);
+# the frontier f as a float64 in slot kernel._FRONTIER (through scal's float64 view).
+_NSIG, _NCHILD, _NSEEN, _ROOM = 10, 11, 12, 13
+_MULT = np.uint64(0x9E3779B97F4A7C15)  # Fibonacci hashing: the high bits of key * _MULT
+
+
 @njit(cache=True)
 def _vector_hash(v):
     """FNV-style hash of an H vector (collisions are resolved by probing)."""
@@ -80,139 +89,235 @@ def _vector_hash(v):
     return hv
 
 
-_VECS = types.ListType(types.int64[::1])
-_TABLE = (types.ListType(_I64), types.ListType(_I64), types.ListType(types.boolean), types.DictType(_I64, _I64),
-          _VECS, types.DictType(_I64, _I64))
+# The hash maps of the signature tables: int64 (key, value) records in one array, keys >= 0,
+# -1 a free slot, linear probing from a multiplicative hash, at most half full (the caller
+# grows them, see _reserve, before an expansion could fill them).
+@njit(cache=True)
+def _map_new(slots):
+    return np.full(2 * slots, -1, dtype=np.int64)
 
 
-@njit(_I64(types.int64[::1], *_TABLE), cache=True)
-def _intern_vector(v, parent, last, repeat, children, vecs, vindex):
-    """Id of the H vector ``v`` (a hash with linear probing)."""
+@njit(cache=True, inline="always")
+def _map_slot(m, key):
+    """The slot of ``key`` in map ``m``: its own, or the free one where it goes."""
+    mask = len(m) // 2 - 1
+    i = np.int64((np.uint64(key) * _MULT) >> np.uint64(32)) & mask
+    while True:
+        k = m[2 * i]
+        if k == key or k == -1:
+            return i
+        i = (i + 1) & mask
+
+
+@njit(cache=True)
+def _map_grown(m):
+    """Map ``m`` at twice the slots, every entry re-inserted."""
+    nm = _map_new(len(m))
+    for j in range(0, len(m), 2):
+        if m[j] != -1:
+            i = _map_slot(nm, m[j])
+            nm[2 * i], nm[2 * i + 1] = m[j], m[j + 1]
+    return nm
+
+
+@njit(cache=True, inline="always")
+def _map_has(m, key):
+    return m[2 * _map_slot(m, key)] == key
+
+
+# The signature table ``words``: (parent, last letter, repeat flag) int64 records per signature
+# id (the trie of reduced words; in homology mode parent -1 and letter 0, only the flag is
+# used). H vectors: row id of ``vecs`` (rows of max(n, 1) ints), found through ``vslots``, an
+# open-addressing table of ids by the vector's hash.
+@njit(cache=True, inline="always")
+def _row(n):
+    return max(n, 1)
+
+
+@njit(cache=True)
+def _vec_slot(vslots, vecs, v):
+    """The slot of H vector ``v`` in ``vslots``: the one holding its id, or the free one."""
     n = len(v)
-    hv = _vector_hash(v)
-    while hv in vindex:
-        old = vindex[hv]
-        other = vecs[old]
+    nr = _row(n)
+    mask = len(vslots) - 1
+    i = np.int64((np.uint64(_vector_hash(v)) * _MULT) >> np.uint64(32)) & mask
+    while True:
+        c = vslots[i]
+        if c == -1:
+            return i
         same = True
         for j in range(n):
-            if other[j] != v[j]:
+            if vecs[c * nr + j] != v[j]:
                 same = False
                 break
         if same:
-            return old
-        hv += 1
-    c = len(vecs)
-    vecs.append(v)
-    vindex[hv] = c
-    rep = False
-    for a in v:
-        if abs(a) > 1:
-            rep = True
-    parent.append(-1)  # unused in homology mode; kept aligned with repeat
-    last.append(0)
-    repeat.append(rep)
-    return c
+            return i
+        i = (i + 1) & mask
 
 
-# An explicit signature: numba cannot infer the type of a loop-carried signature id otherwise.
-@njit(_I64(types.boolean, _I64, _I64, _I64, _I64, *_TABLE), cache=True)
-def _append(homology, w, x, n, stride, parent, last, repeat, children, vecs, vindex):
-    """Id of signature ``w`` followed by letter ``x``: the reduced word (a trie: parent/last)
-    or, with ``homology``, the H vector."""
-    if not homology and last[w] == -x:
-        return parent[w]
-    key = w * stride + x + n
-    c = children.get(key, -1)
+@njit(cache=True)
+def _vslots_grown(vslots, vecs, n, count):
+    """``vslots`` at twice the size, the ``count`` vectors re-inserted."""
+    nv = np.full(2 * len(vslots), -1, dtype=np.int64)
+    nr = _row(n)
+    for c in range(count):
+        nv[_vec_slot(nv, vecs, vecs[c * nr:c * nr + n])] = c
+    return nv
+
+
+@njit(cache=True)
+def _intern_vector(v, words, vecs, vslots, scal):
+    """Id of the H vector ``v`` (room for one more is the caller's, see _reserve)."""
+    i = _vec_slot(vslots, vecs, v)
+    c = vslots[i]
     if c != -1:
         return c
-    if homology:
-        v = vecs[w].copy()
-        v[abs(x) - 1] += 1 if x > 0 else -1
-        c = _intern_vector(v, parent, last, repeat, children, vecs, vindex)
-        children[key] = c
-        return c
-    c = len(parent)
-    rep = repeat[w]
-    if not rep:
-        ax = abs(x)
-        u = w
-        while u > 0:
-            if abs(last[u]) == ax:
-                rep = True
-                break
-            u = parent[u]
-    parent.append(w)
-    last.append(x)
-    repeat.append(rep)
-    children[key] = c
+    c = scal[_NSIG]
+    nr = _row(len(v))
+    vecs[c * nr:c * nr + len(v)] = v
+    vslots[i] = c
+    rep = 0
+    for a in v:
+        if abs(a) > 1:
+            rep = 1
+    words[3 * c], words[3 * c + 1], words[3 * c + 2] = -1, 0, rep
+    scal[_NSIG] = c + 1
     return c
 
 
 @njit(cache=True)
-def _intern(letters, lo, hi, homology, n, parent, last, repeat, children, vecs, vindex):
-    w = np.int64(0)
-    stride = 2 * n + 1
-    for i in range(lo, hi):
-        w = _append(homology, w, letters[i], n, stride, parent, last, repeat, children, vecs, vindex)
-    return w
+def _append(homology, w, x, n, stride, words, children, vecs, vslots, scal):
+    """Id of signature ``w`` followed by letter ``x``: the reduced word (a trie: parent/last)
+    or, with ``homology``, the H vector."""
+    if not homology and words[3 * w + 1] == -x:
+        return words[3 * w]
+    key = w * stride + x + n
+    i = _map_slot(children, key)
+    if children[2 * i] == key:
+        return children[2 * i + 1]
+    if homology:
+        nr = _row(n)
+        v = vecs[w * nr:w * nr + n].copy()
+        v[abs(x) - 1] += 1 if x > 0 else -1
+        c = _intern_vector(v, words, vecs, vslots, scal)
+    else:
+        c = scal[_NSIG]
+        rep = words[3 * w + 2]
+        if rep == 0:
+            ax = abs(x)
+            u = w
+            while u > 0:
+                if abs(words[3 * u + 1]) == ax:
+                    rep = 1
+                    break
+                u = words[3 * u]
+        words[3 * c], words[3 * c + 1], words[3 * c + 2] = w, x, rep
+        scal[_NSIG] = c + 1
+    children[2 * i], children[2 * i + 1] = key, c
+    scal[_NCHILD] += 1
+    return c
+
+
+@njit(cache=True)
+def _reserve(room, homology, n, words, children, vecs, vslots, seen, scal):
+    """The signature tables and the seen map, grown (new arrays) where ``room`` more signatures
+    and one more class could fill them past their load."""
+    ns = scal[_NSIG] + room
+    while 3 * ns > len(words):
+        words = _grown(words)
+    if homology:
+        while ns * _row(n) > len(vecs):
+            vecs = _grown(vecs)
+        while 2 * ns > len(vslots):
+            vslots = _vslots_grown(vslots, vecs, n, scal[_NSIG])
+    while 4 * (scal[_NCHILD] + room) > len(children):
+        children = _map_grown(children)
+    while 4 * (scal[_NSEEN] + 1) > len(seen):
+        seen = _map_grown(seen)
+    return words, children, vecs, vslots, seen
+
+
+@njit(cache=True, inline="always")
+def _roomy(room, homology, n, words, children, vecs, vslots, seen, scal):
+    """Whether ``_reserve`` would leave every table as it is."""
+    ns = scal[_NSIG] + room
+    if 3 * ns > len(words) or 4 * (scal[_NCHILD] + room) > len(children) or 4 * (scal[_NSEEN] + 1) > len(seen):
+        return False
+    return not homology or (ns * _row(n) <= len(vecs) and 2 * ns <= len(vslots))
+
+
+@njit(cache=True)
+def _longest(ptr):
+    most = 0
+    for i in range(len(ptr) - 1):
+        most = max(most, ptr[i + 1] - ptr[i])
+    return most
 
 
 @njit(cache=True)
 def new_state(N, n_rays, homology, start, start_letters, target_letters, has_target, excl_ptr, excl_vals, h,
-              count_cells):
-    """A fresh search state: word table, state table (g and parent), heap and stack, seen classes,
-    excluded ids, per-cell visit and expansion counts, integer counters and the frontier.
+              count_cells, let_ptr, tail_ptr):
+    """A fresh search state: ``(words, children, vecs, vslots, seen, excluded, table, heap,
+    stack, visits, counts, scal)``, the signature tables, the classes seen, the excluded ids,
+    the state table, the open list, the per-cell visit and expansion counts and the counters.
 
-    Counters: expanded, pushed, pruned, truncated, exhausted, max_cost_reached, target id, heap
-    size, stack size, state table entries."""
-    parent = List.empty_list(types.int64)
-    parent.append(-1)
-    last = List.empty_list(types.int64)
-    last.append(0)
-    repeat = List.empty_list(types.boolean)
-    repeat.append(False)
-    children = Dict.empty(key_type=types.int64, value_type=types.int64)
-    vecs = List.empty_list(types.int64[::1])
-    vecs.append(np.zeros(n_rays, dtype=np.int64))
-    vindex = Dict.empty(key_type=types.int64, value_type=types.int64)
-    vindex[_vector_hash(vecs[0])] = 0
-    scal = np.zeros(10, dtype=np.int64)
+    ``let_ptr``/``tail_ptr`` (the ptr arrays of the edge and goal letters) give the most
+    signatures one expansion can add (the tables are grown before each expansion)."""
+    stride = 2 * n_rays + 1
+    scal = np.zeros(16, dtype=np.int64)
     scal[6] = -1
-    if has_target:
-        scal[6] = _intern(target_letters, 0, len(target_letters), homology, n_rays, parent, last, repeat,
-                          children, vecs, vindex)
-    excluded = Dict.empty(key_type=types.int64, value_type=types.boolean)
-    for e in range(len(excl_ptr) - 1):
-        excluded[_intern(excl_vals, excl_ptr[e], excl_ptr[e + 1], homology, n_rays, parent, last, repeat,
-                         children, vecs, vindex)] = True
-    # The state table (see ``_slot``) in ``table[0]``, its entry count in scal[9].
-    table = List.empty_list(types.int64[::1])
-    table.append(_new_table(_TABLE0))
-    # Open list: a heap and the equal-f stack over growable arrays of (f, -g, key); numba's
-    # heapq on a typed List is about ten times slower than on these.
-    fl = List.empty_list(types.float64[::1])
-    il = List.empty_list(types.int64[::1])
-    il.append(np.empty(3 * 1024, dtype=np.int64))  # the heap (see _heap_push)
-    fl.append(np.empty(1024))  # the stack: f, -g, key
-    fl.append(np.empty(1024))
-    il.append(np.empty(1024, dtype=np.int64))
-    w0 = _intern(start_letters, 0, len(start_letters), homology, n_rays, parent, last, repeat, children,
-                 vecs, vindex)
-    if repeat[w0]:
+    scal[_ROOM] = 8 * _longest(let_ptr) + _longest(tail_ptr) + 2
+    words = np.empty(3 * 256, dtype=np.int64)
+    words[0], words[1], words[2] = -1, 0, 0
+    vecs = np.zeros(256 * _row(n_rays) if homology else _row(n_rays), dtype=np.int64)
+    vslots = np.full(512 if homology else 2, -1, dtype=np.int64)
+    vslots[_vec_slot(vslots, vecs, vecs[:n_rays])] = 0
+    scal[_NSIG] = 1
+    children = _map_new(512)
+    seen = _map_new(64)
+    excluded = _map_new(16)
+    n_excl = len(excl_ptr) - 1
+    w0 = np.int64(0)
+    while 4 * n_excl > len(excluded):
+        excluded = _map_new(len(excluded))
+    for e in range(-2, n_excl):  # the start word, the target, then the excluded classes
+        if e == -2:
+            letters, lo, hi = start_letters, 0, len(start_letters)
+        elif e == -1:
+            if not has_target:
+                continue
+            letters, lo, hi = target_letters, 0, len(target_letters)
+        else:
+            letters, lo, hi = excl_vals, excl_ptr[e], excl_ptr[e + 1]
+        words, children, vecs, vslots, seen = _reserve(hi - lo + 2, homology, n_rays, words, children, vecs,
+                                                       vslots, seen, scal)
+        w = np.int64(0)
+        for i in range(lo, hi):
+            w = _append(homology, w, letters[i], n_rays, stride, words, children, vecs, vslots, scal)
+        if e == -2:
+            w0 = w
+        elif e == -1:
+            scal[6] = w
+        else:
+            i = _map_slot(excluded, w)
+            excluded[2 * i], excluded[2 * i + 1] = w, 1
+    # The state table (see ``_slot``), its entry count in scal[9].
+    table = _new_table(_TABLE0)
+    # Open list: a heap and the equal-f stack, (f, -g, key) records over growable arrays;
+    # numba's heapq on a typed List is about ten times slower than on these.
+    heap = np.empty(3 * 1024, dtype=np.int64)  # the heap (see _heap_push)
+    stack = np.empty(3 * 1024, dtype=np.int64)  # the stack, the same records
+    if words[3 * w0 + 2]:
         scal[3] = -1  # a start signature with a repeat: step() ends at once under no_repeat
     key0 = w0 * N + start
-    t0 = table[0]
-    i0 = _slot(t0, key0, _home(w0, start))
-    t0[3 * i0], t0.view(np.float64)[3 * i0 + 1], t0[3 * i0 + 2] = key0, 0.0, -1
+    i0 = _slot(table, key0, _home(w0, start))
+    table[3 * i0], table.view(np.float64)[3 * i0 + 1], table[3 * i0 + 2] = key0, 0.0, -1
     scal[9] = 1
-    scal[7] = _heap_push(il[0].view(np.float64), il[0], 0, h[start], -0.0, key0)
+    scal[7] = _heap_push(heap.view(np.float64), heap, 0, h[start], -0.0, key0)
     scal[1] = 1
-    seen = Dict.empty(key_type=types.int64, value_type=types.boolean)
     visits = np.zeros(N, dtype=np.int32)
     counts = np.zeros(N if count_cells else 0, dtype=np.int64)
-    frontier = np.zeros(1)
-    return (parent, last, repeat, children, vecs, vindex, table, fl, il, seen, excluded, visits, counts,
-            scal, frontier)
+    return words, children, vecs, vslots, seen, excluded, table, heap, stack, visits, counts, scal
 
 
 @njit(cache=True, inline="always")
@@ -284,7 +389,6 @@ def _grown(a):
 # search looks up next) lie in a few cache lines; a taken slot is followed by double hashing
 # (an odd step from the key's own hash, which reaches every slot of the power-of-two table), so
 # that two signatures' runs do not merge into clusters.
-_MULT = np.uint64(0x9E3779B97F4A7C15)
 
 
 @njit(cache=True)
@@ -346,23 +450,29 @@ def _path(t, key, N):
 @njit(cache=True, nogil=True)  # nogil: the CLI's progress thread and separate's threads run meanwhile
 def step(mask, offs, costs, let_idx, let_ptr, let_vals, h, is_goal, tail_idx, tail_ptr, tail_vals, group_of,
          modulo_ones, n_groups, class_key, n_rays, k, prune, no_repeat, max_states, eps, homology, resumable,
-         chunk_mask, bound, parent, last, repeat, children, vecs, vindex, table, fl, il, seen, excluded, visits,
-         counts, scal, frontier):
-    """Run the search from ``state`` (the arguments after ``bound``) until something to report.
+         chunk_mask, bound, words, children, vecs, vslots, seen, excluded, table, heap, stack, visits, counts,
+         scal):
+    """Run the search from the state (the arguments after ``bound``) until something to report.
 
-    Returns ``(code, cost, goal, signature id, path)``: code FOUND (a new class), PAUSED (the
-    next state's f exceeds ``bound`` and ``resumable``; it is back on the heap, f in
-    ``frontier[0]``), CHUNK (``chunk_mask + 1`` more expansions) or ENDED (see the counters)."""
+    Returns ``(code, cost, goal, signature id, path)`` followed by the state to continue from
+    (the same arrays, or new ones where a table grew): code FOUND (a new class), PAUSED (the
+    next state's f exceeds ``bound`` and ``resumable``; it is back on the heap, its f in the
+    counters, see ``kernel.frontier``), CHUNK (``chunk_mask + 1`` more expansions) or ENDED
+    (see the counters)."""
     N = mask.shape[0]
     stride = 2 * n_rays + 1
+    nr = _row(n_rays)
+    room = scal[_ROOM]
     empty = np.empty(0, dtype=np.int64)
     count = len(counts) > 0
     push_bound = np.inf if resumable else bound
     target = scal[6]
-    hi, sf, sg, sk = il[0], fl[0], fl[1], il[1]
+    hi = heap
     hv = hi.view(np.float64)
+    si = stack
+    sv = si.view(np.float64)
     hn, sn = scal[7], scal[8]
-    tt = table[0]
+    tt = table
     tv = tt.view(np.float64)
     used = scal[9]
     if scal[3] == -1:
@@ -370,7 +480,7 @@ def step(mask, offs, costs, let_idx, let_ptr, let_vals, h, is_goal, tail_idx, ta
         if no_repeat:
             hn = 0
     expanded, pushed, pruned = scal[0], scal[1], scal[2]
-    code = ENDED
+    code = np.int64(ENDED)
     cost = 0.0
     goal = np.int64(-1)
     found_w = np.int64(-1)
@@ -378,7 +488,7 @@ def step(mask, offs, costs, let_idx, let_ptr, let_vals, h, is_goal, tail_idx, ta
     while True:
         if sn > 0:
             sn -= 1
-            f, ng, key = sf[sn], sg[sn], sk[sn]
+            f, ng, key = sv[3 * sn], sv[3 * sn + 1], si[3 * sn + 2]
         elif hn > 0:
             f, ng, key, hn = _heap_pop(hv, hi, hn)
         else:
@@ -395,8 +505,8 @@ def step(mask, offs, costs, let_idx, let_ptr, let_vals, h, is_goal, tail_idx, ta
                     hi = _grown(hi)
                     hv = hi.view(np.float64)
                 hn = _heap_push(hv, hi, hn, f, ng, key)
-                frontier[0] = f
-                code = PAUSED
+                scal.view(np.float64)[_FRONTIER] = f
+                code = np.int64(PAUSED)
             else:
                 scal[5] = 1
             break
@@ -411,6 +521,9 @@ def step(mask, offs, costs, let_idx, let_ptr, let_vals, h, is_goal, tail_idx, ta
         expanded += 1
         if count:
             counts[v] += 1
+        if not _roomy(room, homology, n_rays, words, children, vecs, vslots, seen, scal):
+            words, children, vecs, vslots, seen = _reserve(room, homology, n_rays, words, children, vecs, vslots,
+                                                           seen, scal)
         hw = _home(w, 0)
         hit = False
         if is_goal[v]:
@@ -418,9 +531,8 @@ def step(mask, offs, costs, let_idx, let_ptr, let_vals, h, is_goal, tail_idx, ta
             t = tail_idx[v]
             if t >= 0:
                 for i in range(tail_ptr[t], tail_ptr[t + 1]):
-                    wf = _append(homology, wf, tail_vals[i], n_rays, stride, parent, last, repeat, children,
-                                 vecs, vindex)
-            if not (no_repeat and repeat[wf]):
+                    wf = _append(homology, wf, tail_vals[i], n_rays, stride, words, children, vecs, vslots, scal)
+            if not (no_repeat and words[3 * wf + 2]):
                 if class_key == 0:
                     ck = wf
                 elif class_key == 1:
@@ -429,14 +541,16 @@ def step(mask, offs, costs, let_idx, let_ptr, let_vals, h, is_goal, tail_idx, ta
                     grp = group_of[v]
                     cw = wf
                     if homology and modulo_ones[grp]:
-                        vec = vecs[wf] - vecs[wf][0]
-                        cw = _intern_vector(vec, parent, last, repeat, children, vecs, vindex)
+                        row = vecs[wf * nr:wf * nr + n_rays]
+                        cw = _intern_vector(row - row[0], words, vecs, vslots, scal)
                     ck = cw * n_groups + grp
-                if ck not in seen:
-                    seen[ck] = True
-                    if wf not in excluded and (target < 0 or wf == target):
+                si_ = _map_slot(seen, ck)
+                if seen[2 * si_] != ck:
+                    seen[2 * si_], seen[2 * si_ + 1] = ck, 1
+                    scal[_NSEEN] += 1
+                    if not _map_has(excluded, wf) and (target < 0 or wf == target):
                         hit = True
-                        code = FOUND
+                        code = np.int64(FOUND)
                         cost = gk
                         goal = v
                         found_w = wf
@@ -455,9 +569,8 @@ def step(mask, offs, costs, let_idx, let_ptr, let_vals, h, is_goal, tail_idx, ta
             e = let_idx[li + d]
             if e >= 0:
                 for i in range(let_ptr[e], let_ptr[e + 1]):
-                    w2 = _append(homology, w2, let_vals[i], n_rays, stride, parent, last, repeat, children,
-                                 vecs, vindex)
-                if no_repeat and repeat[w2]:
+                    w2 = _append(homology, w2, let_vals[i], n_rays, stride, words, children, vecs, vslots, scal)
+                if no_repeat and words[3 * w2 + 2]:
                     continue
             g2 = gk + costs[d]
             f2 = g2 + hu
@@ -479,9 +592,10 @@ def step(mask, offs, costs, let_idx, let_ptr, let_vals, h, is_goal, tail_idx, ta
             tv[3 * i2 + 1] = g2
             tt[3 * i2 + 2] = key
             if f2 <= f_flat:
-                if sn == len(sf):
-                    sf, sg, sk = _grown(sf), _grown(sg), _grown(sk)
-                sf[sn], sg[sn], sk[sn] = f2, -g2, k2
+                if 3 * sn == len(si):
+                    si = _grown(si)
+                    sv = si.view(np.float64)
+                sv[3 * sn], sv[3 * sn + 1], si[3 * sn + 2] = f2, -g2, k2
                 sn += 1
             else:
                 if 3 * hn == len(hi):
@@ -492,14 +606,13 @@ def step(mask, offs, costs, let_idx, let_ptr, let_vals, h, is_goal, tail_idx, ta
         if hit:
             break
         if not (expanded & chunk_mask):
-            code = CHUNK
+            code = np.int64(CHUNK)
             break
     scal[0], scal[1], scal[2] = expanded, pushed, pruned
-    il[0], fl[0], fl[1], il[1] = hi, sf, sg, sk
     scal[7], scal[8] = hn, sn
-    table[0] = tt
     scal[9] = used
-    return code, cost, goal, found_w, path
+    return (code, cost, goal, found_w, path, words, children, vecs, vslots, seen, excluded, tt, hi, si, visits,
+            counts, scal)
 
 
 @njit(cache=True, nogil=True)
@@ -548,56 +661,27 @@ def grid_distances_until(mask, offs, costs, sources, targets):
     return dist
 
 
-def flat_letters(mapping: dict[int, tuple[int, ...]], size: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """A dict key -> letters as (index per key or -1, ptr, values) arrays."""
-    idx = np.full(size, -1, dtype=np.int64)
-    ptr = [0]
-    vals: list[int] = []
-    for i, (key, word) in enumerate(mapping.items()):
-        idx[key] = i
-        vals.extend(word)
-        ptr.append(len(vals))
-    return idx, np.asarray(ptr, dtype=np.int64), np.asarray(vals, dtype=np.int64)
-
-
-def flat_words(words: list[tuple[int, ...]]) -> tuple[np.ndarray, np.ndarray]:
-    ptr = [0]
-    vals: list[int] = []
-    for w in words:
-        vals.extend(w)
-        ptr.append(len(vals))
-    return np.asarray(ptr, dtype=np.int64), np.asarray(vals, dtype=np.int64)
-
-
 @njit(cache=True)
-def word_array(w, parent, last):
-    """The letters of trie word ``w``, first to last, as an array.
-
-    Compiled and cached: reading a numba typed List from interpreted Python compiles its
-    ``__getitem__`` at every process start (seconds, never cached), so the tables made by
-    ``new_state`` are only ever read in here."""
+def word_array(w, words):
+    """The letters of trie word ``w`` of the table made by ``new_state``, first to last."""
     n = 0
     u = w
     while u > 0:
         n += 1
-        u = parent[u]
+        u = words[3 * u]
     out = np.empty(n, dtype=np.int64)
     u = w
     for i in range(n - 1, -1, -1):
-        out[i] = last[u]
-        u = parent[u]
+        out[i] = words[3 * u + 1]
+        u = words[3 * u]
     return out
 
 
 @njit(cache=True)
-def vector_array(w, vecs):
-    """A copy of H vector ``w`` of the table made by ``new_state`` (see ``word_array``)."""
-    return vecs[w].copy()
-
-
-def word_of(w: int, parent, last) -> tuple[int, ...]:
-    """The letters of trie word ``w`` as a tuple of ints."""
-    return tuple(word_array(np.int64(w), parent, last).tolist())
+def vector_array(w, vecs, n_rays):
+    """A copy of H vector ``w`` of the table made by ``new_state``."""
+    nr = _row(n_rays)
+    return vecs[w * nr:w * nr + n_rays].copy()
 
 
 if __name__ == "__main__":  # `make warm`: compile the kernels into numba's cache

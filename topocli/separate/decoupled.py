@@ -30,7 +30,7 @@ from typing import Literal
 from topocli.separate.pairs import CostOrder, PairIndex, lower_bound_other, pair_key, robot_vector
 from topocli.separate.problem import Problem
 from topocli.search.classes import warm_up
-from topocli.search.engine import Bound, SearchStats, numba_available
+from topocli.search.engine import Bound, SearchStats, compiled_available
 from topocli.separate.search import Bookmark, RobotSearch
 
 Workers = Literal["processes", "threads", "serial"]
@@ -329,7 +329,7 @@ def _processes(problem: Problem, matcher: _Matcher, max_states, count_cells) -> 
         return _threads(problem, matcher, max_states, count_cells)
     if mp.current_process().daemon:  # e.g. a Dask worker: it may not have children; same result
         return _threads(problem, matcher, max_states, count_cells)
-    if numba_available():  # load the compiled kernel once, here: the forked workers inherit it
+    if compiled_available():  # load the compiled kernel once, here: the forked workers inherit it
         warm_up()
     ends = [ctx.Pipe(duplex=True) for _ in range(2)]
     procs = [ctx.Process(target=_worker, args=(problem, k, ends[k][1], max_states, count_cells, os.getpid()),
