@@ -15,11 +15,15 @@ $(STAMP): requirements.lock pyproject.toml
 	touch $(STAMP)
 
 # Warm caches, redone when the sources change (numba keys its cache on the kernel's source file):
-# the search kernel compiled into numba's on-disk cache, and topocli's bytecode (an environment
-# may forbid writing it at run time, so every start would compile the project's modules).
+# the search kernel compiled into numba's on-disk cache (the fallback) and ahead of time into
+# topocli/search/_fast_aot*.so (what a search loads: no numba import; keyed on the kernel's
+# sources, see topocli/search/kernel.py; a failed build leaves the JIT, and `make test` fails on
+# it), and topocli's bytecode (an environment may forbid writing it at run time, so every start
+# would compile the project's modules).
 $(WARM): $(STAMP) topocli/search/fast.py $(wildcard topocli/*.py topocli/*/*.py)
-	@echo "compiling the search kernel (numba, cached on disk) and topocli's bytecode..."
-	$(BIN)/python -m topocli.search.fast
+	@echo "compiling the search kernel (numba: its JIT cache, and ahead of time) and topocli's bytecode..."
+	TOPOCLI_KERNEL=jit $(BIN)/python -m topocli.search.fast
+	-$(BIN)/python -m topocli.search.aot
 	$(BIN)/python -m compileall -q topocli
 	touch $(WARM)
 
@@ -27,7 +31,7 @@ demo: $(WARM)
 	$(BIN)/python -m topocli.demo
 
 test: $(WARM)
-	$(BIN)/python -m pytest -q -p no:cacheprovider
+	TOPOCLI_REQUIRE_AOT=1 $(BIN)/python -m pytest -q -p no:cacheprovider
 
 test-slow: $(WARM)
 	$(BIN)/python -m pytest -q -p no:cacheprovider -m slow

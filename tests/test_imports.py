@@ -89,7 +89,8 @@ def test_the_graph_sees_the_known_edges() -> None:
     G, lazy = _graph()
     assert G.has_edge("topocli.search.engine", "topocli.search.graph")
     assert G.has_edge("topocli.world", "topocli.world.model")  # a package __init__ re-export
-    assert "topocli.search.fast" in {t for t, _ in lazy["topocli.search.engine"]}
+    assert "topocli.search.kernel" in {t for t, _ in lazy["topocli.search.engine"]}
+    assert "topocli.search.fast" in {t for t, _ in lazy["topocli.search.kernel"]}
     assert not G.has_edge("topocli.search.fast", "topocli.search.classes")  # only its __main__ block
 
 

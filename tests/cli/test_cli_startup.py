@@ -61,16 +61,31 @@ def test_a_small_grid_map_with_its_plot_needs_no_scipy_numba_or_matplotlib(tmp_p
 
 
 def test_the_compiled_kernel_loads_without_scipy_linalg():
-    # numba's BLAS probe (an import of scipy.linalg, ~0.85 s) is skipped while the kernel loads;
-    # numba's np.dot still works afterwards
+    # numba's BLAS probe (an import of scipy.linalg, ~0.85 s) is skipped while the JIT kernel
+    # loads; numba's np.dot still works afterwards
     code = ("import sys, numpy as np\nimport topocli.search.fast\nfrom topocli.search.classes import warm_up\n"
             "warm_up()\nassert 'scipy.linalg' not in sys.modules, 'scipy.linalg imported'\n"
             "import numba\nf = numba.njit(lambda a, b: np.dot(a, b))\nassert f(np.ones(3), np.ones(3)) == 3.0\n"
             "assert not any(getattr(m, 'thread', None) for m in sys.meta_path if type(m).__name__ == "
             "'_NoScipyLinalgHere')\n")
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    env = dict(os.environ, PYTHONPATH=str(ROOT), TOPOCLI_KERNEL="jit")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, env=env)
     assert r.returncode == 0, r.stderr
+
+
+def test_a_compiled_search_runs_without_numba_when_the_aot_kernel_is_built(tmp_path):
+    # K = 20 on 160,000 cells: the compiled engine, from the AOT module (numpy only), not numba
+    from topocli.search import kernel
+
+    if kernel.aot_module() is None:
+        if os.environ.get("TOPOCLI_REQUIRE_AOT"):
+            pytest.fail("no current AOT kernel: `python -m topocli.search.aot` failed or was not run")
+        pytest.skip("no current AOT kernel (run `make` or `python -m topocli.search.aot`)")
+    mods = submodules_after(["classes", "maps/bench/random400_20.yaml", "-k", "20", "--no-plot",
+                             "--out", str(tmp_path / "run")])
+    assert (tmp_path / "run" / "plan.json").is_file()
+    assert "topocli.search._fast_aot" in mods and "topocli.search.fast" not in mods
+    assert not {m.split(".")[0] for m in mods} & {"numba", "llvmlite", "scipy"}
 
 
 def test_a_small_search_runs_without_numba_or_matplotlib(tmp_path):

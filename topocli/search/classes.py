@@ -345,10 +345,12 @@ def _endpoint_cost(graph: GridGraph, fc: FoundClass, start, goal) -> float:
 
 
 def warm_up() -> None:
-    """Compile (or load from numba's on-disk cache) the search kernel with a search on a tiny grid."""
+    """Load the compiled search kernel (``search.kernel``: its AOT module, or numba's JIT,
+    compiled or loaded from its on-disk cache) with searches on a tiny grid, both invariants."""
     world = World.model_validate({"workspace": {"xmin": 0, "ymin": 0, "xmax": 4, "ymax": 4},
                                   "grid": {"resolution": 1.0},
                                   "obstacles": [{"type": "disk", "center": [2.0, 2.0], "radius": 0.4}]})
     graph = build_graph(world, None, None, 0.0)
-    list(AugmentedSearch(graph, graph.vertex_at((0.5, 0.5)), [graph.vertex_at((3.5, 3.5))], k=2,
-                         engine="compiled"))
+    for invariant in ("homotopy", "homology"):
+        list(AugmentedSearch(graph, graph.vertex_at((0.5, 0.5)), [graph.vertex_at((3.5, 3.5))], k=2,
+                             invariant=invariant, engine="compiled"))

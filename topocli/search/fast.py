@@ -68,14 +68,14 @@ with _numba_blas_probe_skipped():
     import numba.np.arraymath  # noqa: F401  (the registry that probes for BLAS; see above)
     from numba import njit
 
-from topocli.search.kernel import _FRONTIER, CHUNK, ENDED, FOUND, PAUSED  # noqa: E402
+from topocli.search.codes import CHUNK, ENDED, FOUND, FRONTIER, PAUSED  # noqa: E402
 
 _TABLE0_BITS = 12
 _TABLE0 = 1 << _TABLE0_BITS
 # scal, the state's counters (int64): expanded, pushed, pruned, truncated, exhausted,
 # max_cost_reached, target id, heap size, stack size, state table entries; then the signature
 # count, children and seen map entries, the room (signatures one expansion can add at most);
-# the frontier f as a float64 in slot kernel._FRONTIER (through scal's float64 view).
+# the frontier f as a float64 in slot codes.FRONTIER (through scal's float64 view).
 _NSIG, _NCHILD, _NSEEN, _ROOM = 10, 11, 12, 13
 _MULT = np.uint64(0x9E3779B97F4A7C15)  # Fibonacci hashing: the high bits of key * _MULT
 
@@ -505,7 +505,7 @@ def step(mask, offs, costs, let_idx, let_ptr, let_vals, h, is_goal, tail_idx, ta
                     hi = _grown(hi)
                     hv = hi.view(np.float64)
                 hn = _heap_push(hv, hi, hn, f, ng, key)
-                scal.view(np.float64)[_FRONTIER] = f
+                scal.view(np.float64)[FRONTIER] = f
                 code = np.int64(PAUSED)
             else:
                 scal[5] = 1

@@ -2,8 +2,8 @@
 
 ``topocli.search.fast`` is the one source of the kernel. ``make`` also compiles it ahead of time
 (``python -m topocli.search.aot``, numba's ``pycc``) into the extension module ``_fast_aot``
-next to this file, keyed on a hash of ``fast.py`` and of this file (the constants and the
-exported signatures below). :func:`load` returns that module when it is present and built from
+next to this file, keyed on a hash of ``fast.py``, ``codes.py`` and this file (the exported
+signatures below). :func:`load` returns that module when it is present and built from
 these very sources: importing it needs numpy only, not numba (about 1 s CPU of numba's import,
 registries and runtime saved per command). Otherwise, silently, ``fast`` itself (numba's JIT,
 its on-disk cache). Both run the same code and give the same results (tested).
@@ -22,8 +22,8 @@ from typing import Any
 
 import numpy as np
 
-FOUND, PAUSED, ENDED, CHUNK = 0, 1, 2, 3
-_FRONTIER = 15  # the slot of the counters (``scal``, see fast) holding the frontier f
+from topocli.search.codes import CHUNK, ENDED, FOUND, FRONTIER, PAUSED  # noqa: F401 - the kernel's codes
+
 
 #: Every function of ``fast`` the engine calls, with its argument and return types in numba's
 #: notation (``X[]``: a C-contiguous 1-d array of dtype X). ``pycc`` compiles each for exactly
@@ -44,9 +44,9 @@ HERE = Path(__file__).resolve().parent
 
 
 def source_key() -> int:
-    """The hash the AOT module must carry: of ``fast.py`` and this file (63 bits, as an int)."""
+    """The hash the AOT module must carry: of ``fast.py``, ``codes.py`` and this file (63 bits)."""
     h = hashlib.sha256()
-    for name in ("fast.py", "kernel.py"):
+    for name in ("fast.py", "codes.py", "kernel.py"):
         h.update((HERE / name).read_bytes())
     return int.from_bytes(h.digest()[:8], "little") >> 1
 
@@ -127,7 +127,7 @@ def uses_aot() -> bool:
 
 def frontier(scal: np.ndarray) -> float:
     """The f at which ``step`` paused (PAUSED), from the state's counters ``scal``."""
-    return float(scal.view(np.float64)[_FRONTIER])
+    return float(scal.view(np.float64)[FRONTIER])
 
 
 def flat_letters(mapping: dict[int, tuple[int, ...]], size: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
