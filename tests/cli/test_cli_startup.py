@@ -16,21 +16,22 @@ ROOT = Path(__file__).resolve().parents[2]
 HEAVY = ("matplotlib", "cvxpy", "numba", "scipy")
 
 
-def submodules_after(args: list[str]) -> set[str]:
-    """Every module (dotted names) imported by running `topocli ARGS` in a fresh interpreter."""
+def submodules_after(args: list[str], **env_vars: str) -> set[str]:
+    """Every module (dotted names) imported by running `topocli ARGS` in a fresh interpreter
+    (with ``env_vars`` added to the environment)."""
     code = ("import sys\nfrom topocli.__main__ import main\n"
             "try:\n    main(sys.argv[1:])\nexcept SystemExit:\n    pass\n"
             "sys.stderr.write('\\nMODULES ' + ' '.join(sorted(sys.modules)))\n")
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    env = dict(os.environ, PYTHONPATH=str(ROOT), **env_vars)
     r = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True, cwd=ROOT, env=env)
     line = [ln for ln in r.stderr.splitlines() if ln.startswith("MODULES ")]
     assert line, r.stderr
     return set(line[-1].split()[1:])
 
 
-def imported_after(args: list[str]) -> set[str]:
+def imported_after(args: list[str], **env_vars: str) -> set[str]:
     """Top-level packages imported by running `topocli ARGS` in a fresh interpreter."""
-    return {m.split(".")[0] for m in submodules_after(args)}
+    return {m.split(".")[0] for m in submodules_after(args, **env_vars)}
 
 
 @pytest.mark.parametrize("args,heavy", [
@@ -88,10 +89,13 @@ def test_a_compiled_search_runs_without_numba_when_the_aot_kernel_is_built(tmp_p
     assert not {m.split(".")[0] for m in mods} & {"numba", "llvmlite", "scipy"}
 
 
-def test_a_small_search_runs_without_numba_or_matplotlib(tmp_path):
-    # k x cells within engine.SMALL_SEARCH: the Python engine (identical results) beats the
-    # 1.5 s CPU of importing numba and loading its cached kernels
-    mods = imported_after(["classes", "maps/fig2_3.yaml", "-k", "3", "--no-plot", "--out", str(tmp_path / "run")])
+@pytest.mark.parametrize("kernel", ["jit", "aot"])
+def test_a_small_search_runs_without_numba_or_matplotlib(tmp_path, kernel):
+    # k x cells within engine.SMALL_SEARCH: without the AOT kernel, the Python engine (identical
+    # results) beats the 1.5 s CPU of importing numba and loading its cached kernels; with it,
+    # the compiled engine runs and needs no numba either
+    mods = imported_after(["classes", "maps/fig2_3.yaml", "-k", "3", "--no-plot", "--out", str(tmp_path / "run")],
+                          TOPOCLI_KERNEL=kernel)
     assert (tmp_path / "run" / "plan.json").is_file()
     assert not mods & {"numba", "matplotlib", "cvxpy", "scipy"}, sorted(mods & {"numba", "matplotlib", "cvxpy", "scipy"})
 

@@ -23,7 +23,7 @@ CASES = [
 
 
 @pytest.mark.parametrize("path,options", CASES)
-def test_guess_equals_the_engines_choice(path, options):
+def test_guess_equals_the_engines_choice(path, options, kernel_kind):
     world = load_world(ROOT / path)
     req = ClassesRequest(**options)
     start, goal, radius = robot_endpoints(world, req)

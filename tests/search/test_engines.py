@@ -201,16 +201,17 @@ def test_python_dijkstra_gives_scipy_s_floats_exactly(name, connectivity):
 
 
 @pytest.mark.parametrize("invariant,bound", [("homology", 3 ** 2), ("homotopy", 1 + 2 * 2 + 2 * 4)])
-def test_a_small_no_repeat_search_runs_in_python_and_stays_within_its_bound(invariant, bound):
+def test_a_small_no_repeat_search_runs_in_python_and_stays_within_its_bound(invariant, bound, kernel_kind):
     # plan-trajectory's guide search (fig3_6: 2 rays, a 100 x 100 grid, no_repeat, no pruning):
-    # engine="auto" runs it in Python, its expansions stay within cells x the no-repeat
-    # signatures (3^n vectors, sum_m n!/(n-m)! 2^m words), and both engines agree exactly
+    # engine="auto" runs it in Python with numba's JIT as the compiled kernel, compiled with the
+    # AOT one; its expansions stay within cells x the no-repeat signatures (3^n vectors,
+    # sum_m n!/(n-m)! 2^m words), and both engines agree exactly
     w = load_world(ROOT / "maps/trajectory/fig3_6.yaml")
     graph = build_graph(w, None, None, 0.15)
     s, g = graph.vertex_at(w.robots[0].start), graph.vertex_at(w.robots[0].goal)
     auto = AugmentedSearch(graph, s, [g], k=4, invariant=invariant, no_repeat=True)
     assert not auto.pruning() and auto.expansion_bound() == bound * graph.n_cells
-    assert auto.small() and not auto.uses_compiled()
+    assert auto.small() and auto.uses_compiled() == (kernel_kind == "aot")
     found = [f.cost for f in auto]
     assert len(found) == 4 and auto.stats.expanded <= auto.expansion_bound()
     py, nb = both(graph, s, g, k=4, invariant=invariant, no_repeat=True)

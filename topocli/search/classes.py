@@ -156,8 +156,13 @@ def robot_endpoints(world: World, req: ClassesRequest) -> tuple[tuple[float, flo
 
 def compiled_search_likely(world: World, req: ClassesRequest) -> bool:
     """Whether ``find_classes`` will most likely run the compiled kernel (its engine is "auto":
-    see ``engine.SMALL_SEARCH``), estimated before the grid is built, so that the CLI imports
-    numba in the background only when it will be used. A wrong guess costs time, never results."""
+    see ``engine.SMALL_SEARCH``), estimated before the grid is built, so that the CLI loads the
+    kernel (numba's JIT when the AOT module is not current) in the background only when it will
+    be used. A wrong guess costs time, never results."""
+    from topocli.search import kernel
+
+    if kernel.uses_aot():  # every search runs compiled (engine.SMALL_SEARCH)
+        return True
     res = req.resolution or world.default_resolution()
     cells = math.ceil(world.workspace.width / res) * math.ceil(world.workspace.height / res)
     if req.no_repeat:  # the bound of AugmentedSearch.expansion_bound without pruning

@@ -51,8 +51,8 @@ Options beyond the shared contract
     cell, for plots). ``goal_letters`` may be a :class:`FlatLetters` (flat arrays, shared by
     many searches over the same goals). ``target`` and ``exclude`` are signatures (h-word or H vector tuples) or
     ids in ``s.table``. ``engine``: ``"python"``, ``"compiled"`` or ``"auto"`` (compiled when
-    numba is importable and no ``word_heuristic`` is given, except for a small search, pruned or
-    ``no_repeat``, see ``SMALL_SEARCH``).
+    the kernel can load, ahead-of-time compiled or numba's JIT, and no ``word_heuristic`` is
+    given, except for a small search, pruned or ``no_repeat``, with the JIT: see ``SMALL_SEARCH``).
 
 Examples
 --------
@@ -176,11 +176,14 @@ class FlatLetters:
                 if ptr[r + 1] > ptr[r]}
 
 
-#: ``engine="auto"`` runs a search that can expand at most this many states in Python (a pruned
-#: search: k x cells; a ``no_repeat`` one: cells x the signatures that cross no ray twice, see
-#: ``AugmentedSearch.expansion_bound``): about 100,000 expansions per second in Python, against
-#: about 1.5 s CPU of importing numba and loading the cached kernels (measured on the 2-core
-#: benchmark machine, benchmarks/latency.py). The engines give identical results.
+#: ``engine="auto"`` with numba's JIT as the compiled kernel runs a search that can expand at most
+#: this many states in Python (a pruned search: k x cells; a ``no_repeat`` one: cells x the
+#: signatures that cross no ray twice, see ``AugmentedSearch.expansion_bound``): about 100,000
+#: expansions per second in Python, against about 1.5 s CPU of importing numba and loading the
+#: cached kernels (measured on the 2-core benchmark machine, benchmarks/latency.py). With the
+#: AOT-compiled kernel (``search.kernel``) loading costs about 0.01 s CPU, less than the Python
+#: engine's heuristic alone on any grid measured, so every search runs compiled. The engines give
+#: identical results.
 SMALL_SEARCH = 300_000
 
 
@@ -325,12 +328,17 @@ class AugmentedSearch:
             return False
         if self.engine == "compiled":
             return True
+        from topocli.search import kernel
+
+        if kernel.uses_aot():
+            return True
         if self.small():
             return False
         return compiled_available()
 
     def small(self) -> bool:
-        """Whether ``engine="auto"`` runs this search in Python (see ``SMALL_SEARCH``)."""
+        """Whether ``engine="auto"`` runs this search in Python when the compiled kernel would be
+        numba's JIT (see ``SMALL_SEARCH``)."""
         if self.resumable or self.live_bound:
             return False
         most = self.expansion_bound()
