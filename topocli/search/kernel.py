@@ -2,11 +2,12 @@
 
 ``topocli.search.fast`` is the one source of the kernel. ``make`` also compiles it ahead of time
 (``python -m topocli.search.aot``, numba's ``pycc``) into the extension module ``_fast_aot``
-next to this file, keyed on a hash of ``fast.py``, ``codes.py`` and this file (the exported
-signatures below). :func:`load` returns that module when it is present and built from
-these very sources: importing it needs numpy only, not numba (about 1 s CPU of numba's import,
-registries and runtime saved per command). Otherwise, silently, ``fast`` itself (numba's JIT,
-its on-disk cache). Both run the same code and give the same results (tested).
+next to this file, keyed on a hash of ``fast.py``, ``codes.py``, this file (the exported
+signatures below) and numpy's version. :func:`load` returns that module when it is present and
+built from these very sources: importing it needs numpy only, not numba (about 1 s CPU of
+numba's import, registries and runtime saved per command). Otherwise, silently, ``fast``
+itself (numba's JIT, its on-disk cache). Both run the same code and give the same results
+(tested).
 
 This module imports no numba, so the engine can decide which kernel to use without it.
 """
@@ -44,8 +45,10 @@ HERE = Path(__file__).resolve().parent
 
 
 def source_key() -> int:
-    """The hash the AOT module must carry: of ``fast.py``, ``codes.py`` and this file (63 bits)."""
-    h = hashlib.sha256()
+    """The hash the AOT module must carry (63 bits): of ``fast.py``, ``codes.py`` and this file,
+    and of numpy's version (the module is built against numpy's C API). Raises OSError when a
+    source is not there to read."""
+    h = hashlib.sha256(np.__version__.encode())
     for name in ("fast.py", "codes.py", "kernel.py"):
         h.update((HERE / name).read_bytes())
     return int.from_bytes(h.digest()[:8], "little") >> 1
@@ -85,10 +88,11 @@ def aot_module(expected: int | None = None) -> Any | None:
     try:
         mod = importlib.import_module(AOT_MODULE)
         key = int(mod.source_key())
-    except (ImportError, AttributeError):
+        want = source_key() if expected is None else expected
+    except (ImportError, AttributeError, OSError):
         return None
     ns = None
-    if key == (source_key() if expected is None else expected):
+    if key == want:
         ns = SimpleNamespace(**{name: _wrapped(getattr(mod, name), args) for name, (args, _) in SIGNATURES.items()},
                              aot=True)
     if expected is None:
