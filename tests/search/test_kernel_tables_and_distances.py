@@ -57,3 +57,20 @@ def test_numpy_rounds_and_their_continuation_give_scipy_s_floats_exactly(name):
         partial, done = wave_distances(graph, sources, 20)
         assert not done
         np.testing.assert_array_equal(python_distances(graph, sources, partial), ref)
+
+
+@pytest.mark.parametrize("invariant", ["homotopy", "homology"])
+def test_engines_agree_past_the_kernel_s_first_signature_and_class_table_sizes(invariant):
+    """The compiled engine's signature table (256 first), its maps (trie children, vector ids:
+    512 slots; classes seen: 64) are grown before an expansion could fill them: a search with
+    hundreds of signatures and 150 classes finds what the Python reference finds."""
+    w = load_world(ROOT / "maps/real/movingai/random-32-32-20.map")
+    graph = build_graph(w, None, None, 0.0)
+    s, g = graph.vertex_at((25.5, 4.5)), graph.vertex_at((0.5, 31.5))
+    S = AugmentedSearch(graph, s, [g], engine="python", k=150, invariant=invariant)
+    py = [(f.cost, f.signature, f.vertices) for f in S]
+    nb = AugmentedSearch(graph, s, [g], engine="compiled", k=150, invariant=invariant)
+    assert len(S.table) > 2 * 256 and len(py) == 150, "the search is too small to grow the tables"
+    assert [(f.cost, f.signature, f.vertices) for f in nb] == py
+    assert (nb.stats.expanded, nb.stats.pushed, nb.stats.pruned) == (S.stats.expanded, S.stats.pushed,
+                                                                      S.stats.pruned)
