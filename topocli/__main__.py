@@ -2,7 +2,8 @@
 
 SIGTERM is handled like SIGINT (both raise ``KeyboardInterrupt``), and the handlers are in place
 before the application is imported, so an interrupt at any moment ends with one line and exit
-130, no traceback, and no run folder (complete or partial) left behind.
+130, no traceback, and no run folder (complete or partial) left behind; one that comes once the
+command has ended (its folder complete) changes nothing, even during the interpreter's shutdown.
 """
 
 from __future__ import annotations
@@ -44,10 +45,17 @@ def main(argv: list[str] | None = None) -> None:
         signal.signal(signal.SIGINT, signal.SIG_IGN)
         if not (hasattr(common, "interrupt_reported") and common.interrupt_reported()):
             sys.stderr.write("topocli: interrupted; nothing was written\n")
-    if hasattr(common, "join_background"):
-        # Until the background imports finish: a daemon thread holding an import lock while the
-        # interpreter shuts down can deadlock (or abort) the exit. They take seconds at most.
-        common.join_background(60.0)
+    try:
+        if hasattr(common, "join_background"):
+            # Until the background imports finish: a daemon thread holding an import lock while the
+            # interpreter shuts down can deadlock (or abort) the exit. They take seconds at most.
+            common.join_background(60.0)
+    except KeyboardInterrupt:
+        pass  # the command has already ended (its folder complete, or nothing written)
+    # Nothing is left to stop: an interrupt during the interpreter's own shutdown (where the
+    # default handlers are back) would otherwise kill it by the signal after a complete run.
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     sys.exit(code)
 
 if __name__ == "__main__":

@@ -139,7 +139,8 @@ def test_ctrl_c_during_start_up_gives_no_traceback(tmp_path, delay):
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
 def test_sigterm_like_sigint_leaves_nothing_behind(tmp_path, sig):
     out = tmp_path / "run"
-    proc = spawn(["classes", str(ROOT / "maps/bench/random1000_50.yaml"), "-k", "10", "--out", str(out)], tmp_path)
+    # K = 100: about 4 s (the compiled search alone about 3), so the signal lands inside it
+    proc = spawn(["classes", str(ROOT / "maps/bench/random1000_50.yaml"), "-k", "100", "--out", str(out)], tmp_path)
     time.sleep(2.5)  # inside the world load or the search
     proc.send_signal(sig)
     _, err = proc.communicate(timeout=120)
@@ -150,3 +151,25 @@ def test_sigterm_like_sigint_leaves_nothing_behind(tmp_path, sig):
         assert proc.returncode == 130, (proc.returncode, err)
         assert "interrupted" in err and not out.exists()
     assert not any(p.name.startswith(".tmp") for p in tmp_path.iterdir())
+
+
+def test_an_interrupt_a_library_wrapped_in_its_own_error_still_ends_the_run_cleanly(tmp_path):
+    # numba's cache loader turns a KeyboardInterrupt raised while it unpickles a kernel into a
+    # SystemError ("returned a result with an exception set"): exit 130, one line, nothing written
+    import typer
+
+    from topocli.commands.common import execute, raised_by_interrupt
+
+    def compute():
+        try:
+            raise KeyboardInterrupt("SIGINT")
+        except KeyboardInterrupt as exc:
+            raise SystemError("<function _numba_unpickle> returned a result with an exception set") from exc
+
+    with pytest.raises(typer.Exit) as info:
+        execute("classes", compute, inputs=[], options={}, out=tmp_path / "run", json_out=False)
+    assert info.value.exit_code == 130 and not (tmp_path / "run").exists()
+    assert not raised_by_interrupt(SystemError("no interrupt inside"))
+    with pytest.raises(SystemError):  # any other error is not swallowed
+        execute("classes", lambda: (_ for _ in ()).throw(SystemError("bug")), inputs=[], options={},
+                out=tmp_path / "run2", json_out=False)

@@ -158,7 +158,7 @@ def test_search_processes_die_with_their_parent(tmp_path: Path, sig: str) -> Non
             time.sleep(0.2)
             kids = _children(proc.pid)
         assert len(kids) >= 2, "the search processes did not start"
-        time.sleep(1.0)
+        time.sleep(0.2)  # inside the search (about 1 s here with the compiled kernel), not after it
         proc.send_signal(getattr(signal, sig))
         proc.wait(timeout=20)
         deadline = time.time() + 10

@@ -219,11 +219,28 @@ def execute(
     except KeyboardInterrupt:
         interrupted(command)
         return
+    except Exception as exc:
+        if not raised_by_interrupt(exc):
+            raise
+        interrupted(command)
+        return
     if json_out:
         sys.stdout.write(runs.result_json(result))
     typer.echo(f"{command}: {status} -> {folder}", err=True)
     if code:
         raise typer.Exit(code)
+
+
+def raised_by_interrupt(exc: BaseException) -> bool:
+    """Whether ``exc`` is a library's own error around a Ctrl-C or SIGTERM (numba's cache loader
+    turns a KeyboardInterrupt raised while it unpickles a kernel into a SystemError)."""
+    seen = set()
+    while exc is not None and id(exc) not in seen:
+        if isinstance(exc, KeyboardInterrupt):
+            return True
+        seen.add(id(exc))
+        exc = exc.__cause__ or exc.__context__
+    return False
 
 
 def plots_disabled() -> bool:
