@@ -29,7 +29,8 @@ from topocli.search.codes import CHUNK, ENDED, FOUND, FRONTIER, PAUSED  # noqa: 
 #: Every function of ``fast`` the engine calls, with its argument and return types in numba's
 #: notation (``X[]``: a C-contiguous 1-d array of dtype X). ``pycc`` compiles each for exactly
 #: these types; the AOT wrappers convert their arguments to them (an array of another dtype would
-#: otherwise be read as raw memory of this one).
+#: otherwise be read as raw memory of this one). The state arrays, which ``step`` changes in
+#: place, come from ``new_state`` with these dtypes, so they pass through uncopied.
 _STATE = "i8[] i8[] i8[] i8[] i8[] i8[] i8[] i8[] i8[] i4[] i8[] i8[]"
 SIGNATURES: dict[str, tuple[str, str]] = {
     "new_state": ("i8 i8 b1 i8 i8[] i8[] b1 i8[] i8[] f8[] b1 i8[] i8[]", f"({_STATE})"),
