@@ -16,21 +16,22 @@ ROOT = Path(__file__).resolve().parents[2]
 HEAVY = ("matplotlib", "cvxpy", "numba", "scipy")
 
 
-def submodules_after(args: list[str]) -> set[str]:
-    """Every module (dotted names) imported by running `topocli ARGS` in a fresh interpreter."""
+def submodules_after(args: list[str], **env_vars: str) -> set[str]:
+    """Every module (dotted names) imported by running `topocli ARGS` in a fresh interpreter
+    (with ``env_vars`` added to the environment)."""
     code = ("import sys\nfrom topocli.__main__ import main\n"
             "try:\n    main(sys.argv[1:])\nexcept SystemExit:\n    pass\n"
             "sys.stderr.write('\\nMODULES ' + ' '.join(sorted(sys.modules)))\n")
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    env = dict(os.environ, PYTHONPATH=str(ROOT), **env_vars)
     r = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True, cwd=ROOT, env=env)
     line = [ln for ln in r.stderr.splitlines() if ln.startswith("MODULES ")]
     assert line, r.stderr
     return set(line[-1].split()[1:])
 
 
-def imported_after(args: list[str]) -> set[str]:
+def imported_after(args: list[str], **env_vars: str) -> set[str]:
     """Top-level packages imported by running `topocli ARGS` in a fresh interpreter."""
-    return {m.split(".")[0] for m in submodules_after(args)}
+    return {m.split(".")[0] for m in submodules_after(args, **env_vars)}
 
 
 @pytest.mark.parametrize("args,heavy", [
@@ -61,22 +62,40 @@ def test_a_small_grid_map_with_its_plot_needs_no_scipy_numba_or_matplotlib(tmp_p
 
 
 def test_the_compiled_kernel_loads_without_scipy_linalg():
-    # numba's BLAS probe (an import of scipy.linalg, ~0.85 s) is skipped while the kernel loads;
-    # numba's np.dot still works afterwards
+    # numba's BLAS probe (an import of scipy.linalg, ~0.85 s) is skipped while the JIT kernel
+    # loads; numba's np.dot still works afterwards
     code = ("import sys, numpy as np\nimport topocli.search.fast\nfrom topocli.search.classes import warm_up\n"
             "warm_up()\nassert 'scipy.linalg' not in sys.modules, 'scipy.linalg imported'\n"
             "import numba\nf = numba.njit(lambda a, b: np.dot(a, b))\nassert f(np.ones(3), np.ones(3)) == 3.0\n"
             "assert not any(getattr(m, 'thread', None) for m in sys.meta_path if type(m).__name__ == "
             "'_NoScipyLinalgHere')\n")
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    env = dict(os.environ, PYTHONPATH=str(ROOT), TOPOCLI_KERNEL="jit")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, env=env)
     assert r.returncode == 0, r.stderr
 
 
-def test_a_small_search_runs_without_numba_or_matplotlib(tmp_path):
-    # k x cells within engine.SMALL_SEARCH: the Python engine (identical results) beats the
-    # 1.5 s CPU of importing numba and loading its cached kernels
-    mods = imported_after(["classes", "maps/fig2_3.yaml", "-k", "3", "--no-plot", "--out", str(tmp_path / "run")])
+def test_a_compiled_search_runs_without_numba_when_the_aot_kernel_is_built(tmp_path):
+    # K = 20 on 160,000 cells: the compiled engine, from the AOT module (numpy only), not numba
+    from topocli.search import kernel
+
+    if kernel.aot_module() is None:
+        if os.environ.get("TOPOCLI_REQUIRE_AOT"):
+            pytest.fail("no current AOT kernel: `python -m topocli.search.aot` failed or was not run")
+        pytest.skip("no current AOT kernel (run `make` or `python -m topocli.search.aot`)")
+    mods = submodules_after(["classes", "maps/bench/random400_20.yaml", "-k", "20", "--no-plot",
+                             "--out", str(tmp_path / "run")])
+    assert (tmp_path / "run" / "plan.json").is_file()
+    assert "topocli.search._fast_aot" in mods and "topocli.search.fast" not in mods
+    assert not {m.split(".")[0] for m in mods} & {"numba", "llvmlite", "scipy"}
+
+
+@pytest.mark.parametrize("kernel", ["jit", "aot"])
+def test_a_small_search_runs_without_numba_or_matplotlib(tmp_path, kernel):
+    # k x cells within engine.SMALL_SEARCH: without the AOT kernel, the Python engine (identical
+    # results) beats the 1.5 s CPU of importing numba and loading its cached kernels; with it,
+    # the compiled engine runs and needs no numba either
+    mods = imported_after(["classes", "maps/fig2_3.yaml", "-k", "3", "--no-plot", "--out", str(tmp_path / "run")],
+                          TOPOCLI_KERNEL=kernel)
     assert (tmp_path / "run" / "plan.json").is_file()
     assert not mods & {"numba", "matplotlib", "cvxpy", "scipy"}, sorted(mods & {"numba", "matplotlib", "cvxpy", "scipy"})
 
@@ -120,7 +139,8 @@ def test_ctrl_c_during_start_up_gives_no_traceback(tmp_path, delay):
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
 def test_sigterm_like_sigint_leaves_nothing_behind(tmp_path, sig):
     out = tmp_path / "run"
-    proc = spawn(["classes", str(ROOT / "maps/bench/random1000_50.yaml"), "-k", "10", "--out", str(out)], tmp_path)
+    # K = 100: about 4 s (the compiled search alone about 3), so the signal lands inside it
+    proc = spawn(["classes", str(ROOT / "maps/bench/random1000_50.yaml"), "-k", "100", "--out", str(out)], tmp_path)
     time.sleep(2.5)  # inside the world load or the search
     proc.send_signal(sig)
     _, err = proc.communicate(timeout=120)
@@ -131,3 +151,25 @@ def test_sigterm_like_sigint_leaves_nothing_behind(tmp_path, sig):
         assert proc.returncode == 130, (proc.returncode, err)
         assert "interrupted" in err and not out.exists()
     assert not any(p.name.startswith(".tmp") for p in tmp_path.iterdir())
+
+
+def test_an_interrupt_a_library_wrapped_in_its_own_error_still_ends_the_run_cleanly(tmp_path):
+    # numba's cache loader turns a KeyboardInterrupt raised while it unpickles a kernel into a
+    # SystemError ("returned a result with an exception set"): exit 130, one line, nothing written
+    import typer
+
+    from topocli.commands.common import execute, raised_by_interrupt
+
+    def compute():
+        try:
+            raise KeyboardInterrupt("SIGINT")
+        except KeyboardInterrupt as exc:
+            raise SystemError("<function _numba_unpickle> returned a result with an exception set") from exc
+
+    with pytest.raises(typer.Exit) as info:
+        execute("classes", compute, inputs=[], options={}, out=tmp_path / "run", json_out=False)
+    assert info.value.exit_code == 130 and not (tmp_path / "run").exists()
+    assert not raised_by_interrupt(SystemError("no interrupt inside"))
+    with pytest.raises(SystemError):  # any other error is not swallowed
+        execute("classes", lambda: (_ for _ in ()).throw(SystemError("bug")), inputs=[], options={},
+                out=tmp_path / "run2", json_out=False)

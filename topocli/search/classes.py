@@ -156,8 +156,13 @@ def robot_endpoints(world: World, req: ClassesRequest) -> tuple[tuple[float, flo
 
 def compiled_search_likely(world: World, req: ClassesRequest) -> bool:
     """Whether ``find_classes`` will most likely run the compiled kernel (its engine is "auto":
-    see ``engine.SMALL_SEARCH``), estimated before the grid is built, so that the CLI imports
-    numba in the background only when it will be used. A wrong guess costs time, never results."""
+    see ``engine.SMALL_SEARCH``), estimated before the grid is built, so that the CLI loads the
+    kernel (numba's JIT when the AOT module is not current) in the background only when it will
+    be used. A wrong guess costs time, never results."""
+    from topocli.search import kernel
+
+    if kernel.uses_aot():  # every search runs compiled (engine.SMALL_SEARCH)
+        return True
     res = req.resolution or world.default_resolution()
     cells = math.ceil(world.workspace.width / res) * math.ceil(world.workspace.height / res)
     if req.no_repeat:  # the bound of AugmentedSearch.expansion_bound without pruning
@@ -345,10 +350,12 @@ def _endpoint_cost(graph: GridGraph, fc: FoundClass, start, goal) -> float:
 
 
 def warm_up() -> None:
-    """Compile (or load from numba's on-disk cache) the search kernel with a search on a tiny grid."""
+    """Load the compiled search kernel (``search.kernel``: its AOT module, or numba's JIT,
+    compiled or loaded from its on-disk cache) with searches on a tiny grid, both invariants."""
     world = World.model_validate({"workspace": {"xmin": 0, "ymin": 0, "xmax": 4, "ymax": 4},
                                   "grid": {"resolution": 1.0},
                                   "obstacles": [{"type": "disk", "center": [2.0, 2.0], "radius": 0.4}]})
     graph = build_graph(world, None, None, 0.0)
-    list(AugmentedSearch(graph, graph.vertex_at((0.5, 0.5)), [graph.vertex_at((3.5, 3.5))], k=2,
-                         engine="compiled"))
+    for invariant in ("homotopy", "homology"):
+        list(AugmentedSearch(graph, graph.vertex_at((0.5, 0.5)), [graph.vertex_at((3.5, 3.5))], k=2,
+                             invariant=invariant, engine="compiled"))
