@@ -46,6 +46,9 @@ def separate(
     max_rounds: int = typer.Option(500, "--max-rounds", help="--teams: rounds before the run stops"),
     dynamics: bool = typer.Option(False, "--dynamics", help="--teams: also simulate every transport with the LCP "
                                   "cable dynamics and verify what it carried"),
+    sweep_margin: Optional[float] = typer.Option(None, "--sweep-margin", help="--teams: a disk this close to the "
+                                                 "taut cable (m) counts as swept by the pull; default 1.0 with "
+                                                 "--dynamics, 0 without"),
     segments: int = typer.Option(40, "--segments", help="--simulate: rigid segments of the cable"),
     dt: float = typer.Option(1e-3, "--dt", help="--simulate: time step, s"),
     t_max: Optional[float] = typer.Option(None, "--t-max", help="--simulate: simulated seconds "
@@ -74,12 +77,17 @@ def separate(
     main_thread = threading.current_thread() is threading.main_thread()
     previous = signal.signal(signal.SIGTERM, _interrupt) if main_thread else None
     if teams:
+        if sweep_margin is None:  # the manifest records the margin used
+            from topocli.teams.transport import SWEEP_MARGIN
+
+            sweep_margin = SWEEP_MARGIN if dynamics else 0.0
         try:
             execute("separate", lambda: _teams_compute(world_file, margin, classes, max_rounds, speed, animate, simulate,
-                                                       dynamics),
+                                                       dynamics, sweep_margin),
                     inputs=world_inputs(world_file), out=out, json_out=json_out,
                     options={"teams": True, "margin": margin, "classes": classes, "max_rounds": max_rounds,
-                             "speed": speed, "animate": animate, "dynamics": dynamics})
+                             "speed": speed, "animate": animate, "dynamics": dynamics,
+                             "sweep_margin": sweep_margin})
         finally:
             _restore(previous)
         return
@@ -150,7 +158,7 @@ def _restore(previous) -> None:
 
 
 def _teams_compute(world_file: Path, margin: float, classes: int, max_rounds: int, speed: float, animate: bool,
-                   simulate: bool, dynamics: bool = False):
+                   simulate: bool, dynamics: bool = False, sweep_margin: float | None = None):
     """`separate --teams`: check the options, load the world, solve, and name the run's files."""
     import sys
 
@@ -166,8 +174,11 @@ def _teams_compute(world_file: Path, margin: float, classes: int, max_rounds: in
     check_positive(speed, "--speed")
     check_count(classes, "--classes")
     check_count(max_rounds, "--max-rounds")
+    if sweep_margin is not None:
+        check_positive(sweep_margin, "--sweep-margin", allow_zero=True)
     try:
-        req = TeamsRequest(margin=margin, classes=classes, max_rounds=max_rounds, speed=speed, dynamics=dynamics)
+        req = TeamsRequest(margin=margin, classes=classes, max_rounds=max_rounds, speed=speed, dynamics=dynamics,
+                           sweep_margin=sweep_margin)
     except ValidationError as exc:
         err = exc.errors()[0]
         raise InputError(err["msg"], field="--" + str(err["loc"][0]).replace("_", "-")) from None

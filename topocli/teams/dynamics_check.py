@@ -1,17 +1,21 @@
-"""`separate --teams` transports run through the project's cable dynamics (6.5.2,
-``topocli.dynamics``): the LCP simulator with the team's taut cable at g_l, g_r, the disks of its
-workspace and the robots tracking their transport paths. The plan uses the kinematic model of
-``transport``; ``--dynamics`` (``TeamsRequest.dynamics``) simulates every transport afterwards and
-``verify`` checks the simulated outcome: the enclosed disks must leave the workspace with the
-cable and the other disks must stay where they were (benchmarks/teams.py --dynamics N runs a
-sample and prints the cost). Each round is simulated from the planned state of its objects, not
-from the previous round's simulated positions."""
+"""`separate --teams --dynamics`: one transport run through the project's cable dynamics (6.5.2,
+``topocli.dynamics``): the LCP simulator with the team's taut cable at g_l, g_r, the disks where
+they are now (near the workspace, and those already in the destination basket) and the robots
+tracking their transport paths. ``solve`` runs it for every transport right after the round's
+plans, and the positions it leaves are the ones the next round plans from (closed loop); a disk
+the dynamics carry into a basket is delivered there, whatever the plan enclosed.
+
+The transport has two legs: ``pull_first_paths`` (the loop pulled straight out of the workspace,
+then to the basket's mouth) and ``deposit_paths`` (from the mouth straight on into the basket
+until the carried bundle, which trails the robots, lies at the basket's middle). The baskets have
+no walls in the simulation: they are regions, and a disk is in a basket when its centre is."""
 
 from __future__ import annotations
 
 import time
 
 import numpy as np
+from shapely.geometry import Point, Polygon
 
 from topocli.dynamics.control import Gains
 from topocli.dynamics.model import Scene, chain_from_polyline, pack_state
@@ -22,62 +26,132 @@ from topocli.teams.transport import pull_depth
 from topocli.teams.verify import UP
 from topocli.world.model import World
 
+#: Disks within this distance (m) of the workspace take part in its transport's simulation.
+GROW = 2.0
+#: A disk the simulation displaced by more than this (m) counts as moved (``others_moved``).
+MOVED = 0.1
+#: Deposit legs at most, and how close (m) to the basket's middle the carried bundle's centroid
+#: must come (the bundle trails the robots by a distance that grows a little while they move).
+DEPOSIT_LEGS = 3
+DEPOSIT_TOL = 0.5
+#: The disks' drag: ``mu`` of the Stokes law c_j = 3 pi mu R_j (eq. 6.5.12), an effective value for
+#: a floating object (c = 2.0 N s/m at R = 0.3 m: a 1.4 kg disk stops within about 0.7 s). With
+#: seawater's 1.07e-3 (``--simulate``'s default) a disk the cable has set moving coasts for minutes
+#: (time constant about 470 s): flung by the decelerating loop it left through the loop's open side,
+#: of the first 8 transports of the 100/4 scene 3 brought all their disks into the basket (measured).
+FLOATING_MU = 0.7
 
-def simulate_round(world: World, teams: list[TeamOutcome], team: str, rnd: int, segments: int = 40, dt: float = 1e-3,
-                   speed: float = 1.0, robot_mass: float = 50.0, f_max: float = 150.0,
-                   keep_trajectory: bool = False) -> dict:
-    """Simulate the transport of round ``rnd`` of ``team`` with the cable dynamics.
+
+def simulate_transport(rec: RoundRecord, side: str, ids: list[str], centres: np.ndarray, radii: np.ndarray,
+                       basket: list[tuple[float, float]], segments: int = 40, dt: float = 1e-3, speed: float = 1.0,
+                       robot_mass: float = 50.0, f_max: float = 150.0, keep_trajectory: bool = False) -> dict:
+    """Simulate the transport of round record ``rec`` (team on ``side``) with the cable dynamics.
+
+    Parameters
+    ----------
+    rec
+        The round's plan (workspace, taut cable, transport paths, enclosed ids).
+    ids, centres, radii
+        The disks that may take part, where they are now (world): those in the field and those
+        already in the destination basket. The ones within ``GROW`` of the workspace or inside
+        the basket are simulated; the others stay where they are.
+    basket
+        The destination basket's polygon (world).
 
     Returns
     -------
     dict
-        ``simulated`` and ``wall`` seconds, ``steps``, ``carried_out`` (how many enclosed disks
-        left the workspace with the cable, of ``enclosed``; ``carried_ids`` names them),
-        ``others_moved`` (other disks of the workspace displaced by more than 0.1 m),
-        ``max_contacts``.
+        ``simulated`` and ``wall`` seconds, ``steps``, ``finished`` (both legs: the robots
+        arrived), ``ids`` and ``final`` (the simulated disks and where they ended, world),
+        ``carried_ids`` (enclosed disks that left the workspace with the cable),
+        ``others_moved`` (other disks displaced by more than ``MOVED``), ``max_contacts``,
+        ``objects`` (how many were simulated); with ``keep_trajectory`` the recorded frames.
     """
-    rec: RoundRecord = next(r for t in teams if t.id == team for r in t.history if r.round == rnd)
-    side = next(t.side for t in teams if t.id == team)
+    frame = Frame(SIDES[side])
     up = np.asarray(UP[side])
-    delivered_before = {oid for t in teams for r in t.history if r.round < rnd for oid in r.enclosed}
     x0, y0, x1, y1 = rec.workspace
-    grow = 2.0
-    obs = [ob for ob in world.obstacles if ob.id not in delivered_before
-           and x0 - grow <= ob.center[0] <= x1 + grow and y0 - grow <= ob.center[1] <= y1 + grow]
-    centres = np.array([ob.center for ob in obs], dtype=float).reshape(-1, 2)
-    radii = np.array([ob.radius for ob in obs], dtype=float)
+    poly = Polygon(basket)
+    grown = poly.buffer(GROW)
+    centres = np.asarray(centres, dtype=float).reshape(-1, 2)
+    take = [j for j, c in enumerate(centres)
+            if (x0 - GROW <= c[0] <= x1 + GROW and y0 - GROW <= c[1] <= y1 + GROW) or grown.contains(Point(c))]
+    sim_ids = [ids[j] for j in take]
+    c0 = centres[take].reshape(-1, 2)
+    r0 = np.asarray(radii, dtype=float)[take]
     chain_q, L = chain_from_polyline(np.asarray(rec.cable, dtype=float), segments)
     density = 5.0
-    scene = Scene(L=L, m=0.3 * L, m_left=robot_mass, m_right=robot_mass, r_end=0.2, radii=radii,
-                  m_obj=density * np.pi * radii ** 2, c_v=0.5, c_s=5.0)
+    scene = Scene(L=L, m=0.3 * L, m_left=robot_mass, m_right=robot_mass, r_end=0.2, radii=r0,
+                  m_obj=density * np.pi * r0 ** 2, c_v=0.5, c_s=5.0, mu=FLOATING_MU)
     g = Gains.critically_damped(robot_mass, 1.5, f_max, speed, max_lag=max(1.0, 2.0 * speed / 1.5))
-    reach = max((ob.radius for ob in obs if ob.id in rec.enclosed), default=0.0)
-    paths = pull_first_paths(rec, side, reach)
-    q0 = pack_state(chain_q, centres)
-    sim = Simulator(scene, q0, np.zeros_like(q0), dt, paths, (g, g), tuple(up), frame_every=0.5)
-    length = max(float(np.hypot(*np.diff(p, axis=0).T).sum()) for p in paths)
-    t0 = time.perf_counter()
-    out = sim.run(3.0 * length / speed + 20.0, arrive_tol=0.5)
-    wall = time.perf_counter() - t0
-    if keep_trajectory:
-        extra = {"trajectory": out.trajectory.arrays(), "ids": [ob.id for ob in obs], "centres0": centres,
-                 "radii": radii, "paths": paths, "workspace": rec.workspace, "enclosed": list(rec.enclosed),
-                 "cable0": np.asarray(rec.cable, dtype=float), "side": side}
-    else:
-        extra = {}
-    final = scene.objects(out.q)
-    # "left the workspace": the centre is below the workspace's base edge in the team's frame
-    frame = Frame(SIDES[side])
+    reach = max((r for oid, r in zip(sim_ids, r0) if oid in rec.enclosed), default=0.0)
     base = frame.rect_to_frame(rec.workspace)[1]
+    t0 = time.perf_counter()
+    legs = [pull_first_paths(rec, side, reach)]
+    sim = Simulator(scene, pack_state(chain_q, c0), np.zeros(len(chain_q) + 2 * len(c0)), dt, legs[0], (g, g),
+                    tuple(up), frame_every=0.5)
+    out = sim.run(_limit(legs[0], speed), arrive_tol=0.5)
+    finished, simulated, steps = out.finished, out.time, out.steps
+    frames = [out.trajectory.arrays()]
+    enclosed_now = [k for k, oid in enumerate(sim_ids) if oid in rec.enclosed]
+    for _ in range(DEPOSIT_LEGS):
+        carried = [k for k in enclosed_now if frame.to_frame(scene.objects(out.q)[k])[1] < base]
+        if not finished or not carried:
+            break
+        leg = deposit_paths(sim.robots(), scene.objects(out.q)[carried], basket, frame)
+        if leg is None:
+            break
+        legs.append(leg)
+        sim = Simulator(scene, out.q, out.qd, dt, leg, (g, g), tuple(up), frame_every=0.5)
+        out = sim.run(_limit(leg, speed), arrive_tol=0.5)
+        finished, simulated, steps = out.finished, simulated + out.time, steps + out.steps
+        frames.append(out.trajectory.arrays())
+    wall = time.perf_counter() - t0
+    final = scene.objects(out.q)
     below = frame.to_frame(final)[:, 1] < base
-    ids = [ob.id for ob in obs]
-    carried = [oid for oid, b in zip(ids, below) if oid in rec.enclosed and b]
-    moved = [oid for oid, c0, c1 in zip(ids, centres, final)
-             if oid not in rec.enclosed and float(np.hypot(*(c1 - c0))) > 0.1]
-    return {"simulated": out.time, "wall": wall, "steps": out.steps, "finished": out.finished,
-            "enclosed": len(rec.enclosed), "carried_out": len(carried), "carried_ids": carried, "others_moved": moved,
-            "max_contacts": out.stats["max_contacts"], "objects": len(obs), **extra}
+    carried_ids = [oid for oid, b in zip(sim_ids, below) if oid in rec.enclosed and b]
+    moved = [oid for oid, a, b in zip(sim_ids, c0, final)
+             if oid not in rec.enclosed and float(np.hypot(*(b - a))) > MOVED]
+    extra = {}
+    if keep_trajectory:
+        extra = {"trajectory": frames, "centres0": c0, "radii": r0, "paths": legs, "workspace": rec.workspace,
+                 "enclosed": list(rec.enclosed), "cable0": np.asarray(rec.cable, dtype=float), "side": side}
+    return {"simulated": simulated, "wall": wall, "steps": steps, "finished": finished, "ids": sim_ids,
+            "final": final, "enclosed": len(rec.enclosed), "carried_out": len(carried_ids),
+            "carried_ids": carried_ids, "others_moved": moved, "max_contacts": out.stats["max_contacts"],
+            "objects": len(sim_ids), **extra}
 
+
+def _limit(paths: tuple[np.ndarray, np.ndarray], speed: float) -> float:
+    """Simulated seconds a leg may take: three times its longer path at ``speed``, plus 20 s."""
+    return 3.0 * max(float(np.hypot(*np.diff(p, axis=0).T).sum()) for p in paths) / speed + 20.0
+
+
+def simulate_round(world: World, teams: list[TeamOutcome], team: str, rnd: int, **options) -> dict:
+    """Round ``rnd`` of ``team`` simulated from the objects' start positions, less those some
+    earlier round enclosed (an open-loop replay of a kinematic plan, for benchmarks and tests:
+    ``simulate_transport``'s options apply)."""
+    rec: RoundRecord = next(r for t in teams if t.id == team for r in t.history if r.round == rnd)
+    side = next(t.side for t in teams if t.id == team)
+    before = {oid for t in teams for r in t.history if r.round < rnd for oid in r.enclosed}
+    obs = [ob for ob in world.obstacles if ob.id not in before]
+    basket = next(b.polygon for b in world.baskets if b.id == rec.basket)
+    return simulate_transport(rec, side, [ob.id for ob in obs], np.array([ob.center for ob in obs], dtype=float),
+                              np.array([ob.radius for ob in obs], dtype=float), basket, **options)
+
+
+def deposit_paths(robots: np.ndarray, bundle: np.ndarray, basket: list[tuple[float, float]],
+                  frame: Frame) -> tuple[np.ndarray, np.ndarray] | None:
+    """A deposit leg (world): both robots from ``robots`` straight on (the team's frame -y) by
+    as much as the carried ``bundle``'s centroid lies above the basket's middle, so that the
+    bundle trailing the robots comes to rest there; None when it lies within ``DEPOSIT_TOL`` of
+    the middle (or below it)."""
+    fp = frame.to_frame(np.asarray(basket, dtype=float))
+    middle = 0.5 * (float(fp[:, 1].min()) + float(fp[:, 1].max()))
+    shift = float(frame.to_frame(np.asarray(bundle, dtype=float))[:, 1].mean()) - middle
+    if shift < DEPOSIT_TOL:
+        return None
+    down = -np.asarray(frame.up, dtype=float) * shift
+    return (np.vstack([robots[0], robots[0] + down]), np.vstack([robots[1], robots[1] + down]))
 
 
 def pull_first_paths(rec: RoundRecord, side: str, reach: float) -> tuple[np.ndarray, np.ndarray]:

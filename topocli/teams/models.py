@@ -56,6 +56,12 @@ class TransportDynamics(BaseModel):
     finished: bool = Field(..., description="the robots reached the ends of their transport paths")
     carried_out: list[str] = Field(..., description="enclosed objects that left the workspace with the cable")
     others_moved: list[str] = Field(..., description="other objects displaced by more than 0.1 m")
+    delivered: dict[str, str] = Field(default_factory=dict, description="object id -> basket id: the objects this "
+                                      "transport left in a basket (their centres inside it), enclosed or not")
+    positions: dict[str, Point] = Field(default_factory=dict, description="where this transport left every object "
+                                        "it moved (world, rounded as plan.json): the next round plans from them")
+    lost: list[str] = Field(default_factory=list, description="objects this transport pushed out of the world's "
+                                                              "workspace")
 
 
 class RoundRecord(BaseModel):

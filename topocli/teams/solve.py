@@ -11,6 +11,7 @@ import time
 from collections.abc import Callable
 
 import numpy as np
+from shapely.geometry import Point, Polygon
 
 from topocli.teams.frame import SIDES, Frame, side_of
 from topocli.teams.models import (SCHEMA, LeftObject, ObjectOutcome, RoundRecord, TeamOutcome, TeamsRequest,
@@ -27,6 +28,9 @@ from topocli.world.model import World
 
 #: Edge objects whose windows a team tries per round when its whole workspace admits no plan.
 WINDOW_TARGETS = 4
+#: With --dynamics: rounds in a row whose simulated transports bring nothing into a basket after
+#: which the run stops (status stalled; a transport the dynamics cannot carry would repeat).
+IDLE_ROUNDS = 3
 
 
 def _pts(a: np.ndarray) -> list[tuple[float, float]]:
@@ -65,19 +69,45 @@ def _plan_team(rect_f: tuple[float, float, float, float], scene: Scene, req: Tea
     return None, why
 
 
-def _simulate_transports(world: World, teams: list[TeamOutcome], req: TeamsRequest, stats: TeamsStats) -> None:
-    """Every round's transport through the LCP cable dynamics (``dynamics_check``), its outcome
-    written into the round's record for ``verify``."""
+def _simulate(world: World, rec: RoundRecord, side: str, pos: np.ndarray, radii: np.ndarray,
+              where: list[str | None], lost: list[int], req: TeamsRequest, stats: TeamsStats) -> None:
+    """Carry out ``rec``'s transport in the LCP cable dynamics (``dynamics_check``) from where the
+    objects are now (``pos``, world): the objects in the field and those already in the
+    destination basket take part. Updates ``pos`` (rounded as plan.json, so ``verify`` replays
+    the same positions), ``where`` (the basket holding each simulated object's centre, or None)
+    and ``lost`` (objects pushed out of the world's workspace), and writes the outcome into
+    ``rec.dynamics``."""
     # Imported here: the dynamics load compiled kernels, which a run without --dynamics never needs.
-    from topocli.teams.dynamics_check import simulate_round
+    from topocli.teams.dynamics_check import simulate_transport
 
     c0 = time.process_time()
-    for t in teams:
-        for rec in t.history:
-            out = simulate_round(world, teams, t.id, rec.round, speed=req.speed)
-            rec.dynamics = TransportDynamics(simulated=round(float(out["simulated"]), 3), finished=bool(out["finished"]),
-                                             carried_out=sorted(out["carried_ids"]), others_moved=sorted(out["others_moved"]))
-    stats.dynamics_cpu_seconds = time.process_time() - c0
+    obs = world.obstacles
+    take = [i for i in range(len(obs)) if i not in lost and where[i] in (None, rec.basket)]
+    out = simulate_transport(rec, side, [obs[i].id for i in take], pos[take], radii[take],
+                             next(b.polygon for b in world.baskets if b.id == rec.basket), speed=req.speed)
+    index = {obs[i].id: i for i in take}
+    polys = [(b.id, Polygon(b.polygon)) for b in world.baskets]
+    ws = world.workspace
+    delivered, positions, gone = {}, {}, []
+    for oid, c in zip(out["ids"], out["final"]):
+        i = index[oid]
+        p = np.array([round(float(c[0]), 9) + 0.0, round(float(c[1]), 9) + 0.0])
+        if np.array_equal(p, pos[i]):
+            continue
+        pos[i] = p
+        positions[oid] = (float(p[0]), float(p[1]))
+        before = where[i]
+        where[i] = next((bid for bid, poly in polys if poly.contains(Point(p))), None)
+        if where[i] is not None and before is None:
+            delivered[oid] = where[i]
+        if where[i] is None and not (ws.xmin <= p[0] <= ws.xmax and ws.ymin <= p[1] <= ws.ymax):
+            lost.append(i)
+            gone.append(oid)
+    rec.dynamics = TransportDynamics(simulated=round(float(out["simulated"]), 3), finished=bool(out["finished"]),
+                                     carried_out=sorted(out["carried_ids"]), others_moved=sorted(out["others_moved"]),
+                                     delivered=dict(sorted(delivered.items())), positions=dict(sorted(positions.items())),
+                                     lost=sorted(gone))
+    stats.dynamics_cpu_seconds += time.process_time() - c0
 
 
 def team_specs(world: World, centres: np.ndarray, radii: np.ndarray, margin: float) -> list[TeamSpec]:
@@ -125,6 +155,11 @@ def solve(world: World, request: TeamsRequest | None = None,
     slots = {bid: basket_slots(baskets[bid].polygon, float(radii.max()) if n else 0.5, specs[k].frame)
              for k, t in enumerate(world.teams) for bid in t.baskets}
     used = {bid: 0 for bid in slots}
+    # With --dynamics the rounds plan from where the simulated transports left every object
+    # (closed loop); without, the objects stay where they are until carried.
+    pos = centres.copy()
+    lost: list[int] = []
+    idle = 0
     # A workspace narrower than this holds no disk with room for the cable on both sides.
     min_side = 2.0 * (float(radii.max()) + req.clearance + req.margin) if n else 0.0
     final = centres.copy()
@@ -138,16 +173,19 @@ def solve(world: World, request: TeamsRequest | None = None,
     last_why: dict[int, str] = {}
     rounds = 0
     for rnd in range(1, req.max_rounds + 2):
-        rem = np.array([i for i in range(n) if where[i] is None], dtype=int)
+        rem = np.array([i for i in range(n) if where[i] is None and i not in lost], dtype=int)
         if len(rem) == 0:
             break
         if rnd > req.max_rounds:
             stop_reason = "rounds"
             break
+        if idle >= IDLE_ROUNDS:
+            stop_reason = "idle"
+            break
         t0, c0 = time.perf_counter(), time.process_time()
         order = [(rnd - 1 + j) % len(specs) for j in range(len(specs))]
-        boxes = team_workspaces(centres[rem], radii[rem], specs, req.margin, order, min_side)
-        own = owners(centres[rem], boxes)
+        boxes = team_workspaces(pos[rem], radii[rem], specs, req.margin, order, min_side)
+        own = owners(pos[rem], boxes)
         last_owner[:] = -1
         last_owner[rem] = own
         plans: list = []
@@ -163,7 +201,7 @@ def solve(world: World, request: TeamsRequest | None = None,
                 rect_f = fr.rect_to_frame(rect)
                 delta = {"red": delta_to(rect, baskets[t.baskets[0]].polygon),
                          "blue": delta_to(rect, baskets[t.baskets[1]].polygon)}
-                scene = Scene(centres=fr.to_frame(centres[rem]), radii=radii[rem], kinds=[kinds[i] for i in rem],
+                scene = Scene(centres=fr.to_frame(pos[rem]), radii=radii[rem], kinds=[kinds[i] for i in rem],
                               ids=[obs[i].id for i in rem],
                               owned=np.flatnonzero(own == k), cable_length=t.cable_length, clearance=req.clearance,
                               delta=delta, sweep_margin=req.effective_sweep_margin(),
@@ -183,6 +221,7 @@ def solve(world: World, request: TeamsRequest | None = None,
             break
         rounds = rnd
         longest = 0.0
+        moved_in = 0
         for k, rect, plan, objs, delta in plans:
             grid, pl, pr, choice, cable = plan.grid, plan.left, plan.right, plan.choice, plan.cable
             t = world.teams[k]
@@ -195,10 +234,11 @@ def solve(world: World, request: TeamsRequest | None = None,
             transit = [np.vstack([robots[k][0], via]), np.vstack([robots[k][1], via])]
             m_l, m_r, _ = mouth(baskets[bid].polygon, fr)
             tl, tr = transport_paths(lf[-1], rf[-1], rect_f[1], m_l, m_r)
-            for i in objs:
-                final[i] = slots[bid][used[bid]]
-                used[bid] += 1
-                where[i] = bid
+            if not req.dynamics:
+                for i in objs:
+                    final[i] = slots[bid][used[bid]]
+                    used[bid] += 1
+                    where[i] = bid
             lens = [polyline_length(p) for p in transit], [pl.cost, pr.cost], [polyline_length(tl), polyline_length(tr)]
             t_round = sum(max(pair) for pair in lens) / req.speed
             longest = max(longest, t_round)
@@ -212,7 +252,16 @@ def solve(world: World, request: TeamsRequest | None = None,
                 right_path=_pts(fr.to_world(rf)), cable=_pts(fr.to_world(cable)), transit=[_pts(p) for p in transit],
                 transport=[_pts(fr.to_world(tl)), _pts(fr.to_world(tr))],
                 path_length=round(sum(sum(pair) for pair in lens), 9), time=round(t_round, 9)))
+            if req.dynamics:
+                before = sum(w is not None for w in where)
+                _simulate(world, history[k][-1], next(s for s, v in SIDES.items() if v == fr.turns), pos, radii,
+                          where, lost, req, stats)
+                for bid in used:
+                    used[bid] = sum(w == bid for w in where)
+                moved_in += sum(w is not None for w in where) - before
         sim_time += longest
+        if req.dynamics:
+            idle = 0 if moved_in > 0 else idle + 1
         if progress is not None:
             progress(rnd, sum(w is not None for w in where), n)
     stats.max_round_planning_seconds = max(stats.round_planning_seconds, default=0.0)
@@ -222,23 +271,30 @@ def solve(world: World, request: TeamsRequest | None = None,
             continue
         if stop_reason == "rounds":
             why = f"the round budget ({req.max_rounds}, --max-rounds) ran out"
+        elif i in lost:
+            why = "a simulated transport pushed it out of the world's workspace"
+        elif stop_reason == "idle":
+            why = f"the simulated transports of {IDLE_ROUNDS} rounds in a row brought no object into a basket"
         elif last_owner[i] < 0:
             why = "in no team's workspace (6.6.1) when no team could take an object any more"
         else:
-            why = last_why[i]
+            why = last_why.get(i, "no plan took it in the last round")
         left_objs.append(LeftObject(id=obs[i].id, kind=kinds[i], reason=why))
     kind_of = {ob.id: str(ob.kind) for ob in obs}
     teams_out = []
     for k, t in enumerate(world.teams):
         hist = history[k]
-        delivered = {bid: sum(len(r.enclosed) for r in hist if r.basket == bid) for bid in t.baskets}
-        wrong = sum(1 for r in hist for oid in r.enclosed if baskets[r.basket].kind != kind_of[oid])
+        # What the round's transport put into the baskets: the plan (kinematic), or the dynamics.
+        into = [(oid, r.basket) for r in hist for oid in r.enclosed] if not req.dynamics else \
+            [(oid, bid) for r in hist for oid, bid in r.dynamics.delivered.items()]
+        delivered = {bid: sum(1 for _, b in into if b == bid) for bid in t.baskets}
+        wrong = sum(1 for oid, b in into if baskets[b].kind != kind_of[oid])
         teams_out.append(TeamOutcome(
             id=t.id, side=next(s for s, v in SIDES.items() if v == specs[k].frame.turns), rounds=len(hist),
             delivered=delivered, wrong_colour=wrong, path_length=round(sum(r.path_length for r in hist), 9),
             time=round(sum(r.time for r in hist), 9), history=hist))
     if req.dynamics:
-        _simulate_transports(world, teams_out, req, stats)
+        final = pos
     objects = [ObjectOutcome(id=obs[i].id, kind=kinds[i], final=(round(float(final[i, 0]), 9) + 0.0,
                                                                   round(float(final[i, 1]), 9) + 0.0),
                              basket=where[i]) for i in range(n)]
@@ -246,8 +302,13 @@ def solve(world: World, request: TeamsRequest | None = None,
                     wrong_colour=sum(t.wrong_colour for t in teams_out), rounds=rounds,
                     simulated_time=round(sim_time, 9), path_length=round(sum(t.path_length for t in teams_out), 9))
     status = "complete" if not left_objs else ("truncated" if stop_reason == "rounds" else "stalled")
-    notes = ["transport is kinematic (docs/DESIGN.md, separate --teams): the enclosed disks are carried with the "
-             "cable and packed into the basket; contacts during transport are not integrated"]
+    if req.dynamics:
+        stats.transport_model = "dynamics"
+        notes = ["transport in the LCP cable dynamics (docs/DESIGN.md, separate --teams --dynamics): every round "
+                 "plans from where the simulated transports left the objects; final positions are simulated"]
+    else:
+        notes = ["transport is kinematic (docs/DESIGN.md, separate --teams): the enclosed disks are carried with "
+                 "the cable and packed into the basket; contacts during transport are not integrated"]
     if left_objs:
         notes.append(f"{len(left_objs)} object(s) left: see 'left'")
     result = TeamsResult(schema=SCHEMA, status=status, notes=notes, world=world.name, objects=objects,

@@ -1,10 +1,11 @@
 """Independent checks of a `separate --teams` result, from its coordinates alone (shapely and
 ``topocli.topology``; nothing of the planner's coarse grid, pair choice or transport is used).
 
-Each round is replayed on the objects where they were then (not yet delivered: where they
-started; delivered: where they ended): the cable -tau_l ⊔ tau_r is rebuilt from the two paths,
-its H-signature recomputed against every object's ray, and the region it closes with the
-workspace's bottom edge tested point by point.
+Each round is replayed on the objects where they were then (kinematic transport: not yet
+delivered, where they started; delivered, where they ended. With ``--dynamics``: where the
+previous rounds' simulated transports left them, replayed from their records): the cable
+-tau_l ⊔ tau_r is rebuilt from the two paths, its H-signature recomputed against every object's
+ray, and the region it closes with the workspace's bottom edge tested point by point.
 """
 
 from __future__ import annotations
@@ -25,6 +26,8 @@ from topocli.world.model import World
 #: The reference rays' direction (away from the baskets) of a team on each side.
 UP = {"bottom": (0.0, 1.0), "right": (-1.0, 0.0), "top": (0.0, -1.0), "left": (1.0, 0.0)}
 TOL = 1e-6
+#: Overlap allowed between final disks that the LCP dynamics placed (``--simulate``'s penetration bound).
+SIM_OVERLAP = 0.02
 
 
 def _check(name: str, problems: list[str], ok_detail: str) -> Check:
@@ -79,13 +82,25 @@ def verify_teams(world: World, objects: list[ObjectOutcome], teams: list[TeamOut
             acc.append(f"{oid} missing from objects")
         elif (o.basket is None) == (oid not in left_ids):
             acc.append(f"{oid}: basket {o.basket!r} but {'listed' if oid in left_ids else 'not listed'} as left")
+    # With --dynamics what a round delivered is what its simulated transport left in a basket,
+    # and the objects move between rounds as the simulations left them (records in round order).
+    dynamic = any(r.dynamics is not None for t in teams for r in t.history)
+    records = sorted(((r.round, k, r) for k, t in enumerate(teams) for r in t.history), key=lambda x: x[:2])
     delivered_round: dict[str, int] = {}
-    for t in teams:
-        for r in t.history:
-            for oid in r.enclosed:
-                if oid in delivered_round:
-                    acc.append(f"{oid} delivered twice")
-                delivered_round[oid] = r.round
+    lost_round: dict[str, int] = {}
+    for rnd, _, r in records:
+        for oid in (r.dynamics.delivered if dynamic and r.dynamics is not None else [] if dynamic else r.enclosed):
+            if oid in delivered_round:
+                acc.append(f"{oid} delivered twice")
+            delivered_round[oid] = rnd
+        for oid in (r.dynamics.lost if dynamic and r.dynamics is not None else []):
+            lost_round.setdefault(oid, rnd)
+    now = dict(start)
+    replayed = dict(start)
+    for _, _, r in records:
+        if r.dynamics is not None:
+            for oid, p in r.dynamics.positions.items():
+                replayed[oid] = np.asarray(p, dtype=float)
     # Final positions against the baskets.
     wrong = 0
     for oid, o in out.items():
@@ -95,8 +110,10 @@ def verify_teams(world: World, objects: list[ObjectOutcome], teams: list[TeamOut
                 inb.append(f"{oid} is not inside basket {o.basket!r}")
             if delivered_round.get(oid) is None:
                 inb.append(f"{oid} is in basket {o.basket!r} but no round carried it")
-        elif float(np.hypot(*(np.asarray(o.final) - start[oid]))) > TOL:
+        elif not dynamic and float(np.hypot(*(np.asarray(o.final) - start[oid]))) > TOL:
             inb.append(f"{oid} is left but moved")
+        if dynamic and not np.allclose(o.final, replayed[oid], atol=TOL, rtol=0.0):
+            inb.append(f"{oid} ends at {list(o.final)}, the simulated transports left it at {replayed[oid].tolist()}")
         for bid, poly in bpoly.items():
             if bkind[bid] != kind[oid] and poly.intersects(disk):
                 wrong += 1
@@ -107,17 +124,19 @@ def verify_teams(world: World, objects: list[ObjectOutcome], teams: list[TeamOut
     rad = np.array([radius[i] for i in ids])
     if len(ids) > 1:
         d = np.hypot(fin[:, None, 0] - fin[None, :, 0], fin[:, None, 1] - fin[None, :, 1])
-        bad = np.argwhere(np.triu(d < rad[:, None] + rad[None, :] - TOL, 1))
+        bad = np.argwhere(np.triu(d < rad[:, None] + rad[None, :] - (SIM_OVERLAP if dynamic else TOL), 1))
         over += [f"{ids[a]} overlaps {ids[b]}" for a, b in bad[:10]]
 
     n_rounds = max((r.round for t in teams for r in t.history), default=0)
     for rnd in range(1, n_rounds + 1):
         def position(oid: str) -> np.ndarray:
+            if dynamic:
+                return now[oid]
             dr = delivered_round.get(oid)
             return np.asarray(out[oid].final) if dr is not None and dr < rnd else start[oid]
 
-        remaining = [i for i in ids if delivered_round.get(i, math.inf) >= rnd]
-        rc = np.array([start[i] for i in remaining]).reshape(-1, 2)
+        remaining = [i for i in ids if delivered_round.get(i, math.inf) >= rnd and lost_round.get(i, math.inf) >= rnd]
+        rc = np.array([position(i) for i in remaining]).reshape(-1, 2)
         regions, spaces = [], []
         for t in teams:
             for r in (r for r in t.history if r.round == rnd):
@@ -185,6 +204,8 @@ def verify_teams(world: World, objects: list[ObjectOutcome], teams: list[TeamOut
             for b in range(a + 1, len(spaces)):
                 if spaces[a][1].intersection(spaces[b][1]).area > TOL:
                     inws.append(f"round {rnd}: workspaces of {spaces[a][0]} and {spaces[b][0]} overlap")
+        for _, _, r in (x for x in records if x[0] == rnd and x[2].dynamics is not None):
+            now.update({oid: np.asarray(p, dtype=float) for oid, p in r.dynamics.positions.items()})
 
     dyn: list[str] = []
     simulated = [(t.id, r) for t in teams for r in t.history if r.dynamics is not None]
@@ -193,11 +214,14 @@ def verify_teams(world: World, objects: list[ObjectOutcome], teams: list[TeamOut
         tag = f"round {r.round} team {tid}"
         if not d.finished:
             dyn.append(f"{tag}: the simulated robots did not reach the basket")
-        if set(d.carried_out) != set(r.enclosed):
-            dyn.append(f"{tag}: the simulated cable carried out {len(d.carried_out)} of {len(r.enclosed)} "
-                       f"(left behind {sorted(set(r.enclosed) - set(d.carried_out))})")
-        if d.others_moved:
-            dyn.append(f"{tag}: the simulation moved {d.others_moved}")
+        for oid, bid in d.delivered.items():
+            if bkind.get(bid) != kind[oid]:
+                dyn.append(f"{tag}: the simulated transport brought {oid} ({kind[oid]}) into {bkind.get(bid)} "
+                           f"basket {bid!r}")
+            elif not bpoly[bid].contains(Point(d.positions[oid])):
+                dyn.append(f"{tag}: {oid} is recorded in basket {bid!r} but lies outside it")
+        if d.lost:
+            dyn.append(f"{tag}: the simulated transport pushed {d.lost} out of the world's workspace")
     checks = [
         _check("objects_accounted", acc, f"{len(ids)} objects: each delivered once or listed as left"),
         _check("final_in_basket_of_colour", inb, "every delivered disk lies inside its basket; left ones did not move"),
@@ -214,6 +238,7 @@ def verify_teams(world: World, objects: list[ObjectOutcome], teams: list[TeamOut
     ]
     if simulated:
         checks.append(_check("dynamics_transports", dyn, f"all {len(simulated)} transports simulated with the LCP "
-                                                         "cable dynamics carry out exactly the enclosed disks"))
+                                                         "cable dynamics arrived, delivered only to baskets of the "
+                                                         "disks' colour and lost no disk"))
     return Verification.of(checks, method="replayed from the result's coordinates: H-signatures by "
                                           "topocli.topology.rays, regions and distances by shapely")
