@@ -86,6 +86,7 @@ def _simulate(world: World, rec: RoundRecord, side: str, pos: np.ndarray, radii:
     out = simulate_transport(rec, side, [obs[i].id for i in take], pos[take], radii[take],
                              next(b.polygon for b in world.baskets if b.id == rec.basket), speed=req.speed)
     index = {obs[i].id: i for i in take}
+    held = {obs[i].id for i in take if where[i] is not None}  # already in the basket: packed tighter, not nudged
     polys = [(b.id, Polygon(b.polygon)) for b in world.baskets]
     ws = world.workspace
     delivered, positions, gone = {}, {}, []
@@ -104,7 +105,8 @@ def _simulate(world: World, rec: RoundRecord, side: str, pos: np.ndarray, radii:
             lost.append(i)
             gone.append(oid)
     rec.dynamics = TransportDynamics(simulated=round(float(out["simulated"]), 3), finished=bool(out["finished"]),
-                                     carried_out=sorted(out["carried_ids"]), others_moved=sorted(out["others_moved"]),
+                                     carried_out=sorted(out["carried_ids"]),
+                                     others_moved=sorted(set(out["others_moved"]) - held),
                                      delivered=dict(sorted(delivered.items())), positions=dict(sorted(positions.items())),
                                      lost=sorted(gone))
     stats.dynamics_cpu_seconds += time.process_time() - c0
@@ -191,8 +193,13 @@ def solve(world: World, request: TeamsRequest | None = None,
         plans: list = []
         # Every team tries its workspace and the windows of its first WINDOW_TARGETS edge objects;
         # a round in which no team found a plan is tried again with the windows of every object
-        # (this also gives each object left its own reason).
-        for targets in (WINDOW_TARGETS, len(rem)):
+        # (this also gives each object left its own reason), and then, with a sweep margin, with
+        # none (the exact pull test: with --dynamics a disk the pull may brush is then nudged,
+        # and the next round plans from where it went; two disks of different colours lying
+        # within the margin of each other are otherwise never taken).
+        margin = req.effective_sweep_margin()
+        attempts = [(WINDOW_TARGETS, margin), (len(rem), margin)] + ([(len(rem), 0.0)] if margin > 0 else [])
+        for targets, sweep_margin in attempts:
             last_why = {}
             for k, (t, spec, rect) in enumerate(zip(world.teams, specs, boxes)):
                 if rect is None or not (own == k).any():
@@ -204,7 +211,7 @@ def solve(world: World, request: TeamsRequest | None = None,
                 scene = Scene(centres=fr.to_frame(pos[rem]), radii=radii[rem], kinds=[kinds[i] for i in rem],
                               ids=[obs[i].id for i in rem],
                               owned=np.flatnonzero(own == k), cable_length=t.cable_length, clearance=req.clearance,
-                              delta=delta, sweep_margin=req.effective_sweep_margin(),
+                              delta=delta, sweep_margin=sweep_margin,
                               capacity={c: len(slots[bid]) - used[bid] for c, bid in zip(("red", "blue"), t.baskets)})
                 plan, why = _plan_team(rect_f, scene, req, stats, targets)
                 for j, text in why.items():
