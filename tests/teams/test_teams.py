@@ -295,7 +295,7 @@ def test_dynamics_without_teams_is_bad_input(tmp_path):
 @pytest.mark.slow
 def test_dynamics_option_simulates_every_transport_and_verifies_it():
     """--dynamics: every round's transport in the LCP dynamics, recorded and checked (a record
-    whose simulated cable left an enclosed disk behind fails the check)."""
+    that says the dynamics carried a disk into the other colour's basket fails the check)."""
     from topocli.teams.models import TeamsRequest
     from topocli.teams.verify import verify_teams
 
@@ -303,10 +303,11 @@ def test_dynamics_option_simulates_every_transport_and_verifies_it():
     result = solve(world, TeamsRequest(dynamics=True))
     records = [r for t in result.teams for r in t.history]
     assert records and all(r.dynamics is not None for r in records)
-    check = next(c for c in result.verification.checks if c.name == "dynamics_transports")
-    clean = all(set(r.dynamics.carried_out) == set(r.enclosed) and not r.dynamics.others_moved for r in records)
-    assert check.passed == clean
-    records[0].dynamics.carried_out = []
+    assert result.status == "complete" and result.verification.passed
+    assert all(set(r.dynamics.delivered) == set(r.enclosed) for r in records)
+    first = records[0]
+    oid = first.enclosed[0]
+    first.dynamics.delivered[oid] = next(b.id for b in world.baskets if b.id != first.basket)
     ver = verify_teams(world, result.objects, result.teams, result.left)
     assert not next(c for c in ver.checks if c.name == "dynamics_transports").passed
 

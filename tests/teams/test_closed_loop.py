@@ -1,0 +1,134 @@
+"""separate --teams --dynamics as a closed loop: each round plans from where the simulated
+transports left the objects, the final positions are the simulated ones, and the verification
+replays the recorded positions. The fast tests replace the LCP simulation by a scripted one (the
+loop, not the physics, is under test); the slow one runs the real dynamics."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from shapely.geometry import Point, Polygon
+from typer.testing import CliRunner
+
+import topocli.teams.dynamics_check as dynamics_check
+import topocli.teams.solve as teams_solve
+from topocli.cli import app
+from topocli.teams.models import TeamsRequest
+from topocli.teams.verify import verify_teams
+from topocli.world.model import World
+
+ROOT = Path(__file__).resolve().parents[2]
+SMALL = ROOT / "maps" / "separate" / "teams_small.yaml"
+
+
+def _world() -> World:
+    return World.model_validate(yaml.safe_load(SMALL.read_text()))
+
+
+def _scripted(nudges: dict[str, tuple[float, float]], into: dict[str, str] | None = None):
+    """A stand-in for ``simulate_transport``: the enclosed disks end in a row inside the basket
+    (or in ``into``'s basket), and on its first transport each disk named in ``nudges`` is moved
+    there (once)."""
+    world = _world()
+    polys = {b.id: Polygon(b.polygon) for b in world.baskets}
+    done: set[str] = set()
+
+    def fake(rec, side, ids, centres, radii, basket, **_):
+        final = np.array(centres, dtype=float).reshape(-1, 2).copy()
+        for k, oid in enumerate(ids):
+            if oid in rec.enclosed:
+                target = polys[(into or {}).get(oid, rec.basket)]
+                held = sum(1 for j, other in enumerate(ids) if target.contains(Point(final[j])))
+                x0, y0, _, _ = target.bounds
+                final[k] = (x0 + 0.6 + 0.7 * held, y0 + 0.6)
+            elif oid in nudges and oid not in done:
+                final[k] = nudges[oid]
+                done.add(oid)
+        moved = [oid for oid, a, b in zip(ids, centres, final) if oid not in rec.enclosed and np.hypot(*(b - a)) > 0.1]
+        return {"simulated": 10.0, "finished": True, "ids": list(ids), "final": final,
+                "carried_ids": list(rec.enclosed), "others_moved": moved}
+
+    return fake
+
+
+def test_the_next_round_plans_from_where_the_transport_left_a_nudged_disk(monkeypatch):
+    """Round 1 takes R1 and (scripted) nudges B1 from (4.2, 2.1) to (5.0, 3.4): every later round
+    must see B1 there (an open loop would plan from its start position), and the verification
+    replays it there."""
+    monkeypatch.setattr(dynamics_check, "simulate_transport", _scripted({"B1": (5.0, 3.4)}))
+    seen: list[dict[str, tuple[float, float]]] = []
+    real = teams_solve.plan_in
+
+    def spy(rect, scene, classes, window=False):
+        seen.append({oid: tuple(map(float, c)) for oid, c in zip(scene.ids, scene.centres)})
+        return real(rect, scene, classes, window)
+
+    monkeypatch.setattr(teams_solve, "plan_in", spy)
+    result = teams_solve.solve(_world(), TeamsRequest(dynamics=True))
+    first = result.teams[0].history[0]
+    assert first.enclosed == ["R1"] and first.dynamics.others_moved == ["B1"]
+    assert first.dynamics.positions["B1"] == (5.0, 3.4)
+    later = [s for s in seen if "R1" not in s and "B1" in s]  # the bottom team's frame is the world's
+    assert later and all(s["B1"] == (5.0, 3.4) for s in later)
+    assert result.status == "complete" and result.verification.passed, result.verification
+    # the final positions are the simulated ones, inside the baskets of their colours
+    polys = {b.id: Polygon(b.polygon) for b in _world().baskets}
+    assert all(polys[o.basket].contains(Point(o.final)) for o in result.objects)
+    # a record that does not replay to the final positions fails the verification
+    last = next(r for t in result.teams for r in t.history if "B1" in r.dynamics.positions and r.round > 1)
+    last.dynamics.positions["B1"] = (0.0, 0.0)
+    ver = verify_teams(_world(), result.objects, result.teams, result.left)
+    assert not next(c for c in ver.checks if c.name == "final_in_basket_of_colour").passed
+
+
+def test_a_wrong_colour_delivery_by_the_dynamics_is_never_ok(monkeypatch):
+    """The (scripted) dynamics carry R1 into the blue basket: counted as a wrong-colour delivery,
+    and the result fails its verification."""
+    monkeypatch.setattr(dynamics_check, "simulate_transport", _scripted({}, into={"R1": "blue_bin"}))
+    result = teams_solve.solve(_world(), TeamsRequest(dynamics=True))
+    assert result.totals.wrong_colour == 1
+    failed = {c.name for c in result.verification.checks if not c.passed}
+    assert {"wrong_colour_deliveries_zero", "dynamics_transports"} <= failed
+    assert result.status == "unverified"
+
+
+def test_a_disk_pushed_out_of_the_world_is_left_and_fails_the_check(monkeypatch):
+    monkeypatch.setattr(dynamics_check, "simulate_transport", _scripted({"B3": (40.0, 40.0)}))
+    result = teams_solve.solve(_world(), TeamsRequest(dynamics=True))
+    assert result.status == "stalled" and [o.id for o in result.left] == ["B3"]
+    assert "out of the world's workspace" in result.left[0].reason
+    check = next(c for c in result.verification.checks if c.name == "dynamics_transports")
+    assert not check.passed and "B3" in check.detail
+
+
+def test_sweep_margin_option(tmp_path):
+    out = tmp_path / "bad"
+    res = CliRunner().invoke(app, ["separate", str(SMALL), "--teams", "--sweep-margin", "-0.5", "--out", str(out)])
+    assert res.exit_code == 2 and "--sweep-margin" in res.output and not out.exists()
+    import json
+
+    good = tmp_path / "good"
+    res = CliRunner().invoke(app, ["separate", str(SMALL), "--teams", "--sweep-margin", "0.7", "--out", str(good)])
+    assert res.exit_code == 0, res.output
+    assert json.loads((good / "manifest.json").read_text())["options"]["sweep_margin"] == 0.7
+    plain = tmp_path / "plain"
+    assert CliRunner().invoke(app, ["separate", str(SMALL), "--teams", "--out", str(plain)]).exit_code == 0
+    assert json.loads((plain / "manifest.json").read_text())["options"]["sweep_margin"] == 0.0
+
+
+@pytest.mark.slow
+def test_dynamics_36_objects_complete_in_the_closed_loop():
+    """36 objects, 4 teams, the real LCP dynamics: transports nudge disks in the field (they are
+    planned from where they went), every disk ends (simulated) inside the basket of its colour."""
+    from topocli.teams.scenes import teams_scene
+
+    world = World.model_validate(teams_scene(36, 4, 1, radius=0.3))
+    result = teams_solve.solve(world, TeamsRequest(dynamics=True))
+    assert result.status == "complete" and result.verification.passed and result.totals.wrong_colour == 0
+    recs = [r for t in result.teams for r in t.history]
+    assert any(r.dynamics.others_moved for r in recs)  # nudged in the field, taken later
+    polys = {b.id: Polygon(b.polygon) for b in world.baskets}
+    kinds = {b.id: b.kind for b in world.baskets}
+    for o in result.objects:
+        assert polys[o.basket].contains(Point(o.final).buffer(0.3)) and kinds[o.basket] == o.kind
