@@ -3,15 +3,17 @@ time for seeded scenes of growing size (topocli.teams.scenes), 100 objects / 4 t
 and 400 / 8 among them.
 
     PYTHONPATH=. python benchmarks/teams.py [--sizes 36:4,100:4,196:8,400:8] [--seed 1] [--dynamics 3]
-                                            [--dynamics-all]
+                                            [--dynamics-all [--dynamics-sizes 36:4,100:4] [--per-transport]]
+                                            [--no-plain]
 
 ``--dynamics N`` also runs the first N transports of the 100/4 scene through the LCP cable
 dynamics (topocli.teams.dynamics_check; the first call compiles the kernels, about a minute of
 CPU, cached on disk afterwards) and prints their cost beside the kinematic model's.
 ``--dynamics-all`` runs the 36/4 and 100/4 scenes with ``TeamsRequest(dynamics=True)`` (``separate --teams
---dynamics``: every transport simulated and checked) and prints how many transports the
-dynamics carried as planned (per transport: enclosed, carried out, other disks moved) and what
-that cost.
+--dynamics``: every transport simulated right after its round, the next round planned from the
+simulated positions) and prints a row per scene: transports as planned (exactly the enclosed
+disks delivered, no disk in the field moved), nudging a disk in the field, and what that cost;
+``--per-transport`` also lists the transports that were not as planned.
 
 Targets (issue 13): 100/4 under 10 min wall on 2 cores; each round's planning under 1 s.
 """
@@ -41,14 +43,18 @@ def main() -> None:
     ap.add_argument("--classes", type=int, default=30)
     ap.add_argument("--dynamics", type=int, default=0, help="transports of 100/4 to simulate with the LCP dynamics")
     ap.add_argument("--dynamics-all", action="store_true", help="36/4 and 100/4 with every transport simulated (--dynamics)")
+    ap.add_argument("--dynamics-sizes", default="36:4,100:4", help="the scenes of --dynamics-all")
+    ap.add_argument("--per-transport", action="store_true", help="--dynamics-all: list the transports not as planned")
+    ap.add_argument("--no-plain", action="store_true", help="skip the plain (kinematic) rows")
     args = ap.parse_args()
-    print(f"{'objects':>7} {'teams':>5} {'status':>10} {'deliv':>5} {'left':>4} {'rounds':>6} {'sim s':>8} "
-          f"{'wall s':>7} {'cpu s':>7} {'plan/round wall mean':>20} {'max':>6} {'cpu mean':>8} {'max':>6} "
-          f"{'verified':>8}")
+    if not args.no_plain:
+        print(f"{'objects':>7} {'teams':>5} {'status':>10} {'deliv':>5} {'left':>4} {'rounds':>6} {'sim s':>8} "
+              f"{'wall s':>7} {'cpu s':>7} {'plan/round wall mean':>20} {'max':>6} {'cpu mean':>8} {'max':>6} "
+              f"{'verified':>8}")
     # Load the compiled kernels (numba's disk cache; compiled on the very first run) before timing,
     # so the first round's planning is not charged with it.
-    solve(World.model_validate(teams_scene(4, 4, args.seed, radius=0.3)))
-    for item in args.sizes.split(","):
+    solve(World.model_validate(teams_scene(4, 4, args.seed, radius=0.3)), TeamsRequest(dynamics=args.dynamics_all))
+    for item in ([] if args.no_plain else args.sizes.split(",")):
         n, k = (int(v) for v in item.split(":"))
         world = World.model_validate(teams_scene(n, k, args.seed, radius=0.3))
         c0, w0 = _cpu(), time.perf_counter()
@@ -65,20 +71,22 @@ def main() -> None:
     if args.dynamics:
         _dynamics(args.seed, args.dynamics)
     if args.dynamics_all:
-        _dynamics_all(args.seed, args.classes)
+        _dynamics_all(args.seed, args.classes, args.dynamics_sizes, args.per_transport)
 
 
 def _as_planned(h) -> bool:
-    """Whether the dynamics carried a round's transport out as planned: its enclosed disks
-    carried out, no other disk moved, the robots arrived."""
+    """Whether the dynamics carried a round's transport out as planned: exactly its enclosed
+    disks delivered, no other disk in the field moved, the robots arrived."""
     d = h.dynamics
-    return set(d.carried_out) == set(h.enclosed) and not d.others_moved and d.finished
+    return set(d.delivered) == set(h.enclosed) and not d.others_moved and d.finished
 
 
-def _dynamics_all(seed: int, classes: int, sizes: str = "36:4,100:4") -> None:
-    """Scenes with every transport through the cable dynamics (``separate --teams --dynamics``):
-    per transport how many enclosed disks the dynamics carried out and which other disks moved,
-    then a summary line per scene."""
+def _dynamics_all(seed: int, classes: int, sizes: str = "36:4,100:4", per_transport: bool = False) -> None:
+    """Scenes with every transport through the cable dynamics (``separate --teams --dynamics``,
+    closed loop): a summary row per scene (transports as planned, nudging a disk in the field,
+    delivering other than planned), and with ``per_transport`` the transports that were not as
+    planned."""
+    rows = []
     for item in sizes.split(","):
         n, k = (int(v) for v in item.split(":"))
         world = World.model_validate(teams_scene(n, k, seed, radius=0.3))
@@ -86,25 +94,27 @@ def _dynamics_all(seed: int, classes: int, sizes: str = "36:4,100:4") -> None:
         r = solve(world, TeamsRequest(classes=classes, dynamics=True))
         wall, cpu = time.perf_counter() - w0, _cpu() - c0
         recs = [(t.id, h) for t in r.teams for h in t.history]
-        print(f"\n{n}/{k} --dynamics, per transport:\n{'team':>7} {'round':>5} {'enclosed':>8} {'carried':>7} "
-              f"{'arrived':>8} {'as planned':>10}  others moved")
-        for team, h in recs:
-            ok = _as_planned(h)
-            print(f"{team:>7} {h.round:>5} {len(h.enclosed):>8} {len(h.dynamics.carried_out):>7} "
-                  f"{str(h.dynamics.finished):>8} {str(ok):>10}  {' '.join(h.dynamics.others_moved)}")
-        clean = sum(_as_planned(h) for _, h in recs)
-        carried = sum(len(h.dynamics.carried_out) for _, h in recs)
-        enclosed = sum(len(h.enclosed) for _, h in recs)
-        moved = sum(len(h.dynamics.others_moved) for _, h in recs)
-        print(f"{n}/{k} --dynamics: {r.status}, {r.totals.delivered} delivered, {r.totals.left} left, "
-              f"{r.totals.rounds} rounds, {len(recs)} transports, {clean} carried exactly as planned; "
-              f"{carried} of {enclosed} enclosed disks carried out, {moved} other disks moved; "
-              f"simulated {sum(h.dynamics.simulated for _, h in recs):.0f} s; dynamics "
-              f"{r.stats.dynamics_cpu_seconds:.1f} s CPU ({r.stats.dynamics_cpu_seconds / max(len(recs), 1):.2f} per "
-              f"transport); whole run {wall:.1f} s wall, {cpu:.1f} s CPU")
-        failed = [c.name for c in r.verification.checks if not c.passed]
-        if failed:
-            print(f"        failed checks: {', '.join(failed)}")
+        if per_transport:
+            print(f"\n{n}/{k} --dynamics, transports not as planned:\n{'team':>7} {'round':>5} {'enclosed':>8} "
+                  f"{'delivered':>9} {'arrived':>8}  field disks moved")
+            for team, h in recs:
+                if not _as_planned(h):
+                    print(f"{team:>7} {h.round:>5} {len(h.enclosed):>8} {len(h.dynamics.delivered):>9} "
+                          f"{str(h.dynamics.finished):>8}  {' '.join(h.dynamics.others_moved)}")
+        per = r.stats.round_planning_cpu_seconds
+        rows.append((f"{n} / {k}", r.status, r.totals.delivered, r.totals.wrong_colour, r.totals.rounds, len(recs),
+                     sum(_as_planned(h) for _, h in recs), sum(bool(h.dynamics.others_moved) for _, h in recs),
+                     sum(set(h.dynamics.delivered) != set(h.enclosed) for _, h in recs),
+                     sum(h.dynamics.simulated for _, h in recs), wall, cpu, r.stats.dynamics_cpu_seconds,
+                     sum(per) / max(len(per), 1), max(per, default=0.0),
+                     ", ".join(c.name for c in r.verification.checks if not c.passed) or "yes"))
+    print("\n| objects / teams | status | delivered | wrong colour | rounds | transports | as planned | nudged | "
+          "delivered other than planned | simulated s | wall s | CPU s (dynamics) | planning per round, CPU mean / "
+          "max s | verified |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|")
+    for row in rows:
+        print(f"| {row[0]} | {row[1]} | {row[2]} | {row[3]} | {row[4]} | {row[5]} | {row[6]} | {row[7]} | {row[8]} | "
+              f"{row[9]:.0f} | {row[10]:.1f} | {row[11]:.1f} ({row[12]:.1f}) | {row[13]:.2f} / {row[14]:.2f} | "
+              f"{row[15]} |")
 
 
 def _dynamics(seed: int, count: int) -> None:

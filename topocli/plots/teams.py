@@ -42,10 +42,13 @@ def _frame(ax: Any, result: TeamsResult, world: World, upto: int | None, title: 
                 p = np.asarray(path)
                 ax.plot(p[:, 0], p[:, 1], color="#e377c2", lw=0.5, alpha=0.6)
     obs = {o.id: o for o in world.obstacles}
+    # With --dynamics every object is where the simulated transports up to this round left it.
+    records = sorted((r.round, k, r) for k, t in enumerate(result.teams) for r in t.history if r.dynamics is not None)
+    at = {oid: p for rnd, _, r in records if rnd <= last for oid, p in r.dynamics.positions.items()}
     for o in result.objects:
         ob = obs[o.id]
         moved = o.id in done and done[o.id] <= last
-        c = o.final if moved else ob.center
+        c = at.get(o.id, ob.center) if records else o.final if moved else ob.center
         ax.add_patch(Circle(c, ob.radius, color=KIND_COLOURS.get(o.kind, "#7f7f7f"), lw=0))
     ax.set_title(title, fontsize=9)
 
