@@ -17,6 +17,8 @@ CASES = {
     "separate": ["separate", "maps/separate/grid30.yaml"],
     "separate --simulate": ["separate", "maps/separate/fig6_17.yaml", "--simulate"],
     "separate --teams": ["separate", "maps/separate/teams_small.yaml", "--teams"],
+    # closed loop: every round plans from the simulated positions of the previous transports
+    "separate --teams --dynamics": ["separate", "maps/separate/teams_small.yaml", "--teams", "--dynamics"],
     "tow ground": ["tow", "ground", "maps/tow/two_robots_parallel.yaml"],
     "tow aerial": ["tow", "aerial", "maps/tow/aerial_n1.yaml"],
     "explore": ["explore", "maps/explore/fig4_1b.yaml", "--strategy", "both", "--seed", "3"],

@@ -119,15 +119,23 @@ def test_sweep_margin_option(tmp_path):
 
 @pytest.mark.slow
 def test_dynamics_36_objects_complete_in_the_closed_loop():
-    """36 objects, 4 teams, the real LCP dynamics: transports nudge disks in the field (they are
-    planned from where they went), every disk ends (simulated) inside the basket of its colour."""
+    """36 objects, 4 teams, the real LCP dynamics, no sweep margin (the plain plans): two
+    transports nudge a disk in the field (round 1 R35, round 7 B33); each is planned later from
+    where it went and every disk ends (simulated) inside the basket of its colour."""
     from topocli.teams.scenes import teams_scene
 
     world = World.model_validate(teams_scene(36, 4, 1, radius=0.3))
-    result = teams_solve.solve(world, TeamsRequest(dynamics=True))
+    result = teams_solve.solve(world, TeamsRequest(dynamics=True, sweep_margin=0.0))
     assert result.status == "complete" and result.verification.passed and result.totals.wrong_colour == 0
     recs = [r for t in result.teams for r in t.history]
-    assert any(r.dynamics.others_moved for r in recs)  # nudged in the field, taken later
+    nudged = {oid: r.round for r in recs for oid in r.dynamics.others_moved}
+    assert nudged, "no transport nudged a disk in the field: the scene no longer tests the closed loop"
+    start = {o.id: o.center for o in world.obstacles}
+    for oid, rnd in nudged.items():
+        taken = next(r for r in recs if oid in r.enclosed)
+        assert taken.round > rnd  # planned again after the nudge, from the nudged position:
+        at = next(r.dynamics.positions[oid] for r in recs if r.round == rnd and oid in r.dynamics.positions)
+        assert np.hypot(at[0] - start[oid][0], at[1] - start[oid][1]) > 0.1
     polys = {b.id: Polygon(b.polygon) for b in world.baskets}
     kinds = {b.id: b.kind for b in world.baskets}
     for o in result.objects:
