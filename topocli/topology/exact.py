@@ -33,17 +33,18 @@ def cross_sign(ax, ay, bx, by, cx, cy, dx, dy) -> np.ndarray:
 
     All arguments broadcast against each other; the result is an int8 array of -1, 0, 1.
     """
-    arrays = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (ax, ay, bx, by, cx, cy, dx, dy)))
-    shape = arrays[0].shape
-    ax, ay, bx, by, cx, cy, dx, dy = (np.atleast_1d(a) for a in arrays)
-    u, v = ax - bx, ay - by
-    s, t = cx - dx, cy - dy
-    value = u * t - v * s
+    args = [np.asarray(v, dtype=float) for v in (ax, ay, bx, by, cx, cy, dx, dy)]
+    ax, ay, bx, by, cx, cy, dx, dy = args
+    # numpy broadcasts the float filter itself; only the (rare) unsure entries need the
+    # arguments broadcast to the result's shape, to be indexed one by one.
+    value = (ax - bx) * (cy - dy) - (ay - by) * (cx - dx)
     bound = _REL_BOUND * ((np.abs(ax) + np.abs(bx)) * (np.abs(cy) + np.abs(dy))
                           + (np.abs(ay) + np.abs(by)) * (np.abs(cx) + np.abs(dx)))
-    sign = np.sign(value).astype(np.int8)
-    unsure = np.nonzero(np.abs(value) <= bound)
-    for idx in zip(*unsure):
-        sign[idx] = _exact_cross_sign(ax[idx], ay[idx], bx[idx], by[idx], cx[idx], cy[idx],
-                                      dx[idx], dy[idx])
+    shape = np.shape(value)
+    sign = np.atleast_1d(np.sign(value).astype(np.int8))
+    unsure = np.nonzero(np.atleast_1d(np.abs(value) <= bound))
+    if len(unsure[0]):
+        full = [np.atleast_1d(a) for a in np.broadcast_arrays(*args)]
+        for idx in zip(*unsure):
+            sign[idx] = _exact_cross_sign(*(float(a[idx]) for a in full))
     return sign.reshape(shape)
