@@ -37,8 +37,9 @@ DEPOSIT_TOL = 0.5
 #: The disks' drag: ``mu`` of the Stokes law c_j = 3 pi mu R_j (eq. 6.5.12), an effective value for
 #: a floating object (c = 2.0 N s/m at R = 0.3 m: a 1.4 kg disk stops within about 0.7 s). With
 #: seawater's 1.07e-3 (``--simulate``'s default) a disk the cable has set moving coasts for minutes
-#: (time constant about 470 s): flung by the decelerating loop it left through the loop's open side,
-#: of the first 8 transports of the 100/4 scene 3 brought all their disks into the basket (measured).
+#: (time constant about 470 s): when the robots stop at the basket, the bundle keeps going and leaves
+#: through the loop's open side (of the first 8 transports of the 100/4 scene, 3 brought all their
+#: disks into the basket; measured).
 FLOATING_MU = 0.7
 
 
@@ -61,8 +62,8 @@ def simulate_transport(rec: RoundRecord, side: str, ids: list[str], centres: np.
     Returns
     -------
     dict
-        ``simulated`` and ``wall`` seconds, ``steps``, ``finished`` (both legs: the robots
-        arrived), ``ids`` and ``final`` (the simulated disks and where they ended, world),
+        ``simulated`` and ``wall`` seconds, ``steps``, ``finished`` (the robots arrived at
+        the end of every leg), ``ids`` and ``final`` (the simulated disks and where they ended, world),
         ``carried_ids`` (enclosed disks that left the workspace with the cable),
         ``others_moved`` (other disks displaced by more than ``MOVED``), ``max_contacts``,
         ``objects`` (how many were simulated); with ``keep_trajectory`` the recorded frames.
