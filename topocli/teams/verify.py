@@ -224,7 +224,9 @@ def verify_teams(world: World, objects: list[ObjectOutcome], teams: list[TeamOut
             dyn.append(f"{tag}: the simulated transport pushed {d.lost} out of the world's workspace")
     checks = [
         _check("objects_accounted", acc, f"{len(ids)} objects: each delivered once or listed as left"),
-        _check("final_in_basket_of_colour", inb, "every delivered disk lies inside its basket; left ones did not move"),
+        _check("final_in_basket_of_colour", inb, "every delivered disk lies inside its basket; " +
+               ("every final position is where the simulated transports left it" if dynamic else
+                "left ones did not move")),
         _check("wrong_colour_deliveries_zero", wrong_p, "no disk ends in a basket of the other colour"),
         _check("final_no_overlap", over, "no two final disks overlap"),
         _check("enclosure_classes", cls, "each round's enclosed set equals the cable's H = 1 components "
