@@ -87,14 +87,19 @@ def verify_teams(world: World, objects: list[ObjectOutcome], teams: list[TeamOut
     dynamic = any(r.dynamics is not None for t in teams for r in t.history)
     records = sorted(((r.round, k, r) for k, t in enumerate(teams) for r in t.history), key=lambda x: x[:2])
     delivered_round: dict[str, int] = {}
-    lost_round: dict[str, int] = {}
     for rnd, _, r in records:
         for oid in (r.dynamics.delivered if dynamic and r.dynamics is not None else [] if dynamic else r.enclosed):
-            if oid in delivered_round:
+            if oid in delivered_round and not dynamic:  # dynamics: a disk pushed out of a basket may return
                 acc.append(f"{oid} delivered twice")
             delivered_round[oid] = rnd
-        for oid in (r.dynamics.lost if dynamic and r.dynamics is not None else []):
-            lost_round.setdefault(oid, rnd)
+    ws_box = world.workspace
+
+    def basket_at(p) -> str | None:
+        return next((bid for bid, poly in bpoly.items() if poly.contains(Point(p))), None)
+
+    def in_world(p) -> bool:
+        return ws_box.xmin <= p[0] <= ws_box.xmax and ws_box.ymin <= p[1] <= ws_box.ymax
+
     now = dict(start)
     replayed = dict(start)
     for _, _, r in records:
@@ -114,6 +119,8 @@ def verify_teams(world: World, objects: list[ObjectOutcome], teams: list[TeamOut
             inb.append(f"{oid} is left but moved")
         if dynamic and not np.allclose(o.final, replayed[oid], atol=TOL, rtol=0.0):
             inb.append(f"{oid} ends at {list(o.final)}, the simulated transports left it at {replayed[oid].tolist()}")
+        if dynamic and o.basket != basket_at(o.final):
+            inb.append(f"{oid} is listed in basket {o.basket!r} but its centre lies in {basket_at(o.final)!r}")
         for bid, poly in bpoly.items():
             if bkind[bid] != kind[oid] and poly.intersects(disk):
                 wrong += 1
@@ -135,7 +142,10 @@ def verify_teams(world: World, objects: list[ObjectOutcome], teams: list[TeamOut
             dr = delivered_round.get(oid)
             return np.asarray(out[oid].final) if dr is not None and dr < rnd else start[oid]
 
-        remaining = [i for i in ids if delivered_round.get(i, math.inf) >= rnd and lost_round.get(i, math.inf) >= rnd]
+        if dynamic:  # in the field: the centre in no basket and inside the world's workspace
+            remaining = [i for i in ids if basket_at(now[i]) is None and in_world(now[i])]
+        else:
+            remaining = [i for i in ids if delivered_round.get(i, math.inf) >= rnd]
         rc = np.array([position(i) for i in remaining]).reshape(-1, 2)
         regions, spaces = [], []
         for t in teams:
@@ -189,7 +199,9 @@ def verify_teams(world: World, objects: list[ObjectOutcome], teams: list[TeamOut
                 moving = unary_union([transit, pull, carry])
                 shapely.prepare(moving)
                 for oid in ids:
-                    if oid in r.enclosed or (delivered_round.get(oid, math.inf) < rnd and out[oid].basket == r.basket):
+                    held = basket_at(now[oid]) == r.basket if dynamic else \
+                        delivered_round.get(oid, math.inf) < rnd and out[oid].basket == r.basket
+                    if oid in r.enclosed or held:
                         continue
                     disk = Point(position(oid)).buffer(radius[oid] - TOL, 16)
                     if moving.intersects(disk):
