@@ -180,8 +180,15 @@ def pull_first_paths(rec: RoundRecord, side: str, reach: float) -> tuple[np.ndar
     if span > 0.8 * length:
         mid = ends.mean(axis=0)
         ends = mid + (ends - mid) * (0.8 * length / span)
+    # The last stretch to the mouth runs straight in (frame -y), up to half the cable long: the
+    # bundle trails the robots along their way, and one dragged in at a slant from a window far
+    # to the side came to rest beside the basket (196/8).
+    m_top = float(frame.to_frame(ends)[:, 1].max())
+    pulled = float(frame.to_frame(np.asarray(rec.transport[0], dtype=float)[0])[1]) - drop
+    approach = min(max(pulled - m_top, 0.0), 0.5 * length)
     out = []
     for p, end in zip(rec.transport, ends):
         p = np.asarray(p, dtype=float)
-        out.append(np.vstack([p[:1], p[:1] - up * drop, p[2:-1], end[None, :]]))
+        lead = [end[None, :] + up * approach] if approach > 0 else []
+        out.append(np.vstack([p[:1], p[:1] - up * drop, p[2:-1], *lead, end[None, :]]))
     return out[0], out[1]
