@@ -10,15 +10,12 @@ search looks letters up only there.
 from __future__ import annotations
 
 import math
-from itertools import chain
-from fractions import Fraction
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from topocli.topology.exact import cross_sign
-from topocli.topology.homotopy import inverse
-from topocli.topology.rays import RaySet, group_letters
+from topocli.topology.exact import cross_sign, lateral_key
+from topocli.topology.rays import RaySet
 from topocli.world.geometry import point_inside, reference_points
 from topocli.world.grid import Occupancy
 
@@ -45,12 +42,27 @@ class GridGraph:
     connectivity: int
     rays: RaySet
     mask_array: np.ndarray
-    letters: dict[int, tuple[int, ...]]
+    letter_idx: np.ndarray        # per v * 8 + d: the edge's entry in letter_ptr, or -1
+    letter_ptr: np.ndarray        # entry i's letters are letter_vals[letter_ptr[i]:letter_ptr[i + 1]]
+    letter_vals: np.ndarray
     crosses: bytearray
     moves: list[RefPointMove] = field(default_factory=list)
     _moves: list | None = field(default=None, init=False, repr=False, compare=False)
-    _arrays: tuple | None = field(default=None, init=False, repr=False, compare=False)
     _mask: list | None = field(default=None, init=False, repr=False, compare=False)
+    _letters: dict | None = field(default=None, init=False, repr=False, compare=False)
+
+    @property
+    def letters(self) -> dict[int, tuple[int, ...]]:
+        """``{v * 8 + d: letters}`` of every edge that crosses rays (what the Python loops
+        index; built on first use from the flat arrays, which the compiled engine reads)."""
+        if self._letters is None:
+            keys = np.flatnonzero(self.letter_idx >= 0)
+            ent = self.letter_idx[keys]
+            order = np.argsort(ent, kind="stable")
+            keys, ent = keys[order], ent[order]
+            ptr, vals = self.letter_ptr.tolist(), self.letter_vals.tolist()
+            self._letters = {k: tuple(vals[ptr[i]:ptr[i + 1]]) for k, i in zip(keys.tolist(), ent.tolist())}
+        return self._letters
 
     @property
     def mask(self) -> list[int]:
@@ -110,17 +122,9 @@ class GridGraph:
     def kernel_arrays(self) -> tuple[np.ndarray, ...]:
         """The graph as flat arrays for compiled code: ``(mask, offsets, step costs, letter index
         per v * 8 + d or -1, letter ptr, letter values)``."""
-        if self._arrays is None:
-            idx = np.full(self.n_cells * 8, -1, dtype=np.int64)
-            keys = np.fromiter(self.letters.keys(), dtype=np.int64, count=len(self.letters))
-            lens = np.fromiter(map(len, self.letters.values()), dtype=np.int64, count=len(self.letters))
-            idx[keys] = np.arange(len(keys), dtype=np.int64)
-            ptr = np.zeros(len(keys) + 1, dtype=np.int64)
-            np.cumsum(lens, out=ptr[1:])
-            vals = np.fromiter(chain.from_iterable(self.letters.values()), dtype=np.int64, count=int(ptr[-1]))
-            self._arrays = (self.mask_array, np.asarray(self.offsets(), dtype=np.int64),
-                            np.asarray(self.step_costs(), dtype=np.float64), idx, ptr, vals)
-        return self._arrays
+        return (self.mask_array, np.asarray(self.offsets(), dtype=np.int64),
+                np.asarray(self.step_costs(), dtype=np.float64), self.letter_idx, self.letter_ptr,
+                self.letter_vals)
 
     def edges(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """All directed edges as arrays (src, dst, cost), for scipy's shortest paths."""
@@ -202,7 +206,7 @@ def clear_ref_points(world_points: np.ndarray, world, vertices: np.ndarray, dire
     order = np.argsort(lat, kind="stable")
     lat_sorted = lat[order]
     slack = 1e-9 * (float(np.abs(vertices).max(initial=0.0)) + float(np.abs(points).max(initial=0.0)) + 1.0)
-    used_lines: set[Fraction] = set()
+    used_lines: set[tuple[int, int]] = set()
     for j in range(len(points)):
         original = (float(points[j][0]), float(points[j][1]))
         for k in range(200):
@@ -212,7 +216,7 @@ def clear_ref_points(world_points: np.ndarray, world, vertices: np.ndarray, dire
                 cand = cand + step * lateral
                 if not point_inside(world.obstacles[j], (float(cand[0]), float(cand[1]))):
                     continue
-            line = Fraction(dx) * Fraction(float(cand[1])) - Fraction(dy) * Fraction(float(cand[0]))
+            line = lateral_key(dx, dy, float(cand[0]), float(cand[1]))
             if line in used_lines:
                 continue
             if not _any_vertex_on_ray(cand, (dx, dy), vertices, order, lat_sorted, slack):
@@ -283,19 +287,38 @@ def build_grid_graph(world, occupancy: Occupancy, connectivity: int = 8, cut_cor
         return np.stack([x0 + (v % nx + 0.5) * r, y0 + (v // nx + 0.5) * r], axis=1)
 
     seg, letter = rays.edge_crossings(centre(src_all), centre(dst_all))
-    forward = group_letters(seg, letter)
-    idx = np.fromiter(forward.keys(), dtype=np.int64, count=len(forward))
-    a_key = (src_all[idx] * 8 + dirs[idx]).tolist()
-    b_key = (dst_all[idx] * 8 + np.asarray(OPPOSITE, dtype=np.int64)[dirs[idx]]).tolist()
-    words = list(forward.values())
-    letters: dict[int, tuple[int, ...]] = dict(zip(a_key, words))
-    letters.update(zip(b_key, [(-w[0],) if len(w) == 1 else inverse(w) for w in words]))
+    idx, ptr, vals = _flat_letters(seg, letter, src_all * 8 + dirs,
+                                   dst_all * 8 + np.asarray(OPPOSITE, dtype=np.int64)[dirs], nx * ny * 8)
     crossing = np.zeros(nx * ny, dtype=np.uint8)
-    crossing[src_all[idx]] = 1
-    crossing[dst_all[idx]] = 1
+    crossing[src_all[seg]] = 1
+    crossing[dst_all[seg]] = 1
     crosses = bytearray(crossing.tobytes())
-    return GridGraph(occupancy=occupancy, connectivity=connectivity, rays=rays,
-                     mask_array=mask, letters=letters, crosses=crosses, moves=moves)
+    return GridGraph(occupancy=occupancy, connectivity=connectivity, rays=rays, mask_array=mask,
+                     letter_idx=idx, letter_ptr=ptr, letter_vals=vals, crosses=crosses, moves=moves)
+
+
+def _flat_letters(seg: np.ndarray, letter: np.ndarray, key_a: np.ndarray, key_b: np.ndarray,
+                  n_keys: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Every edge's letters as flat arrays ``(idx, ptr, vals)``: the crossings ``(seg, letter)``
+    of segments (sorted by segment, in order along each) are the letters of edge ``key_a[seg]``
+    and, reversed and inverted, of its reverse edge ``key_b[seg]``. Entries: the forward edges
+    in segment order, then their reverses."""
+    idx = np.full(n_keys, -1, dtype=np.int64)
+    if len(seg) == 0:
+        return idx, np.zeros(1, dtype=np.int64), np.zeros(0, dtype=np.int64)
+    starts = np.flatnonzero(np.r_[True, seg[1:] != seg[:-1]])
+    ends = np.r_[starts[1:], len(seg)]
+    g = len(starts)
+    idx[key_a[seg[starts]]] = np.arange(g, dtype=np.int64)
+    idx[key_b[seg[starts]]] = g + np.arange(g, dtype=np.int64)
+    ptr = np.zeros(2 * g + 1, dtype=np.int64)
+    np.cumsum(np.r_[ends - starts, ends - starts], out=ptr[1:])
+    # The reverse of crossing i of the run [s, e) sits at s + e - 1 - i.
+    run = np.repeat(np.arange(g), ends - starts)
+    back = np.empty(len(seg), dtype=np.int64)
+    back[starts[run] + ends[run] - 1 - np.arange(len(seg))] = -letter
+    vals = np.concatenate([letter.astype(np.int64), back])
+    return idx, ptr, vals
 
 
 def _near_a_ray(xy: np.ndarray, rays: RaySet, resolution: float) -> np.ndarray:

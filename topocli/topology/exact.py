@@ -47,3 +47,27 @@ def cross_sign(ax, ay, bx, by, cx, cy, dx, dy) -> np.ndarray:
         sign[idx] = _exact_cross_sign(ax[idx], ay[idx], bx[idx], by[idx], cx[idx], cy[idx],
                                       dx[idx], dy[idx])
     return sign.reshape(shape)
+
+
+def lateral_key(dx: float, dy: float, x: float, y: float) -> tuple[int, int]:
+    """The exact value of ``dx * y - dy * x`` as ``(numerator, k)`` meaning ``numerator / 2**k``,
+    in lowest terms (so equal values give equal keys; ``lateral_sort_keys`` orders them).
+
+    Every float is an integer over a power of two, so the value is one too, computed with
+    Python ints (several times faster than ``fractions.Fraction``, which the key replaces).
+    """
+    (a, da), (b, db) = float(dx).as_integer_ratio(), float(y).as_integer_ratio()
+    (c, dc), (d, dd) = float(dy).as_integer_ratio(), float(x).as_integer_ratio()
+    k1, k2 = (da * db).bit_length() - 1, (dc * dd).bit_length() - 1
+    k = max(k1, k2)
+    num = (a * b << (k - k1)) - (c * d << (k - k2))
+    if num == 0:
+        return 0, 0
+    tz = min((num & -num).bit_length() - 1, k)
+    return num >> tz, k - tz
+
+
+def lateral_sort_keys(keys: list[tuple[int, int]]) -> list[int]:
+    """Integers ordered as the exact values of ``lateral_key`` results (one common denominator)."""
+    k = max((e for _, e in keys), default=0)
+    return [n << (k - e) for n, e in keys]

@@ -11,11 +11,10 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from fractions import Fraction
 
 import numpy as np
 
-from topocli.topology.exact import cross_sign
+from topocli.topology.exact import cross_sign, lateral_key, lateral_sort_keys
 
 
 @dataclass(frozen=True)
@@ -31,10 +30,11 @@ class RaySet:
         object.__setattr__(self, "points", pts)
         dx, dy = self.direction
         # Exact order of the rays' lines across the direction (d x zeta, ascending).
-        keys = [Fraction(dx) * Fraction(p[1]) - Fraction(dy) * Fraction(p[0]) for p in pts]
-        if len(set(keys)) != len(keys):
+        exact = [lateral_key(dx, dy, x, y) for x, y in pts.tolist()]
+        if len(set(exact)) != len(exact):
             raise ValueError("two reference rays lie on one line (they would overlap); "
                              "move a reference point or change ray_direction")
+        keys = lateral_sort_keys(exact)
         object.__setattr__(self, "_lateral_order", np.array(sorted(range(len(pts)),
                                                                    key=keys.__getitem__), dtype=int))
 
@@ -128,11 +128,8 @@ class RaySet:
         pts = np.asarray(points, dtype=float).reshape(-1, 2)
         if len(pts) < 2:
             return []
-        per_seg = self.edge_letters(pts[:-1], pts[1:])
-        letters: list[int] = []
-        for i in range(len(pts) - 1):
-            letters.extend(per_seg.get(i, ()))
-        return letters
+        # The crossings come sorted by segment and, within one, in order along it.
+        return self.edge_crossings(pts[:-1], pts[1:])[1].tolist()
 
     def on_ray(self, xy: np.ndarray) -> np.ndarray:
         """Boolean (m, n): point i lies exactly on ray j (on its line, at or beyond zeta_j)."""
