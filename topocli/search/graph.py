@@ -203,12 +203,24 @@ def clear_ref_points(world_points: np.ndarray, world, vertices: np.ndarray, dire
     dx, dy = float(direction[0]), float(direction[1])
     lateral = np.array([dy, -dx])
     lat = dx * vertices[:, 1] - dy * vertices[:, 0]
-    order = np.argsort(lat, kind="stable")
-    lat_sorted = lat[order]
+    lat_sorted = np.sort(lat)
     slack = 1e-9 * (float(np.abs(vertices).max(initial=0.0)) + float(np.abs(points).max(initial=0.0)) + 1.0)
+    # The points whose line no vertex comes near (the float pre-filter of ``_any_vertex_on_ray``,
+    # for every point at once): no vertex lies on their ray as they are.
+    lat_z = dx * points[:, 1] - dy * points[:, 0]
+    clear = (np.searchsorted(lat_sorted, lat_z - slack, side="left")
+             == np.searchsorted(lat_sorted, lat_z + slack, side="right"))
+    order: np.ndarray | None = None
     used_lines: set[tuple[int, int]] = set()
     for j in range(len(points)):
         original = (float(points[j][0]), float(points[j][1]))
+        line = lateral_key(dx, dy, original[0], original[1])
+        if clear[j] and line not in used_lines:
+            used_lines.add(line)
+            continue
+        if order is None:
+            order = np.argsort(lat, kind="stable")
+            lat_sorted = lat[order]
         for k in range(200):
             cand = np.array(original)
             if k:

@@ -7,6 +7,8 @@ recomputed exactly with rationals made from the same floats.
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 # A generous multiple of the float64 unit roundoff for a 2x2 determinant of differences.
@@ -49,12 +51,14 @@ def cross_sign(ax, ay, bx, by, cx, cy, dx, dy) -> np.ndarray:
     return sign.reshape(shape)
 
 
+@lru_cache(maxsize=1 << 16)
 def lateral_key(dx: float, dy: float, x: float, y: float) -> tuple[int, int]:
     """The exact value of ``dx * y - dy * x`` as ``(numerator, k)`` meaning ``numerator / 2**k``,
     in lowest terms (so equal values give equal keys; ``lateral_sort_keys`` orders them).
 
     Every float is an integer over a power of two, so the value is one too, computed with
-    Python ints (several times faster than ``fractions.Fraction``, which the key replaces).
+    Python ints (several times faster than ``fractions.Fraction``, which the key replaces);
+    cached, as the explorer asks for the same reference points at every planning cycle.
     """
     (a, da), (b, db) = float(dx).as_integer_ratio(), float(y).as_integer_ratio()
     (c, dc), (d, dd) = float(dy).as_integer_ratio(), float(x).as_integer_ratio()

@@ -188,7 +188,7 @@ class VectorTable:
             c = len(self.vectors)
             self.vectors.append(t)
             self._ids[t] = c
-            self.repeat.append(any(abs(a) > 1 for a in t))
+            self.repeat.append(bool(t) and (max(t) > 1 or min(t) < -1))
         return c
 
     def extend(self, w: int, letters: Iterable[int]) -> int:
@@ -208,7 +208,7 @@ class VectorTable:
         """Id of an explicit vector, interned by itself in O(n rays) (``intern_vector`` also
         interns every vector on the way from zero, O(n |vec|_1): the compiled engine's results,
         whose search order does not depend on these ids, use this one)."""
-        t = tuple(int(a) for a in vec)
+        t = tuple(map(int, vec))
         if len(t) != self.n:
             raise ValueError(f"a vector of {len(t)} entries for {self.n} rays")
         return self._interned(t)
