@@ -49,6 +49,7 @@ class ObstacleTracker:
     ids_of_label: list[int] = field(default_factory=list)
     tracked: dict[int, TrackedObstacle] = field(default_factory=dict)
     next_id: int = 1
+    _squares: dict = field(default_factory=dict, repr=False)   # (ident, ref cell) -> its square, built once
 
     def update(self, state: np.ndarray) -> list[TrackedObstacle]:
         """Re-label the known obstacles; returns the obstacles with reference points, by identity."""
@@ -110,8 +111,15 @@ class ObstacleTracker:
         r = self.resolution
         obs = []
         for ob in obstacles:
-            row, col = ob.ref_cell
-            x, y = self.origin[0] + col * r, self.origin[1] + row * r
-            obs.append(PolygonObstacle(id=f"K{ob.ident}", points=[(x, y), (x + r, y), (x + r, y + r), (x, y + r)],
-                                       ref_point=self.ref_point(ob)))
+            key = (ob.ident, ob.ref_cell)
+            made = self._squares.get(key)
+            if made is None:
+                row, col = ob.ref_cell
+                x, y = self.origin[0] + col * r, self.origin[1] + row * r
+                made = PolygonObstacle(id=f"K{ob.ident}", points=[(x, y), (x + r, y), (x + r, y + r), (x, y + r)],
+                                       ref_point=self.ref_point(ob))
+                self._squares[key] = made
+            obs.append(made)
+        # The squares of obstacles gone since are forgotten (identities are never reused).
+        self._squares = {(ob.ident, ob.ref_cell): self._squares[(ob.ident, ob.ref_cell)] for ob in obstacles}
         return World(name="known", workspace=workspace, obstacles=obs, ray_direction=ray_direction)

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import ndimage
 
+from topocli.explore.depth import squared_depth
 from topocli.explore.occupancy import FREE, OBSTACLE, UNKNOWN
 from topocli.world.grid import inflate
 
@@ -125,13 +126,15 @@ class View:
             n, nx = self.n_comps, self.nx
             cand = np.zeros((n + 1, 2), dtype=np.int64)
             if n:
-                depth = ndimage.distance_transform_edt(np.pad(self.target, 1, constant_values=False))[1:-1, 1:-1]
+                # Squared depth from the region's edge (the grid's outside counts as edge), exact
+                # integers: the same order and ties as the Euclidean distance.
+                depth = squared_depth(self.target)
                 flat = self.comp_labels.ravel()
                 cells = np.flatnonzero(flat)
                 lab, dep = flat[cells], depth.ravel()[cells]
                 # Per-component maximum by ufunc.at over the labelled cells (the same values as
                 # ndimage.maximum over the labels, about 15 times faster on Willow).
-                deepest = np.full(n + 1, -np.inf)
+                deepest = np.full(n + 1, -1, dtype=np.int64)
                 np.maximum.at(deepest, lab, dep)
                 # The deepest cell of each component, the lowest index among equals (cells ascend).
                 top = cells[dep == deepest[lab]]

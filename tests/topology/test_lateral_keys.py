@@ -1,0 +1,46 @@
+"""Exact lateral keys (``d x p`` as an integer over a power of two) against Fractions: equal
+values give equal keys, and the sort keys order them as the rationals."""
+
+import math
+from fractions import Fraction
+
+import numpy as np
+
+from topocli.topology.exact import lateral_key, lateral_sort_keys
+from topocli.topology.rays import RaySet
+
+
+def test_lateral_keys_equal_the_fractions_and_order_them():
+    rng = np.random.default_rng(3)
+    dirs = [(0.0, 1.0), (1.0, 0.0), (math.cos(0.3), math.sin(0.3)), (-0.6, 0.8), (0.0, -1.0)]
+    vals, keys = [], []
+    for _ in range(4000):
+        dx, dy = dirs[rng.integers(len(dirs))]
+        x = float(rng.choice([rng.uniform(-100, 100), rng.integers(-50, 50) * 0.1, 0.0, 1e-300, 3e10]))
+        y = float(rng.choice([rng.uniform(-100, 100), rng.integers(-50, 50) * 0.1, 0.0]))
+        exact = Fraction(dx) * Fraction(y) - Fraction(dy) * Fraction(x)
+        num, k = lateral_key(dx, dy, x, y)
+        assert Fraction(num, 2 ** k) == exact
+        vals.append(exact)
+        keys.append((num, k))
+    by_value: dict[Fraction, set] = {}
+    for v, key in zip(vals, keys):
+        by_value.setdefault(v, set()).add(key)
+    assert all(len(s) == 1 for s in by_value.values())
+    assert len(by_value) < len(vals), "no repeated value: the equality check proves little"
+    sk = lateral_sort_keys(keys)
+    assert [vals[i] for i in sorted(range(len(vals)), key=sk.__getitem__)] == sorted(vals)
+
+
+def test_ray_order_is_the_exact_lateral_order():
+    # 0.1 + 0.2 and 0.3 differ in the last bit: floats order them, rounding must not merge them.
+    pts = np.array([[0.3, 0.0], [0.1 + 0.2, 1.0], [-2.0, 5.0], [7.5, -1.0]])
+    rays = RaySet(pts, (0.0, 1.0))
+    lat = [-Fraction(p[0]) for p in pts.tolist()]
+    assert [lat[i] for i in rays._lateral_order] == sorted(lat)
+    try:
+        RaySet(np.array([[1.0, 0.0], [1.0, 3.0]]), (0.0, 1.0))
+    except ValueError as e:
+        assert "one line" in str(e)
+    else:
+        raise AssertionError("two rays on one line were accepted")
