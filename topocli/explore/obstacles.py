@@ -49,7 +49,7 @@ class ObstacleTracker:
     ids_of_label: list[int] = field(default_factory=list)
     tracked: dict[int, TrackedObstacle] = field(default_factory=dict)
     next_id: int = 1
-    _squares: dict = field(default_factory=dict, repr=False)   # (ident, ref cell) -> its square, built once
+    _squares: dict = field(default_factory=dict, init=False, repr=False)   # (ident, ref cell) -> its square
 
     def update(self, state: np.ndarray) -> list[TrackedObstacle]:
         """Re-label the known obstacles; returns the obstacles with reference points, by identity."""
@@ -60,9 +60,11 @@ class ObstacleTracker:
         if self.labels is not None and n:
             prev = self.labels
             both = (labels > 0) & (prev > 0)
-            pairs = np.unique(np.stack([labels[both], prev[both]]), axis=1)
+            # The distinct (label, previous label) pairs in lexicographic order, as one int key.
+            base = int(prev.max()) + 1
+            keys = np.unique(labels[both].astype(np.int64) * base + prev[both])
             owner: dict[int, list[int]] = {}
-            for lab, plab in pairs.T.tolist():
+            for lab, plab in zip((keys // base).tolist(), (keys % base).tolist()):
                 pid = self.ids_of_label[plab]
                 if pid:
                     owner.setdefault(lab, []).append(pid)

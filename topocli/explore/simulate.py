@@ -201,7 +201,7 @@ def simulate(explorer: Explorer, truth: Truth, starts: np.ndarray, known: np.nda
                         grew = True
                 if grew:  # else the view would come out the same
                     view = build_view(amap.state, dropped, radius_cells, truth.origin, res, cfg.min_unknown_cells,
-                                      here)
+                                      here, space=(view.free, view.reach))
             if not view.goals.any():
                 status, reason = _end(cov, cfg.coverage, "no unknown cell is next to a cell the robots can reach")
                 break

@@ -116,6 +116,7 @@ class View:
     origin: tuple[float, float]
     resolution: float
     filtered: bool = False         # crumbs (small unknown components) were left out of the goals
+    reach: np.ndarray | None = None  # the free cells the robots can reach (None: not restricted)
     _candidate: np.ndarray | None = None
 
     @property
@@ -165,7 +166,8 @@ class View:
 
 
 def build_view(state: np.ndarray, dropped: np.ndarray, radius_cells: float, origin, resolution: float,
-               min_unknown_cells: int = 1, robots: list[tuple[int, int]] | None = None) -> View:
+               min_unknown_cells: int = 1, robots: list[tuple[int, int]] | None = None,
+               space: tuple[np.ndarray, np.ndarray | None] | None = None) -> View:
     """The planning picture of ``state``; ``dropped`` unknown cells are no goals (they are kept
     out of the free space all the same), nor, while larger ones have goals, unknown components
     of fewer than ``min_unknown_cells`` cells (crumbs between laser beams).
@@ -177,7 +179,23 @@ def build_view(state: np.ndarray, dropped: np.ndarray, radius_cells: float, orig
     cells the robots can reach through the free space, and the crumbs stay goals while no
     larger component has a goal they can reach: a crumb may be what closes the passage to a
     larger unknown area (the Willow study, README), and must then be looked at.
+
+    ``space`` is ``(view.free, view.reach)`` of an earlier view of the same ``state`` and
+    ``robots`` (they do not depend on ``dropped``), reused instead of recomputed.
     """
+    if space is not None:
+        free, reach = space
+    else:
+        free, reach = _movable(state, radius_cells, robots)
+    view = _view(state, dropped, free, reach, radius_cells, origin, resolution, min_unknown_cells)
+    if min_unknown_cells > 1 and reach is not None and not view.goals.any() and view.filtered:
+        view = _view(state, dropped, free, reach, radius_cells, origin, resolution, 1)
+    return view
+
+
+def _movable(state: np.ndarray, radius_cells: float, robots: list[tuple[int, int]] | None
+             ) -> tuple[np.ndarray, np.ndarray | None]:
+    """The traversable cells and, with ``robots``, those of them the robots can reach."""
     free = traversable(state, radius_cells)
     reach = None
     if robots is not None:
@@ -191,10 +209,7 @@ def build_view(state: np.ndarray, dropped: np.ndarray, radius_cells: float, orig
             r0, c0 = box[0].start, box[1].start
             ids = sorted({int(lab[r - r0, c - c0]) for r, c in robots if lab[r - r0, c - c0] > 0})
             reach[box] = np.isin(lab, ids) & free[box]
-    view = _view(state, dropped, free, reach, radius_cells, origin, resolution, min_unknown_cells)
-    if min_unknown_cells > 1 and reach is not None and not view.goals.any() and view.filtered:
-        view = _view(state, dropped, free, reach, radius_cells, origin, resolution, 1)
-    return view
+    return free, reach
 
 
 def _box(mask: np.ndarray, margin: int) -> tuple[slice, slice] | None:
@@ -258,7 +273,7 @@ def _view(state: np.ndarray, dropped: np.ndarray, free: np.ndarray, reach: np.nd
         goal_frontier[rows * nx + cols] = f
     return View(state=state, free=free, goal_comp=goal_comp, goal_frontier=goal_frontier,
                 comp_labels=labels, n_comps=n, touches_border=border, target=target,
-                origin=tuple(origin), resolution=resolution, filtered=filtered)
+                origin=tuple(origin), resolution=resolution, filtered=filtered, reach=reach)
 
 
 def _disk_offsets(reach: float) -> list[tuple[int, int]]:

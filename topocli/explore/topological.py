@@ -109,9 +109,9 @@ class TopologicalExplorer:
             start, letters = start_letters(cg, g.trail, g.route.points[0])
             k = p.max_classes or (len(g.members) + 1)
             # Groups that stand together with the same H(traversed path) (just split) search alike.
-            h_start = np.zeros(graph.rays.n, np.int64)
-            for x in letters:
-                h_start[abs(x) - 1] += 1 if x > 0 else -1
+            lt = np.asarray(letters, dtype=np.int64)
+            h_start = (np.bincount(lt[lt > 0] - 1, minlength=graph.rays.n)
+                       - np.bincount(-lt[lt < 0] - 1, minlength=graph.rays.n))
             memo_key = (start, tuple(h_start.tolist()), k)
             if memo_key not in memo:
                 memo[memo_key], n_exp = find_paths(cg, start, letters, k, ratio=p.class_cost_ratio,
@@ -121,7 +121,7 @@ class TopologicalExplorer:
             offers[g.ident] = []
             found_of[g.ident] = {}
             for f in found:
-                key = (int(f.group), tuple(int(x) for x in f.signature))
+                key = (int(f.group), tuple(map(int, f.signature)))
                 if key in found_of[g.ident]:
                     continue
                 found_of[g.ident][key] = f
