@@ -11,8 +11,10 @@ them, so the whole move keeps the robot's radius of clearance.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
+from numba import njit
 from scipy import ndimage
 
 from topocli.explore.depth import squared_depth
@@ -261,14 +263,8 @@ def _view(state: np.ndarray, dropped: np.ndarray, free: np.ndarray, reach: np.nd
         offsets = _disk_offsets(radius_cells + 1.5)
         near = (free if reach is None else reach) & dilate(frontier, _disk(offsets))
         rows, cols = np.nonzero(near)
-        f = np.full(len(rows), -1, dtype=np.int64)
-        # The nearest frontier cell of each goal: offsets in order of distance, first hit wins.
-        for dr, dc in offsets:
-            r2, c2 = rows + dr, cols + dc
-            ok = (f < 0) & (r2 >= 0) & (r2 < ny) & (c2 >= 0) & (c2 < nx)
-            hit = np.zeros(len(rows), dtype=bool)
-            hit[ok] = frontier[r2[ok], c2[ok]]
-            f[hit] = r2[hit] * nx + c2[hit]
+        offs = np.asarray(offsets, dtype=np.int64).reshape(-1, 2)
+        f = _nearest_hit(rows.astype(np.int64), cols.astype(np.int64), frontier, offs)
         goal_comp[rows, cols] = beside.ravel()[f]
         goal_frontier[rows * nx + cols] = f
     return View(state=state, free=free, goal_comp=goal_comp, goal_frontier=goal_frontier,
@@ -276,6 +272,22 @@ def _view(state: np.ndarray, dropped: np.ndarray, free: np.ndarray, reach: np.nd
                 origin=tuple(origin), resolution=resolution, filtered=filtered, reach=reach)
 
 
+@njit(cache=True)
+def _nearest_hit(rows, cols, mask, offsets):
+    """Per cell (rows[i], cols[i]): the index ``r * nx + c`` of the first cell of ``mask`` at
+    ``offsets`` (in their order, nearest first), or -1."""
+    ny, nx = mask.shape
+    out = np.full(rows.shape[0], -1, np.int64)
+    for i in range(rows.shape[0]):
+        for k in range(offsets.shape[0]):
+            r2, c2 = rows[i] + offsets[k, 0], cols[i] + offsets[k, 1]
+            if 0 <= r2 < ny and 0 <= c2 < nx and mask[r2, c2]:
+                out[i] = r2 * nx + c2
+                break
+    return out
+
+
+@lru_cache(maxsize=16)
 def _disk_offsets(reach: float) -> list[tuple[int, int]]:
     """(dr, dc) with dr^2 + dc^2 <= reach^2, nearest first (ties in row-major order)."""
     k = int(np.floor(reach))

@@ -1,12 +1,13 @@
-"""Exact lateral keys (``d x p`` as an integer over a power of two) against Fractions: equal
-values give equal keys, and the sort keys order them as the rationals."""
+"""Exact signs and keys against Fractions: ``cross_sign`` (compiled float signs, exact where the
+float is not trusted) on random and collinear points; lateral keys (``d x p`` as an integer
+over a power of two): equal values give equal keys, the sort keys order them."""
 
 import math
 from fractions import Fraction
 
 import numpy as np
 
-from topocli.topology.exact import lateral_key, lateral_sort_keys
+from topocli.topology.exact import cross_sign, lateral_key, lateral_sort_keys
 from topocli.topology.rays import RaySet
 
 
@@ -44,3 +45,28 @@ def test_ray_order_is_the_exact_lateral_order():
         assert "one line" in str(e)
     else:
         raise AssertionError("two rays on one line were accepted")
+
+
+def test_cross_signs_equal_the_fractions_including_collinear_points():
+    rng = np.random.default_rng(0)
+    zero = 0
+    for t in range(24):
+        n = 300
+        if t % 2:
+            pts = [rng.integers(-20, 20, size=n) * 0.1 for _ in range(8)]   # decimal grid points
+        else:
+            pts = [rng.uniform(-5, 5, size=n) for _ in range(8)]
+        if t % 3 == 0:
+            # c on the line through a and b (up to rounding), d = a: the float value is noise.
+            pts[4], pts[5] = pts[0] + (pts[0] - pts[2]) * 0.3, pts[1] + (pts[1] - pts[3]) * 0.3
+            pts[6], pts[7] = pts[0], pts[1]
+        got = cross_sign(*pts)
+        for i in range(n):
+            a = [Fraction(float(p[i])) for p in pts]
+            v = (a[0] - a[2]) * (a[5] - a[7]) - (a[1] - a[3]) * (a[4] - a[6])
+            assert got[i] == (v > 0) - (v < 0), (t, i)
+            zero += v == 0
+    assert zero > 50, "too few exactly collinear cases: the exact fallback is not exercised"
+    # Broadcasting: a column against a row.
+    out = cross_sign(0.0, 1.0, 0.0, 0.0, np.array([[1.0], [0.5]]), np.array([[1.0, 2.0, 3.0]]), 0.5, 0.5)
+    assert out.tolist() == [[-1, -1, -1], [0, 0, 0]]
