@@ -36,14 +36,21 @@ def cross_sign(ax, ay, bx, by, cx, cy, dx, dy) -> np.ndarray:
 
     All arguments broadcast against each other; the result is an int8 array of -1, 0, 1.
     """
-    arrays = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (ax, ay, bx, by, cx, cy, dx, dy)))
-    shape = arrays[0].shape
-    flat = [np.ascontiguousarray(a.reshape(-1)) for a in arrays]   # one layout for the kernel
+    arrays = [np.asarray(v, dtype=float) for v in (ax, ay, bx, by, cx, cy, dx, dy)]
+    shape = np.broadcast_shapes(*(a.shape for a in arrays))
+    flat = [_flat(a, shape) for a in arrays]
     sign = _float_signs(*flat)
     unsure = np.flatnonzero(sign == 2)
     for i in unsure.tolist():
         sign[i] = _exact_cross_sign(*(float(a[i]) for a in flat))
     return sign.reshape(shape)
+
+
+def _flat(a: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
+    """``a`` broadcast to ``shape`` and flattened, as a writeable C-contiguous array (the one
+    layout the kernel is compiled for; arrays of the full shape are not copied)."""
+    f = (a if a.shape == shape else np.broadcast_to(a, shape)).reshape(-1)
+    return f if f.flags.c_contiguous and f.flags.writeable else np.array(f)
 
 
 @njit(cache=True)
