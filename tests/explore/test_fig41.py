@@ -36,7 +36,7 @@ def classes_and_frontiers(name: str) -> tuple[list, int]:
     world, team, view = initial_view(name)
     tracker = ObstacleTracker(origin=view.origin, resolution=view.resolution, min_cells=4)
     cg = planning_graph(view, tracker, world.workspace, world.ray_direction)
-    start, letters, _ = start_letters(cg, [tuple(team.starts[0])], tuple(team.starts[0]))
+    start, letters = start_letters(cg, [tuple(team.starts[0])], tuple(team.starts[0]))
     found, _ = find_paths(cg, start, letters, k=8)
     _, n_frontiers, _ = frontiers(view, 0.0)
     return found, n_frontiers

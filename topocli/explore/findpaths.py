@@ -21,7 +21,6 @@ import numpy as np
 from topocli.explore.obstacles import ObstacleTracker
 from topocli.explore.quotient import goal_tails
 from topocli.explore.space import View
-from topocli.explore.trail import TrailCrossings, trail_letters
 from topocli.search.engine import AugmentedSearch, Bound, FlatLetters, FoundClass
 from topocli.search.fast import grid_distances
 from topocli.search.graph import GridGraph, build_grid_graph
@@ -66,17 +65,13 @@ def planning_graph(view: View, tracker: ObstacleTracker, workspace: Workspace,
                       heuristic=h)
 
 
-def start_letters(cg: CycleGraph, trail: list[tuple[float, float]], here: tuple[float, float],
-                  before: TrailCrossings | None = None) -> tuple[int, list[int], TrailCrossings]:
-    """The start vertex (the cell holding ``here``), the letters of the traversed path
-    ``trail`` + ``here`` + that cell's centre for the cycle's rays, and the trail's crossings
-    for the next cycle (``before``: those of an earlier cycle, see ``explore.trail``)."""
+def start_letters(cg: CycleGraph, trail: list[tuple[float, float]], here: tuple[float, float]) -> tuple[int, list[int]]:
+    """The start vertex (the cell holding ``here``) and the letters of the traversed path
+    ``trail`` + ``here`` + that cell's centre, for the cycle's rays."""
     graph = cg.graph
     start = graph.vertex_at(here)
     centre = tuple(graph.coords(start))
-    letters, crossings = trail_letters(np.asarray(trail, dtype=float).reshape(-1, 2), graph.rays, cg.ids, before)
-    end = graph.rays.polyline_letters(np.asarray([trail[-1], here, centre], dtype=float))
-    return start, letters + end, crossings
+    return start, graph.rays.polyline_letters(np.asarray(list(trail) + [here, centre]))
 
 
 def find_paths(cg: CycleGraph, start: int, letters: list[int], k: int, *, ratio: float = 2.0,

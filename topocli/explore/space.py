@@ -130,14 +130,15 @@ class View:
             cand = np.zeros((n + 1, 2), dtype=np.int64)
             if n:
                 # Squared depth from the region's edge (the grid's outside counts as edge), exact
-                # integers: the same order and ties as the Euclidean distance.
+                # integers: the same order and ties as the Euclidean distance (as float64, still
+                # exact: numpy's maximum.at is several times slower on int64 with few labels).
                 depth = squared_depth(self.target)
                 flat = self.comp_labels.ravel()
                 cells = np.flatnonzero(flat)
-                lab, dep = flat[cells], depth.ravel()[cells]
+                lab, dep = flat[cells], depth.ravel()[cells].astype(np.float64)
                 # Per-component maximum by ufunc.at over the labelled cells (the same values as
                 # ndimage.maximum over the labels, about 15 times faster on Willow).
-                deepest = np.full(n + 1, -1, dtype=np.int64)
+                deepest = np.full(n + 1, -np.inf)
                 np.maximum.at(deepest, lab, dep)
                 # The deepest cell of each component, the lowest index among equals (cells ascend).
                 top = cells[dep == deepest[lab]]

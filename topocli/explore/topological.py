@@ -23,7 +23,6 @@ from topocli.explore.obstacles import ObstacleTracker
 from topocli.explore.routes import Route, descend, distances_from, route_along
 from topocli.explore.outcome import PlanOutcome
 from topocli.explore.space import View
-from topocli.explore.trail import TrailCrossings
 from topocli.search.engine import FoundClass
 from topocli.search.graph import GridGraph
 from topocli.world.model import Workspace
@@ -54,7 +53,6 @@ class Group:
     H: dict[int, int] | None = None
     modulo_ones: bool = False
     key: ClassKey | None = None
-    crossings: TrailCrossings | None = None   # the trail's ray crossings, kept between cycles
 
 
 class TopologicalExplorer:
@@ -108,7 +106,7 @@ class TopologicalExplorer:
         expanded = 0
         memo: dict[tuple, list[FoundClass]] = {}
         for g in self.groups:
-            start, letters, g.crossings = start_letters(cg, g.trail, g.route.points[0], g.crossings)
+            start, letters = start_letters(cg, g.trail, g.route.points[0])
             k = p.max_classes or (len(g.members) + 1)
             # Groups that stand together with the same H(traversed path) (just split) search alike.
             lt = np.asarray(letters, dtype=np.int64)
@@ -171,8 +169,7 @@ class TopologicalExplorer:
             children = []
             for members, key in parts:
                 child = Group(ident=self.next_id, members=members, parent=g.ident,
-                              route=Route(points=[g.route.points[0]]), trail=list(g.trail),
-                              crossings=g.crossings)
+                              route=Route(points=[g.route.points[0]]), trail=list(g.trail))
                 self.parent[child.ident] = g.ident
                 self.next_id += 1
                 self._follow(child, key, found_of[g.ident][key], graph, modulo)

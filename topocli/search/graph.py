@@ -3,8 +3,10 @@
 Vertices are the grid's cells (index ``row * nx + col``, row 0 at the bottom); a cell is a
 usable vertex when it is free. Edges are implicit: ``mask[v]`` has bit ``d`` set when the move
 in direction ``d`` (see ``DIRECTIONS``) is allowed. The letters of an edge that crosses rays
-are in ``letters[v * 8 + d]``; ``crosses[v]`` says whether any edge out of v does, so the
-search looks letters up only there.
+are in ``letters[v * 8 + d]`` (built on first use from the flat arrays ``letter_idx``,
+``letter_ptr``, ``letter_vals`` that the compiled engine reads, which the build writes
+directly); ``crosses[v]`` says whether any edge out of v does, so the search looks letters up
+only there.
 """
 
 from __future__ import annotations
