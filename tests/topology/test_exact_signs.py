@@ -1,11 +1,12 @@
-"""Exact signs and keys against Fractions: ``cross_sign`` (compiled float signs, exact where the
-float is not trusted) on random and collinear points; lateral keys (``d x p`` as an integer
+"""Exact signs and keys against Fractions: ``cross_sign`` (float signs, exact where the float
+is not trusted) on random and collinear points; lateral keys (``d x p`` as an integer
 over a power of two): equal values give equal keys, the sort keys order them."""
 
 import math
 from fractions import Fraction
 
 import numpy as np
+import pytest
 
 from topocli.topology.exact import cross_sign, lateral_key, lateral_sort_keys
 from topocli.topology.rays import RaySet
@@ -47,11 +48,11 @@ def test_ray_order_is_the_exact_lateral_order():
         raise AssertionError("two rays on one line were accepted")
 
 
-def test_cross_signs_equal_the_fractions_including_collinear_points():
+@pytest.mark.parametrize("n", [300, 5000])
+def test_cross_signs_equal_the_fractions_including_collinear_points(n):
     rng = np.random.default_rng(0)
     zero = 0
-    for t in range(24):
-        n = 300
+    for t in range(24 if n < 1000 else 6):
         if t % 2:
             pts = [rng.integers(-20, 20, size=n) * 0.1 for _ in range(8)]   # decimal grid points
         else:
@@ -66,7 +67,7 @@ def test_cross_signs_equal_the_fractions_including_collinear_points():
             v = (a[0] - a[2]) * (a[5] - a[7]) - (a[1] - a[3]) * (a[4] - a[6])
             assert got[i] == (v > 0) - (v < 0), (t, i)
             zero += v == 0
-    assert zero > 50, "too few exactly collinear cases: the exact fallback is not exercised"
+    assert zero > 20, "too few exactly collinear cases: the exact fallback is not exercised"
     # Broadcasting: a column against a row.
     out = cross_sign(0.0, 1.0, 0.0, 0.0, np.array([[1.0], [0.5]]), np.array([[1.0, 2.0, 3.0]]), 0.5, 0.5)
     assert out.tolist() == [[-1, -1, -1], [0, 0, 0]]

@@ -10,7 +10,6 @@ from __future__ import annotations
 from functools import lru_cache
 
 import numpy as np
-from numba import njit
 
 # A generous multiple of the float64 unit roundoff for a 2x2 determinant of differences.
 _REL_BOUND = 16 * np.finfo(float).eps
@@ -36,42 +35,20 @@ def cross_sign(ax, ay, bx, by, cx, cy, dx, dy) -> np.ndarray:
 
     All arguments broadcast against each other; the result is an int8 array of -1, 0, 1.
     """
-    arrays = [np.asarray(v, dtype=float) for v in (ax, ay, bx, by, cx, cy, dx, dy)]
-    shape = np.broadcast_shapes(*(a.shape for a in arrays))
-    flat = [_flat(a, shape) for a in arrays]
-    sign = _float_signs(*flat)
-    unsure = np.flatnonzero(sign == 2)
-    for i in unsure.tolist():
-        sign[i] = _exact_cross_sign(*(float(a[i]) for a in flat))
+    arrays = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (ax, ay, bx, by, cx, cy, dx, dy)))
+    shape = arrays[0].shape
+    ax, ay, bx, by, cx, cy, dx, dy = (np.atleast_1d(a) for a in arrays)
+    u, v = ax - bx, ay - by
+    s, t = cx - dx, cy - dy
+    value = u * t - v * s
+    bound = _REL_BOUND * ((np.abs(ax) + np.abs(bx)) * (np.abs(cy) + np.abs(dy))
+                          + (np.abs(ay) + np.abs(by)) * (np.abs(cx) + np.abs(dx)))
+    sign = np.sign(value).astype(np.int8)
+    unsure = np.nonzero(np.abs(value) <= bound)
+    for idx in zip(*unsure):
+        sign[idx] = _exact_cross_sign(ax[idx], ay[idx], bx[idx], by[idx], cx[idx], cy[idx],
+                                      dx[idx], dy[idx])
     return sign.reshape(shape)
-
-
-def _flat(a: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
-    """``a`` broadcast to ``shape`` and flattened, as a writeable C-contiguous array (the one
-    layout the kernel is compiled for; arrays of the full shape are not copied)."""
-    f = (a if a.shape == shape else np.broadcast_to(a, shape)).reshape(-1)
-    return f if f.flags.c_contiguous and f.flags.writeable else np.array(f)
-
-
-@njit(cache=True)
-def _float_signs(ax, ay, bx, by, cx, cy, dx, dy):
-    """The float sign of (a - b) x (c - d) per entry where it is trusted (its magnitude above
-    the relative bound), else 2 (the caller decides those exactly)."""
-    n = ax.shape[0]
-    out = np.empty(n, np.int8)
-    for i in range(n):
-        u, v = ax[i] - bx[i], ay[i] - by[i]
-        s, t = cx[i] - dx[i], cy[i] - dy[i]
-        value = u * t - v * s
-        bound = _REL_BOUND * ((abs(ax[i]) + abs(bx[i])) * (abs(cy[i]) + abs(dy[i]))
-                              + (abs(ay[i]) + abs(by[i])) * (abs(cx[i]) + abs(dx[i])))
-        if abs(value) <= bound:
-            out[i] = 2
-        elif value > 0:
-            out[i] = 1
-        else:
-            out[i] = -1
-    return out
 
 
 @lru_cache(maxsize=1 << 16)
