@@ -11,10 +11,13 @@ them, so the whole move keeps the robot's radius of clearance.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
+from numba import njit
 from scipy import ndimage
 
+from topocli.explore.depth import squared_depth
 from topocli.explore.occupancy import FREE, OBSTACLE, UNKNOWN
 from topocli.world.grid import inflate
 
@@ -115,6 +118,7 @@ class View:
     origin: tuple[float, float]
     resolution: float
     filtered: bool = False         # crumbs (small unknown components) were left out of the goals
+    reach: np.ndarray | None = None  # the free cells the robots can reach (None: not restricted)
     _candidate: np.ndarray | None = None
 
     @property
@@ -125,10 +129,13 @@ class View:
             n, nx = self.n_comps, self.nx
             cand = np.zeros((n + 1, 2), dtype=np.int64)
             if n:
-                depth = ndimage.distance_transform_edt(np.pad(self.target, 1, constant_values=False))[1:-1, 1:-1]
+                # Squared depth from the region's edge (the grid's outside counts as edge), exact
+                # integers: the same order and ties as the Euclidean distance (as float64, still
+                # exact: numpy's maximum.at is several times slower on int64 with few labels).
+                depth = squared_depth(self.target)
                 flat = self.comp_labels.ravel()
                 cells = np.flatnonzero(flat)
-                lab, dep = flat[cells], depth.ravel()[cells]
+                lab, dep = flat[cells], depth.ravel()[cells].astype(np.float64)
                 # Per-component maximum by ufunc.at over the labelled cells (the same values as
                 # ndimage.maximum over the labels, about 15 times faster on Willow).
                 deepest = np.full(n + 1, -np.inf)
@@ -162,7 +169,8 @@ class View:
 
 
 def build_view(state: np.ndarray, dropped: np.ndarray, radius_cells: float, origin, resolution: float,
-               min_unknown_cells: int = 1, robots: list[tuple[int, int]] | None = None) -> View:
+               min_unknown_cells: int = 1, robots: list[tuple[int, int]] | None = None,
+               space: tuple[np.ndarray, np.ndarray | None] | None = None) -> View:
     """The planning picture of ``state``; ``dropped`` unknown cells are no goals (they are kept
     out of the free space all the same), nor, while larger ones have goals, unknown components
     of fewer than ``min_unknown_cells`` cells (crumbs between laser beams).
@@ -174,7 +182,23 @@ def build_view(state: np.ndarray, dropped: np.ndarray, radius_cells: float, orig
     cells the robots can reach through the free space, and the crumbs stay goals while no
     larger component has a goal they can reach: a crumb may be what closes the passage to a
     larger unknown area (the Willow study, README), and must then be looked at.
+
+    ``space`` is ``(view.free, view.reach)`` of an earlier view of the same ``state`` and
+    ``robots`` (they do not depend on ``dropped``), reused instead of recomputed.
     """
+    if space is not None:
+        free, reach = space
+    else:
+        free, reach = _movable(state, radius_cells, robots)
+    view = _view(state, dropped, free, reach, radius_cells, origin, resolution, min_unknown_cells)
+    if min_unknown_cells > 1 and reach is not None and not view.goals.any() and view.filtered:
+        view = _view(state, dropped, free, reach, radius_cells, origin, resolution, 1)
+    return view
+
+
+def _movable(state: np.ndarray, radius_cells: float, robots: list[tuple[int, int]] | None
+             ) -> tuple[np.ndarray, np.ndarray | None]:
+    """The traversable cells and, with ``robots``, those of them the robots can reach."""
     free = traversable(state, radius_cells)
     reach = None
     if robots is not None:
@@ -188,10 +212,7 @@ def build_view(state: np.ndarray, dropped: np.ndarray, radius_cells: float, orig
             r0, c0 = box[0].start, box[1].start
             ids = sorted({int(lab[r - r0, c - c0]) for r, c in robots if lab[r - r0, c - c0] > 0})
             reach[box] = np.isin(lab, ids) & free[box]
-    view = _view(state, dropped, free, reach, radius_cells, origin, resolution, min_unknown_cells)
-    if min_unknown_cells > 1 and reach is not None and not view.goals.any() and view.filtered:
-        view = _view(state, dropped, free, reach, radius_cells, origin, resolution, 1)
-    return view
+    return free, reach
 
 
 def _box(mask: np.ndarray, margin: int) -> tuple[slice, slice] | None:
@@ -243,21 +264,31 @@ def _view(state: np.ndarray, dropped: np.ndarray, free: np.ndarray, reach: np.nd
         offsets = _disk_offsets(radius_cells + 1.5)
         near = (free if reach is None else reach) & dilate(frontier, _disk(offsets))
         rows, cols = np.nonzero(near)
-        f = np.full(len(rows), -1, dtype=np.int64)
-        # The nearest frontier cell of each goal: offsets in order of distance, first hit wins.
-        for dr, dc in offsets:
-            r2, c2 = rows + dr, cols + dc
-            ok = (f < 0) & (r2 >= 0) & (r2 < ny) & (c2 >= 0) & (c2 < nx)
-            hit = np.zeros(len(rows), dtype=bool)
-            hit[ok] = frontier[r2[ok], c2[ok]]
-            f[hit] = r2[hit] * nx + c2[hit]
+        offs = np.asarray(offsets, dtype=np.int64).reshape(-1, 2)
+        f = _nearest_hit(rows.astype(np.int64), cols.astype(np.int64), frontier, offs)
         goal_comp[rows, cols] = beside.ravel()[f]
         goal_frontier[rows * nx + cols] = f
     return View(state=state, free=free, goal_comp=goal_comp, goal_frontier=goal_frontier,
                 comp_labels=labels, n_comps=n, touches_border=border, target=target,
-                origin=tuple(origin), resolution=resolution, filtered=filtered)
+                origin=tuple(origin), resolution=resolution, filtered=filtered, reach=reach)
 
 
+@njit(cache=True)
+def _nearest_hit(rows, cols, mask, offsets):
+    """Per cell (rows[i], cols[i]): the index ``r * nx + c`` of the first cell of ``mask`` at
+    ``offsets`` (in their order, nearest first), or -1."""
+    ny, nx = mask.shape
+    out = np.full(rows.shape[0], -1, np.int64)
+    for i in range(rows.shape[0]):
+        for k in range(offsets.shape[0]):
+            r2, c2 = rows[i] + offsets[k, 0], cols[i] + offsets[k, 1]
+            if 0 <= r2 < ny and 0 <= c2 < nx and mask[r2, c2]:
+                out[i] = r2 * nx + c2
+                break
+    return out
+
+
+@lru_cache(maxsize=16)
 def _disk_offsets(reach: float) -> list[tuple[int, int]]:
     """(dr, dc) with dr^2 + dc^2 <= reach^2, nearest first (ties in row-major order)."""
     k = int(np.floor(reach))
