@@ -6,7 +6,8 @@ grid, noisy runs apply the recorded ranges after checking them against the true 
 rebuilt map must equal the simulator's, cell for cell, and give the recorded coverage at
 every iteration. Every pose, and the middle of every move, must keep the robot's radius of
 clearance from every truly blocked cell (exact point-to-square distances, scipy's k-d tree
-for the candidates) and from the workspace's edge; no move may exceed the speed.
+for the candidates; the least clearance reported is exact) and from the workspace's edge; no
+move may exceed the speed.
 """
 
 from __future__ import annotations
@@ -59,28 +60,38 @@ def replay_map(poses: np.ndarray, scans, truth_blocked: np.ndarray, origin, res:
     return amap, covs, bad
 
 
-def clearance(points: np.ndarray, truth_blocked: np.ndarray, origin, res: float, radius: float,
-              workspace) -> np.ndarray:
-    """Distance from each point to the nearest truly blocked cell (exact, to the cell's square)
-    or to the workspace's edge, whichever is nearer."""
+def _square_distances(pts: np.ndarray, centres: np.ndarray, res: float) -> np.ndarray:
+    """Exact distance from each point to the cell square centred at the matching centre."""
+    dx = np.maximum(np.abs(pts[:, 0] - centres[:, 0]) - res / 2, 0.0)
+    dy = np.maximum(np.abs(pts[:, 1] - centres[:, 1]) - res / 2, 0.0)
+    return np.sqrt(dx * dx + dy * dy)
+
+
+def least_clearance(points: np.ndarray, truth_blocked: np.ndarray, origin, res: float, workspace) -> float:
+    """The least distance from any of ``points`` to a truly blocked cell (exact, to the cell's
+    square) or to the workspace's edge, whichever is nearer (inf for no points).
+
+    Each point's nearest cell centre bounds its clearance from above (the distance to that
+    cell's square) and from below (the centre distance less half the cell's diagonal); only the
+    points whose lower bound is under the best upper bound found are resolved exactly, over the
+    cells whose centres lie within their own bound."""
     pts = np.asarray(points, dtype=float).reshape(-1, 2)
+    if len(pts) == 0:
+        return math.inf
     edge = np.minimum.reduce([pts[:, 0] - workspace.xmin, workspace.xmax - pts[:, 0],
                               pts[:, 1] - workspace.ymin, workspace.ymax - pts[:, 1]])
     rows, cols = np.nonzero(truth_blocked)
     if len(rows) == 0:
-        return edge
+        return float(edge.min())
     centres = np.column_stack([origin[0] + (cols + 0.5) * res, origin[1] + (rows + 0.5) * res])
     tree = cKDTree(centres)
-    reach = radius + res * math.sqrt(0.5) + 1e-9
-    out = edge.copy()
-    for i, near in enumerate(tree.query_ball_point(pts, reach)):
-        if not near:
-            continue
-        c = centres[near]
-        dx = np.maximum(np.abs(pts[i, 0] - c[:, 0]) - res / 2, 0.0)
-        dy = np.maximum(np.abs(pts[i, 1] - c[:, 1]) - res / 2, 0.0)
-        out[i] = min(out[i], float(np.sqrt(dx * dx + dy * dy).min()))
-    return out
+    near, idx = tree.query(pts)
+    half_diagonal = res * math.sqrt(0.5)
+    best = float(min(edge.min(), _square_distances(pts, centres[idx], res).min()))
+    for i in np.nonzero(near - half_diagonal < best)[0]:
+        cells = centres[tree.query_ball_point(pts[i], near[i] + half_diagonal + 1e-9)]
+        best = min(best, float(_square_distances(np.broadcast_to(pts[i], cells.shape), cells, res).min()))
+    return best
 
 
 def verify_run(record, truth, known: np.ndarray, laser: Laser, model: MapModel, radius: float, speed: float,
@@ -104,8 +115,7 @@ def verify_run(record, truth, known: np.ndarray, laser: Laser, model: MapModel, 
     poses = record.poses[:, :, :2]
     mids = 0.5 * (poses[1:] + poses[:-1]) if len(poses) > 1 else poses[:0]
     pts = np.concatenate([poses.reshape(-1, 2), mids.reshape(-1, 2)])
-    clear = clearance(pts, truth.blocked, truth.origin, truth.resolution, radius, workspace)
-    low = float(clear.min()) if len(clear) else math.inf
+    low = least_clearance(pts, truth.blocked, truth.origin, truth.resolution, workspace)
     checks.append(Check(name="poses_in_free_space", passed=low >= radius - 1e-9,
                         detail=f"least clearance {low:.4f} m over {len(pts)} poses and move midpoints "
                                f"(robot radius {radius:g} m)"))
