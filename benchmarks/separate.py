@@ -8,8 +8,9 @@ Each row runs one planner on one world in a fresh process (so peak memory is tha
 ``resource.getrusage`` max RSS of the child, plus that of each search process for the decoupled
 planner: an upper bound, since forked processes share their parent's pages) and prints states
 expanded per search, the planner's seconds (grid and graph set-up included; tightening,
-verification excluded), the whole library call's seconds, and peak memory beside the thesis's
-figures.
+verification excluded), the whole library call's seconds, peak memory, and the whole command's
+wall seconds (a fresh ``python -m topocli separate`` process: start-up, loading, the plot and
+the run folder included) beside the thesis's figures.
 """
 
 from __future__ import annotations
@@ -20,6 +21,8 @@ import math
 import random
 import subprocess
 import sys
+import tempfile
+import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -118,6 +121,16 @@ print(json.dumps({{"status": r.status, "cost": r.cost, "seconds": dt, "search_se
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
+def command_seconds(world: str, planner: str, order: str) -> float | None:
+    """Wall seconds of the whole ``topocli separate`` command for one row (None if it failed)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        argv = [sys.executable, "-m", "topocli", "separate", str(MAPS / (world + ".yaml")), "--planner", planner,
+                "--cost-order", order, "--out", str(Path(tmp) / "run")]
+        t = time.perf_counter()
+        done = subprocess.run(argv, capture_output=True, text=True, cwd=ROOT)
+        return time.perf_counter() - t if done.returncode == 0 else None
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--make-maps", action="store_true", help="rewrite the generated worlds")
@@ -133,20 +146,20 @@ def main() -> None:
     subprocess.run([sys.executable, "-c", "from topocli.search.classes import warm_up; warm_up()"], cwd=ROOT,
                    check=True)
     header = ("world", "planner", "order", "status", "cost", "states per search", "search s", "total s",
-              "peak MiB", "verified", "thesis")
+              "peak MiB", "verified", "whole command s", "thesis")
     rows = []
     for world, planner, order, thesis in ROWS:
         if args.quick and planner == "joint":
             continue
         m = run_one(world, planner, order)
         if "error" in m:
-            rows.append((world, planner, order, "error", "-", m["error"][:60], "-", "-", "-", "-", thesis))
+            rows.append((world, planner, order, "error", "-", m["error"][:60], "-", "-", "-", "-", "-", thesis))
         else:
             st = m["states"]
             states = " + ".join(f"{s:,}" for s in st) if len(st) <= 2 else f"{sum(st):,} in {len(st)} class searches"
             rows.append((world, planner, order, m["status"], f"{m['cost']:.3f}" if m["cost"] else "-", states,
                          f"{m['search_seconds']:.2f}", f"{m['seconds']:.2f}", f"{m['peak_mb']:.0f}",
-                         "yes" if m["verified"] else "NO", thesis))
+                         "yes" if m["verified"] else "NO", _seconds(command_seconds(world, planner, order)), thesis))
         print(" | ".join(rows[-1]), file=sys.stderr, flush=True)
     if args.markdown:
         print("| " + " | ".join(header) + " |")
@@ -157,6 +170,10 @@ def main() -> None:
         widths = [max(len(str(x)) for x in col) for col in zip(header, *rows)]
         for r in (header, *rows):
             print("  ".join(str(x).ljust(w) for x, w in zip(r, widths)))
+
+
+def _seconds(value: float | None) -> str:
+    return "failed" if value is None else f"{value:.2f}"
 
 
 if __name__ == "__main__":

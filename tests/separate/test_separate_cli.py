@@ -33,6 +33,16 @@ def test_ok_run_writes_folder_and_json(app, tmp_path: Path, small_text: str) -> 
     assert json.loads(res.stdout[res.stdout.index("{"):])["cost"] == plan["cost"]
 
 
+def test_no_plot_writes_the_same_plan_without_the_plot(app, tmp_path: Path, small_text: str) -> None:
+    args = ("--workers", "serial", "--cost-order", "max")
+    res, out = _run(app, tmp_path / "a", small_text, *args)
+    res2, out2 = _run(app, tmp_path / "b", small_text, *args, "--no-plot")
+    assert res.exit_code == 0 and res2.exit_code == 0, res2.output
+    assert (out / "plot.png").exists() and not (out2 / "plot.png").exists()
+    assert (out / "plan.json").read_bytes() == (out2 / "plan.json").read_bytes()
+    assert json.loads((out2 / "manifest.json").read_text())["options"]["plot"] is False
+
+
 def test_sequential_and_joint_run(app, tmp_path: Path, small_text: str) -> None:
     for planner in ("sequential", "joint"):
         res, out = _run(app, tmp_path / planner, small_text, "--planner", planner, "--resolution", "2")
@@ -172,3 +182,16 @@ def test_search_processes_die_with_their_parent(tmp_path: Path, sig: str) -> Non
         for k in kids:  # never leave an orphan behind, even when the test fails
             if _alive(k):
                 os.kill(k, 9)
+
+
+def test_teams_no_plot_skips_plot_and_animation(app, tmp_path: Path) -> None:
+    world = Path(__file__).resolve().parents[2] / "maps" / "separate" / "teams_small.yaml"
+    runs = {}
+    for name, extra in (("plotted", ["--animate"]), ("plain", ["--animate", "--no-plot"])):
+        out = tmp_path / name
+        res = CliRunner().invoke(app, ["separate", str(world), "--teams", "--out", str(out), *extra])
+        assert res.exit_code == 0, res.output
+        runs[name] = out
+    assert (runs["plotted"] / "plot.png").exists() and (runs["plotted"] / "animation.gif").exists()
+    assert not (runs["plain"] / "plot.png").exists() and not (runs["plain"] / "animation.gif").exists()
+    assert (runs["plotted"] / "plan.json").read_bytes() == (runs["plain"] / "plan.json").read_bytes()

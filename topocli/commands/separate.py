@@ -15,7 +15,7 @@ import typer
 if TYPE_CHECKING:  # pydantic is imported by the commands that run, not by `--help`
     from pydantic import BaseModel
 
-from topocli.commands.common import check_count, check_positive, execute, world_inputs
+from topocli.commands.common import NO_PLOT_HELP, check_count, check_positive, execute, world_inputs
 from topocli.errors import InputError
 
 PLANNERS = ("joint", "decoupled", "sequential")
@@ -63,6 +63,7 @@ def separate(
     c_s: float = typer.Option(5.0, "--c-s", help="--simulate: cable drag across a segment, N s/m^2"),
     mu: float = typer.Option(1.07e-3, "--mu", help="--simulate: fluid viscosity for the objects' Stokes drag, "
                              "kg/(m s)"),
+    no_plot: bool = typer.Option(False, "--no-plot", help=NO_PLOT_HELP + "; no animation either"),
     out: Optional[Path] = typer.Option(None, "--out", help="write the run folder here (must be new)"),
     json_out: bool = typer.Option(False, "--json", help="also print the result on stdout"),
 ) -> None:
@@ -84,10 +85,10 @@ def separate(
         try:
             execute("separate", lambda: _teams_compute(world_file, margin, classes, max_rounds, speed, animate, simulate,
                                                        dynamics, sweep_margin),
-                    inputs=world_inputs(world_file), out=out, json_out=json_out,
+                    inputs=world_inputs(world_file), out=out, json_out=json_out, plot=not no_plot,
                     options={"teams": True, "margin": margin, "classes": classes, "max_rounds": max_rounds,
                              "speed": speed, "animate": animate, "dynamics": dynamics,
-                             "sweep_margin": sweep_margin})
+                             "sweep_margin": sweep_margin, "plot": not no_plot})
         finally:
             _restore(previous)
         return
@@ -144,9 +145,9 @@ def separate(
         return result, {"plan.png": render, **_simulation_outputs(result, world, traj, animate)}
 
     try:
-        execute("separate", compute, inputs=world_inputs(world_file), out=out, json_out=json_out,
+        execute("separate", compute, inputs=world_inputs(world_file), out=out, json_out=json_out, plot=not no_plot,
                 options={"planner": planner, "cost_order": cost_order, "enclose": enclose, "resolution": resolution,
-                         "max_states": max_states, "max_words": max_words, "workers": workers,
+                         "max_states": max_states, "max_words": max_words, "workers": workers, "plot": not no_plot,
                          **({"simulate": True, "animate": animate, **sim_values} if simulate else {})})
     finally:  # a caller that runs the command in-process (tests, notebooks) keeps its own handler
         _restore(previous)
