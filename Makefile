@@ -20,7 +20,11 @@ $(STAMP): requirements.lock pyproject.toml
 # sources, see topocli/search/kernel.py; a failed build leaves the JIT, and `make test` fails on
 # it), and topocli's bytecode (an environment may forbid writing it at run time, so every start
 # would compile the project's modules).
-$(WARM): $(STAMP) topocli/search/fast.py $(wildcard topocli/*.py topocli/*/*.py)
+# A missing AOT module (deleted, or a fresh clone) redoes this step even when the stamp is current.
+AOT_MISSING := $(if $(wildcard topocli/search/_fast_aot*.so),,aot-missing)
+.PHONY: aot-missing
+
+$(WARM): $(STAMP) topocli/search/fast.py $(wildcard topocli/*.py topocli/*/*.py) $(AOT_MISSING)
 	@echo "compiling the search kernel (numba: its JIT cache, and ahead of time) and topocli's bytecode..."
 	TOPOCLI_KERNEL=jit $(BIN)/python -m topocli.search.fast
 	-$(BIN)/python -m topocli.search.aot
