@@ -1,2 +1,3 @@
 """One renderer per result kind (used by the CLI alone): Pillow for the classes, plan-trajectory,
-separate and separate --teams plots (and the --teams animation), matplotlib for the others."""
+separate, separate --teams and separate --simulate plots (and the --teams and --simulate
+animations), matplotlib for the others (tow, explore, the batch summary)."""

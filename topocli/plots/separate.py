@@ -243,11 +243,11 @@ def _pairs_panel(img: Any, draw: Any, pn_box: tuple[float, float, int, int], res
            img.width)
 
 
-def _title(draw: Any, pn: _Panel, text: str, font: Any, width: int) -> None:
-    """``text`` centred over the panel, kept inside the image."""
+def _title(draw: Any, pn: _Panel, text: str, font: Any, width: int, y: float = 10) -> None:
+    """``text`` centred over the panel (its top at ``y``), kept inside the image."""
     half = draw.textlength(text, font=font) / 2
     x = min(max(pn.left + pn.w / 2, half + 4), width - half - 4)
-    draw.text((x, 10), text, fill="black", font=font, anchor="mt")
+    draw.text((x, y), text, fill="black", font=font, anchor="mt")
 
 
 def plot_separate(result: SeparateResult, world: World, path: Path) -> None:

@@ -242,8 +242,6 @@ def animate_teams(result: TeamsResult, world: World, path: Path, fps: int = 2) -
     fps
         Frames per second.
     """
-    from PIL import Image
-
     cv = _Canvas(world, GIF_MAP_PX)
     font, small = _font(12), _font(10)
     history = _base(cv, world, small)  # the axes, the baskets and the rounds before k
@@ -256,10 +254,31 @@ def animate_teams(result: TeamsResult, world: World, path: Path, fps: int = 2) -
         _title(draw, cv.pn, f"{result.world}: round {k} of {result.totals.rounds}", font, img.width)
         frames.append(img)
         cv.earlier(history, rounds.get(k, []))
-    # One palette for all frames, from every other pixel of each (every colour of the run is in
-    # some frame): Pillow's own per-frame quantisation was 30 ms a frame, mapping a frame to a
-    # given palette 1 ms.
-    sample = Image.fromarray(np.concatenate([np.asarray(f)[::2, ::2] for f in frames]))
+    write_gif(frames, path, fps)
+
+
+def write_gif(frames: list[Any], path: Path, fps: float, sample_every: int = 1) -> None:
+    """RGB ``frames`` as a looping GIF at ``fps``, all mapped to one palette.
+
+    Parameters
+    ----------
+    frames
+        RGB images of one size.
+    path
+        GIF file to write.
+    fps
+        Frames per second.
+    sample_every
+        The palette is made from every other pixel of every ``sample_every``-th frame (and the
+        last); 1 (every frame) when a colour may be in one frame only.
+    """
+    from PIL import Image
+
+    # One palette for all frames: Pillow's own per-frame quantisation was 30 ms a frame, mapping
+    # a frame to a given palette 1 ms (to within a few levels: Pillow looks colours up in a
+    # coarser cube).
+    picked = frames[::sample_every] + ([frames[-1]] if (len(frames) - 1) % sample_every else [])
+    sample = Image.fromarray(np.concatenate([np.asarray(f)[::2, ::2] for f in picked]))
     palette = sample.quantize(255, method=Image.Quantize.FASTOCTREE, dither=Image.Dither.NONE)
     frames = [f.quantize(palette=palette, dither=Image.Dither.NONE) for f in frames]
     frames[0].save(path, format="GIF", save_all=True, append_images=frames[1:], duration=round(1000 / fps), loop=0)
