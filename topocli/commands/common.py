@@ -199,7 +199,9 @@ def execute(
     folder is checked before any work (exit 2 if it cannot be created). Bad input
     (``InputError``) exits 2 with nothing written; otherwise the run folder is written and the
     exit code is the status's (``settle``). ``plot=False`` (``--no-plot``) or the environment
-    variable ``TOPOCLI_NO_PLOT=1`` (for every command, in pipelines) skips the renderers.
+    variable ``TOPOCLI_NO_PLOT=1`` (for every command, in pipelines) skips the pictures (PNG,
+    GIF); the data files among ``compute``'s outputs (``trajectory.npz``, explored maps) are
+    written either way.
     Ctrl-C and SIGTERM end the run with exit 130 and leave nothing behind.
     """
     from topocli import runs
@@ -212,7 +214,7 @@ def execute(
         status, code = settle(result)
         folder = runs.write_run(command, result, inputs=inputs, options=options, seed=seed,
                                 wall_time_s=wall, outcome={"status": status, "exit_code": code},
-                                plots=plots if plot and not plots_disabled() else {}, out=final)
+                                plots=plots if plot and not plots_disabled() else data_files(plots), out=final)
     except InputError as err:
         fail(err)
         return
@@ -241,6 +243,14 @@ def raised_by_interrupt(exc: BaseException) -> bool:
         seen.add(id(exc))
         exc = exc.__cause__ or exc.__context__
     return False
+
+
+PICTURE_SUFFIXES = (".png", ".gif")
+
+
+def data_files(outputs: dict[str, Callable[[Path], None]]) -> dict[str, Callable[[Path], None]]:
+    """The outputs that are not pictures (what ``--no-plot`` still writes)."""
+    return {name: write for name, write in outputs.items() if not name.endswith(PICTURE_SUFFIXES)}
 
 
 def plots_disabled() -> bool:
