@@ -18,16 +18,19 @@ $(STAMP): requirements.lock pyproject.toml
 # the search kernel compiled into numba's on-disk cache (the fallback) and ahead of time into
 # topocli/search/_fast_aot*.so (what a search loads: no numba import; keyed on the kernel's
 # sources, see topocli/search/kernel.py; a failed build leaves the JIT, and `make test` fails on
-# it), and topocli's bytecode (an environment may forbid writing it at run time, so every start
+# it), the cable-dynamics kernels into numba's cache (a process that compiles them itself
+# computes trajectories that differ from the cached kernels' by ~1e-12; topocli/dynamics/warm.py),
+# and topocli's bytecode (an environment may forbid writing it at run time, so every start
 # would compile the project's modules).
 # A missing AOT module (deleted, or a fresh clone) redoes this step even when the stamp is current.
 AOT_MISSING := $(if $(wildcard topocli/search/_fast_aot*.so),,aot-missing)
 .PHONY: aot-missing
 
 $(WARM): $(STAMP) topocli/search/fast.py $(wildcard topocli/*.py topocli/*/*.py) $(AOT_MISSING)
-	@echo "compiling the search kernel (numba: its JIT cache, and ahead of time) and topocli's bytecode..."
+	@echo "compiling the search kernel (numba: its JIT cache, and ahead of time), the dynamics kernels and topocli's bytecode..."
 	TOPOCLI_KERNEL=jit $(BIN)/python -m topocli.search.fast
 	-$(BIN)/python -m topocli.search.aot
+	$(BIN)/python -m topocli.dynamics.warm
 	$(BIN)/python -m compileall -q topocli
 	touch $(WARM)
 

@@ -47,3 +47,19 @@ def test_measured_fields_go_to_timings_json(tmp_path):
     assert "seconds" not in plan["stats"] and "worker_peak_mib" not in plan["stats"]
     assert timings["stats"]["seconds"] > 0
     assert plan["stats"]["states_expanded"] > 0  # computed figures stay in the plan
+
+
+@pytest.mark.slow
+def test_simulation_trajectory_identical_from_the_first_run_after_warming(tmp_path):
+    """With numba's cache empty, `python -m topocli.dynamics.warm` (what `make` runs) first: the
+    first simulation then writes the same trajectory.npz as the next one (a process that compiled
+    the kernels itself differed by ~1e-12)."""
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba")}
+    subprocess.run([sys.executable, "-m", "topocli.dynamics.warm"], cwd=ROOT, env=env, check=True)
+    runs = []
+    for name in ("a", "b"):
+        out = tmp_path / name
+        subprocess.run([sys.executable, "-m", "topocli", "separate", "maps/separate/fig6_17.yaml", "--simulate",
+                        "--no-plot", "--out", str(out)], cwd=ROOT, env=env, check=True, capture_output=True)
+        runs.append((out / "trajectory.npz").read_bytes())
+    assert runs[0] == runs[1]
