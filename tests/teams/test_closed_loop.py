@@ -140,3 +140,50 @@ def test_dynamics_36_objects_complete_in_the_closed_loop():
     kinds = {b.id: b.kind for b in world.baskets}
     for o in result.objects:
         assert polys[o.basket].contains(Point(o.final).buffer(0.3)) and kinds[o.basket] == o.kind
+
+
+def test_a_disk_left_outside_the_field_is_not_planned_again(monkeypatch):
+    """The (scripted) dynamics leave B2 beside the field, at (20, 3), once. No
+    workspace may reach there (on 196/8 a team whose workspace grew to such a disk pulled it on,
+    round after round, out of the world): B2 is never enclosed again and is left with why."""
+    world = _world()
+    polys = {b.id: Polygon(b.polygon) for b in world.baskets}
+    fake = _scripted({})
+
+    def strand(rec, side, ids, centres, radii, basket, **kw):
+        out = fake(rec, side, ids, centres, radii, basket, **kw)
+        if "B2" in rec.enclosed:
+            out["final"][ids.index("B2")] = (20.0, 3.0)
+        return out
+
+    monkeypatch.setattr(dynamics_check, "simulate_transport", strand)
+    result = teams_solve.solve(world, TeamsRequest(dynamics=True))
+    rounds = [r.round for t in result.teams for r in t.history if "B2" in r.enclosed]
+    assert len(rounds) == 1
+    assert result.status == "stalled" and [o.id for o in result.left] == ["B2"]
+    assert "outside the field" in result.left[0].reason and "(20.00, 3.00)" in result.left[0].reason
+    others = [o for o in result.objects if o.id != "B2"]
+    assert all(polys[o.basket].contains(Point(o.final)) for o in others)
+
+
+def test_the_deposit_leg_brings_a_bundle_beside_the_mouth_to_the_basket_middle():
+    """A team on the right (frame -y is world +x): its bundle came to rest at the mouth's upper
+    corner, next to the neighbouring basket (196/8: three reds then lay in the blue one). The
+    deposit leg moves the robots sideways too, by the bundle's offset from the basket's middle,
+    and only forward (never back towards the field)."""
+    from topocli.teams.frame import SIDES, Frame
+
+    frame = Frame(SIDES["right"])
+    basket = [(66.0, 2.3), (66.0, 13.5), (74.0, 13.5), (74.0, 2.3)]  # middle (70, 7.9)
+    robots = np.array([[66.0, 5.1], [66.0, 10.7]])
+    bundle = np.array([[67.5, 13.9], [67.9, 14.4], [68.5, 14.7]])
+    left, right = dynamics_check.deposit_paths(robots, bundle, basket, frame)
+    step = left[1] - left[0]
+    assert np.allclose(right[1] - right[0], step)
+    assert np.allclose(bundle.mean(axis=0) + step, (70.0, 7.9))
+    # a bundle deeper than the middle but to the side: sideways only
+    deep = bundle + (4.0, 0.0)
+    left, _ = dynamics_check.deposit_paths(robots, deep, basket, frame)
+    assert np.allclose(left[1] - left[0], (0.0, 7.9 - bundle[:, 1].mean()))
+    # at the middle: no leg
+    assert dynamics_check.deposit_paths(robots, np.array([[70.2, 7.8]]), basket, frame) is None

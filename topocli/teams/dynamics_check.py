@@ -147,12 +147,14 @@ def deposit_paths(robots: np.ndarray, bundle: np.ndarray, basket: list[tuple[flo
     bundle trailing the robots comes to rest there; None when it lies within ``DEPOSIT_TOL`` of
     the middle (or below it)."""
     fp = frame.to_frame(np.asarray(basket, dtype=float))
-    middle = 0.5 * (float(fp[:, 1].min()) + float(fp[:, 1].max()))
-    shift = float(frame.to_frame(np.asarray(bundle, dtype=float))[:, 1].mean()) - middle
-    if shift < DEPOSIT_TOL:
+    middle = 0.5 * (fp.min(axis=0) + fp.max(axis=0))
+    centroid = frame.to_frame(np.asarray(bundle, dtype=float)).mean(axis=0)
+    shift = float(centroid[1] - middle[1])
+    move = np.array([float(middle[0] - centroid[0]), -max(shift, 0.0)])
+    if float(np.hypot(*move)) < DEPOSIT_TOL:
         return None
-    down = -np.asarray(frame.up, dtype=float) * shift
-    return (np.vstack([robots[0], robots[0] + down]), np.vstack([robots[1], robots[1] + down]))
+    step = frame.to_world(move[None, :])[0] - frame.to_world(np.zeros((1, 2)))[0]
+    return (np.vstack([robots[0], robots[0] + step]), np.vstack([robots[1], robots[1] + step]))
 
 
 def pull_first_paths(rec: RoundRecord, side: str, reach: float) -> tuple[np.ndarray, np.ndarray]:

@@ -112,6 +112,12 @@ def _simulate(world: World, rec: RoundRecord, side: str, pos: np.ndarray, radii:
     stats.dynamics_cpu_seconds += time.process_time() - c0
 
 
+def _outside(points: np.ndarray, rect: tuple[float, float, float, float]) -> np.ndarray:
+    """Which ``points`` lie outside the box ``rect``."""
+    p = np.asarray(points, dtype=float).reshape(-1, 2)
+    return ~((p[:, 0] >= rect[0]) & (p[:, 0] <= rect[2]) & (p[:, 1] >= rect[1]) & (p[:, 1] <= rect[3]))
+
+
 def team_specs(world: World, centres: np.ndarray, radii: np.ndarray, margin: float) -> list[TeamSpec]:
     """Each team's frame (from the side of the objects' box its baskets lie beyond) and order."""
     baskets = {b.id: b for b in world.baskets}
@@ -161,6 +167,10 @@ def solve(world: World, request: TeamsRequest | None = None,
     # (closed loop); without, the objects stay where they are until carried.
     pos = centres.copy()
     lost: list[int] = []
+    # With --dynamics a transport may leave a disk outside the field (between it and the baskets,
+    # beside a basket): no workspace may reach there (a team whose workspace grew to such a disk
+    # pulled it on, round after round, out of the world on 196/8), so it is left, with why.
+    field = objects_box(centres, radii, req.margin) if n else (0.0, 0.0, 0.0, 0.0)
     idle = 0
     # A workspace narrower than this holds no disk with room for the cable on both sides.
     min_side = 2.0 * (float(radii.max()) + req.clearance + req.margin) if n else 0.0
@@ -186,8 +196,10 @@ def solve(world: World, request: TeamsRequest | None = None,
             break
         t0, c0 = time.perf_counter(), time.process_time()
         order = [(rnd - 1 + j) % len(specs) for j in range(len(specs))]
-        boxes = team_workspaces(pos[rem], radii[rem], specs, req.margin, order, min_side)
+        stranded = _outside(pos[rem], field) if req.dynamics else np.zeros(len(rem), dtype=bool)
+        boxes = team_workspaces(pos[rem[~stranded]], radii[rem[~stranded]], specs, req.margin, order, min_side)
         own = owners(pos[rem], boxes)
+        own[stranded] = -1
         last_owner[:] = -1
         last_owner[rem] = own
         plans: list = []
@@ -280,6 +292,9 @@ def solve(world: World, request: TeamsRequest | None = None,
             why = f"the round budget ({req.max_rounds}, --max-rounds) ran out"
         elif i in lost:
             why = "a simulated transport pushed it out of the world's workspace"
+        elif req.dynamics and _outside(pos[i:i + 1], field)[0]:
+            why = (f"a simulated transport left it at ({pos[i, 0]:.2f}, {pos[i, 1]:.2f}), outside the field (the "
+                   "objects' first box grown by --margin) and in no basket, where no team's workspace reaches")
         elif stop_reason == "idle":
             why = f"the simulated transports of {IDLE_ROUNDS} rounds in a row brought no object into a basket"
         elif last_owner[i] < 0:
