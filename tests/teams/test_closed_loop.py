@@ -167,23 +167,44 @@ def test_a_disk_left_outside_the_field_is_not_planned_again(monkeypatch):
 
 
 def test_the_deposit_leg_brings_a_bundle_beside_the_mouth_to_the_basket_middle():
-    """A team on the right (frame -y is world +x): its bundle came to rest at the mouth's upper
+    """A team on the right (frame -y is world +x): its bundle came to rest near the mouth's upper
     corner, next to the neighbouring basket (196/8: three reds then lay in the blue one). The
     deposit leg moves the robots sideways too, by the bundle's offset from the basket's middle,
-    and only forward (never back towards the field)."""
+    but no robot beyond the basket's side (the loop would shove its disks out), and only forward
+    (never back towards the field)."""
     from topocli.teams.frame import SIDES, Frame
 
     frame = Frame(SIDES["right"])
     basket = [(66.0, 2.3), (66.0, 13.5), (74.0, 13.5), (74.0, 2.3)]  # middle (70, 7.9)
-    robots = np.array([[66.0, 5.1], [66.0, 10.7]])
-    bundle = np.array([[67.5, 13.9], [67.9, 14.4], [68.5, 14.7]])
+    robots = np.array([[66.0, 7.4], [66.0, 8.4]])
+    bundle = np.array([[67.5, 11.5], [67.9, 12.0], [68.5, 12.2]])
     left, right = dynamics_check.deposit_paths(robots, bundle, basket, frame)
     step = left[1] - left[0]
     assert np.allclose(right[1] - right[0], step)
     assert np.allclose(bundle.mean(axis=0) + step, (70.0, 7.9))
+    # further to the side: the robots go sideways only as far as the basket's side
+    left, right = dynamics_check.deposit_paths(robots, bundle + (0.0, 2.5), basket, frame)
+    assert np.isclose(left[1][1], 2.3) and np.isclose(right[1][1], 3.3)
     # a bundle deeper than the middle but to the side: sideways only
-    deep = bundle + (4.0, 0.0)
-    left, _ = dynamics_check.deposit_paths(robots, deep, basket, frame)
+    left, _ = dynamics_check.deposit_paths(robots, bundle + (4.0, 0.0), basket, frame)
     assert np.allclose(left[1] - left[0], (0.0, 7.9 - bundle[:, 1].mean()))
     # at the middle: no leg
     assert dynamics_check.deposit_paths(robots, np.array([[70.2, 7.8]]), basket, frame) is None
+
+
+def test_the_robots_reach_the_mouth_narrower_than_it_is_wide():
+    """The robots end the approach symmetric about the mouth's middle, MOUTH_SHARE of its width
+    apart (room for the deposit leg's sideways move), or 0.8 of the cable if that is less."""
+    from topocli.teams.models import RoundRecord
+
+    rec = RoundRecord(round=1, workspace=(0.0, 0.0, 10.0, 10.0), window=None, colour="red", basket="red_bin",
+                      enclosed=["R1"], cost_left=1.0, cost_right=1.0, delta=1.0, efficiency=1.0,
+                      left_path=[(4.0, 0.0)], right_path=[(6.0, 0.0)],
+                      cable=[(4.0, 0.0), (-10.0, 8.0), (20.0, 8.0), (6.0, 0.0)],  # 62 m, 0.8 of it > 6 m
+                      transit=[[(4.0, -1.0), (4.0, 0.0)], [(6.0, -1.0), (6.0, 0.0)]],
+                      transport=[[(4.0, 0.0), (4.0, 0.0), (-4.0, -7.0)], [(6.0, 0.0), (6.0, 0.0), (2.0, -7.0)]],
+                      path_length=1.0, time=1.0)
+    left, right = dynamics_check.pull_first_paths(rec, "bottom", 0.3)  # mouth (-4, -7) to (2, -7)
+    share = dynamics_check.MOUTH_SHARE
+    assert share < 1.0
+    assert np.allclose(left[-1], (-1.0 - 3.0 * share, -7.0)) and np.allclose(right[-1], (-1.0 + 3.0 * share, -7.0))

@@ -31,8 +31,9 @@ GROW = 2.0
 #: A disk the simulation displaced by more than this (m) counts as moved (``others_moved``).
 MOVED = 0.1
 #: Deposit legs at most, and how close (m) to the basket's middle the carried bundle's centroid
-#: must come (the bundle trails the robots by a distance that grows a little while they move).
-DEPOSIT_LEGS = 3
+#: must come (the bundle trails the robots by a distance that grows a little while they move; the
+#: sideways moves are clipped at the basket's sides, so a bundle far to the side needs several).
+DEPOSIT_LEGS = 6
 DEPOSIT_TOL = 0.5
 #: The disks' drag: ``mu`` of the Stokes law c_j = 3 pi mu R_j (eq. 6.5.12), an effective value for
 #: a floating object (c = 2.0 N s/m at R = 0.3 m: a 1.4 kg disk stops within about 0.7 s). With
@@ -41,6 +42,13 @@ DEPOSIT_TOL = 0.5
 #: through the loop's open side (of the first 8 transports of the 100/4 scene, 3 brought all their
 #: disks into the basket; measured).
 FLOATING_MU = 0.7
+#: How far apart the robots reach the basket's mouth, as a share of its width (symmetric about its
+#: middle; 0.8 of the taut cable if that is less): the room the deposit legs need to move the bundle
+#: sideways with no robot passing the basket's side. Measured (benchmarks/teams.py --dynamics-all):
+#: at 1.0 a bundle dragged in from far to the side stayed at the mouth's far corner (196/8: reds in
+#: the neighbouring blue basket); at 0.2 the loop trailed so far behind that 5 of 100 (100/4) ended
+#: beside their baskets.
+MOUTH_SHARE = 0.6
 
 
 def simulate_transport(rec: RoundRecord, side: str, ids: list[str], centres: np.ndarray, radii: np.ndarray,
@@ -144,13 +152,18 @@ def deposit_paths(robots: np.ndarray, bundle: np.ndarray, basket: list[tuple[flo
                   frame: Frame) -> tuple[np.ndarray, np.ndarray] | None:
     """A deposit leg (world): both robots from ``robots`` straight on (the team's frame -y) by
     as much as the carried ``bundle``'s centroid lies above the basket's middle, so that the
-    bundle trailing the robots comes to rest there; None when it lies within ``DEPOSIT_TOL`` of
-    the middle (or below it)."""
+    bundle trailing the robots comes to rest there, and sideways by its offset from the middle,
+    as far as no robot passes the basket's side; None when the move is under ``DEPOSIT_TOL``."""
     fp = frame.to_frame(np.asarray(basket, dtype=float))
     middle = 0.5 * (fp.min(axis=0) + fp.max(axis=0))
     centroid = frame.to_frame(np.asarray(bundle, dtype=float)).mean(axis=0)
     shift = float(centroid[1] - middle[1])
-    move = np.array([float(middle[0] - centroid[0]), -max(shift, 0.0)])
+    # Sideways by the bundle's offset, but never so far that a robot leaves the basket's side
+    # span: beyond it the loop shoves the disks already in the basket out of its open side.
+    side = frame.to_frame(np.asarray(robots, dtype=float))[:, 0]
+    lo, hi = float(fp[:, 0].min() - side.min()), float(fp[:, 0].max() - side.max())
+    lateral = float(np.clip(middle[0] - centroid[0], min(lo, 0.0), max(hi, 0.0)))
+    move = np.array([lateral, -max(shift, 0.0)])
     if float(np.hypot(*move)) < DEPOSIT_TOL:
         return None
     step = frame.to_world(move[None, :])[0] - frame.to_world(np.zeros((1, 2)))[0]
@@ -168,10 +181,10 @@ def pull_first_paths(rec: RoundRecord, side: str, reach: float) -> tuple[np.ndar
     disks). The kinematic model (and verify's pull sweep) translates the loop down out of the
     workspace first; these paths do that. ``reach`` is the largest enclosed radius.
 
-    The simulated cable is the taut one (``rec.cable``'s length): when that is shorter than the
-    mouth is wide (a loop around one disk near the base edge), the robots cannot stand on both
-    mouth corners, so they end on the mouth's top edge, symmetric about its middle, 0.8 cable
-    lengths apart."""
+    The robots end on the mouth's top edge, symmetric about its middle, ``MOUTH_SHARE`` of its
+    width apart, or 0.8 of the simulated (taut, ``rec.cable``'s) cable if that is less (a loop
+    around one disk near the base edge): the deposit legs then have room to move the bundle
+    sideways."""
     frame = Frame(SIDES[side])
     up = np.asarray(UP[side], dtype=float)
     base = frame.rect_to_frame(rec.workspace)[1]
@@ -179,9 +192,10 @@ def pull_first_paths(rec: RoundRecord, side: str, reach: float) -> tuple[np.ndar
     ends = np.array([np.asarray(p, dtype=float)[-1] for p in rec.transport])
     span = float(np.hypot(*(ends[1] - ends[0])))
     length = float(np.hypot(*np.diff(np.asarray(rec.cable, dtype=float), axis=0).T).sum())
-    if span > 0.8 * length:
+    width = min(0.8 * length, MOUTH_SHARE * span)
+    if span > width:
         mid = ends.mean(axis=0)
-        ends = mid + (ends - mid) * (0.8 * length / span)
+        ends = mid + (ends - mid) * (width / span)
     # The last stretch to the mouth runs straight in (frame -y), up to half the cable long: the
     # bundle trails the robots along their way, and one dragged in at a slant from a window far
     # to the side came to rest beside the basket (196/8).
