@@ -142,10 +142,11 @@ def test_dynamics_36_objects_complete_in_the_closed_loop():
         assert polys[o.basket].contains(Point(o.final).buffer(0.3)) and kinds[o.basket] == o.kind
 
 
-def test_a_disk_left_outside_the_field_is_not_planned_again(monkeypatch):
-    """The (scripted) dynamics leave B2 beside the field, at (20, 3), once. No
-    workspace may reach there (on 196/8 a team whose workspace grew to such a disk pulled it on,
-    round after round, out of the world): B2 is never enclosed again and is left with why."""
+def test_a_disk_left_outside_the_field_twice_is_not_planned_again(monkeypatch):
+    """The (scripted) dynamics leave B2 beside the field, at (20, 3), every time it is enclosed.
+    It is planned once more (a workspace may reach it), but after STRAND_AFTER such transports no
+    workspace reaches it (on 196/8 a team whose workspace grew to such a disk beside its basket
+    pulled it on, round after round, out of the world): it is left, with why."""
     world = _world()
     polys = {b.id: Polygon(b.polygon) for b in world.baskets}
     fake = _scripted({})
@@ -159,9 +160,10 @@ def test_a_disk_left_outside_the_field_is_not_planned_again(monkeypatch):
     monkeypatch.setattr(dynamics_check, "simulate_transport", strand)
     result = teams_solve.solve(world, TeamsRequest(dynamics=True))
     rounds = [r.round for t in result.teams for r in t.history if "B2" in r.enclosed]
-    assert len(rounds) == 1
+    assert len(rounds) == teams_solve.STRAND_AFTER == 2
     assert result.status == "stalled" and [o.id for o in result.left] == ["B2"]
-    assert "outside the field" in result.left[0].reason and "(20.00, 3.00)" in result.left[0].reason
+    assert "2 simulated transports left it outside the field" in result.left[0].reason
+    assert "(20.00, 3.00)" in result.left[0].reason
     others = [o for o in result.objects if o.id != "B2"]
     assert all(polys[o.basket].contains(Point(o.final)) for o in others)
 

@@ -31,6 +31,9 @@ WINDOW_TARGETS = 4
 #: With --dynamics: rounds in a row whose simulated transports bring nothing into a basket after
 #: which the run stops (status stalled; a transport the dynamics cannot carry would repeat).
 IDLE_ROUNDS = 3
+#: With --dynamics: transports that left a disk they enclosed outside the field and in no basket
+#: after which no workspace reaches it (it is left; see ``solve``).
+STRAND_AFTER = 2
 
 
 def _pts(a: np.ndarray) -> list[tuple[float, float]]:
@@ -167,10 +170,13 @@ def solve(world: World, request: TeamsRequest | None = None,
     # (closed loop); without, the objects stay where they are until carried.
     pos = centres.copy()
     lost: list[int] = []
-    # With --dynamics a transport may leave a disk outside the field (between it and the baskets,
-    # beside a basket): no workspace may reach there (a team whose workspace grew to such a disk
-    # pulled it on, round after round, out of the world on 196/8), so it is left, with why.
+    # With --dynamics a transport may leave a disk it enclosed outside the field (between it and the
+    # baskets, beside a basket). Such a disk is planned again, but once STRAND_AFTER transports
+    # have left it outside, no workspace reaches it any more (a team whose workspace grew to such
+    # a disk beside its basket pulled it on, round after round, out of the world on 196/8), and it
+    # is left, with why.
     field = objects_box(centres, radii, req.margin) if n else (0.0, 0.0, 0.0, 0.0)
+    outside_after = np.zeros(n, dtype=int)
     idle = 0
     # A workspace narrower than this holds no disk with room for the cable on both sides.
     min_side = 2.0 * (float(radii.max()) + req.clearance + req.margin) if n else 0.0
@@ -196,7 +202,7 @@ def solve(world: World, request: TeamsRequest | None = None,
             break
         t0, c0 = time.perf_counter(), time.process_time()
         order = [(rnd - 1 + j) % len(specs) for j in range(len(specs))]
-        stranded = _outside(pos[rem], field) if req.dynamics else np.zeros(len(rem), dtype=bool)
+        stranded = _outside(pos[rem], field) & (outside_after[rem] >= STRAND_AFTER)
         boxes = team_workspaces(pos[rem[~stranded]], radii[rem[~stranded]], specs, req.margin, order, min_side)
         own = owners(pos[rem], boxes)
         own[stranded] = -1
@@ -277,6 +283,9 @@ def solve(world: World, request: TeamsRequest | None = None,
                           where, lost, req, stats)
                 for bid in used:
                     used[bid] = sum(w == bid for w in where)
+                for i in objs:
+                    if where[i] is None and _outside(pos[i:i + 1], field)[0]:
+                        outside_after[i] += 1
                 moved_in += sum(w is not None for w in where) - before
         sim_time += longest
         if req.dynamics:
@@ -292,9 +301,10 @@ def solve(world: World, request: TeamsRequest | None = None,
             why = f"the round budget ({req.max_rounds}, --max-rounds) ran out"
         elif i in lost:
             why = "a simulated transport pushed it out of the world's workspace"
-        elif req.dynamics and _outside(pos[i:i + 1], field)[0]:
-            why = (f"a simulated transport left it at ({pos[i, 0]:.2f}, {pos[i, 1]:.2f}), outside the field (the "
-                   "objects' first box grown by --margin) and in no basket, where no team's workspace reaches")
+        elif outside_after[i] >= STRAND_AFTER and _outside(pos[i:i + 1], field)[0]:
+            why = (f"{outside_after[i]} simulated transports left it outside the field (the objects' first box "
+                   f"grown by --margin) and in no basket, last at ({pos[i, 0]:.2f}, {pos[i, 1]:.2f}), where no "
+                   "team's workspace reaches any more")
         elif stop_reason == "idle":
             why = f"the simulated transports of {IDLE_ROUNDS} rounds in a row brought no object into a basket"
         elif last_owner[i] < 0:
