@@ -22,7 +22,7 @@ from topocli.dynamics.model import Scene, chain_from_polyline, pack_state
 from topocli.dynamics.simulator import Simulator
 from topocli.teams.frame import SIDES, Frame
 from topocli.teams.models import RoundRecord, TeamOutcome
-from topocli.teams.transport import pull_depth
+from topocli.teams.transport import PULL_MARGIN, pull_depth
 from topocli.teams.verify import UP
 from topocli.world.model import World
 
@@ -49,6 +49,9 @@ FLOATING_MU = 0.7
 #: the neighbouring blue basket); at 0.2 the loop trailed so far behind that 5 of 100 (100/4) ended
 #: beside their baskets.
 MOUTH_SHARE = 0.6
+#: How far (m) short of the basket's mouth line (its top in the team's frame) the straight pull
+#: out of the workspace stops at most (``pull_first_paths``).
+LANE_CLEAR = 1.0
 
 
 def simulate_transport(rec: RoundRecord, side: str, ids: list[str], centres: np.ndarray, radii: np.ndarray,
@@ -103,10 +106,18 @@ def simulate_transport(rec: RoundRecord, side: str, ids: list[str], centres: np.
     frames = [out.trajectory.arrays()]
     enclosed_now = [k for k, oid in enumerate(sim_ids) if oid in rec.enclosed]
     for _ in range(DEPOSIT_LEGS):
-        carried = [k for k in enclosed_now if frame.to_frame(scene.objects(out.q)[k])[1] < base]
-        if not finished or not carried:
+        now = scene.objects(out.q)
+        carried = [k for k in enclosed_now if frame.to_frame(now[k])[1] < base]
+        # Disks still in the workspace but in the loop (the robots converged on the mouth, which
+        # deepens it): the robots pull on straight until those have left it too.
+        lagging = [k for k in enclosed_now if k not in carried and in_loop(sim.joints(), now[k])]
+        if not finished or not (carried or lagging):
             break
-        leg = deposit_paths(sim.robots(), scene.objects(out.q)[carried], basket, frame)
+        if lagging:
+            top = float(frame.to_frame(now[lagging])[:, 1].max())
+            leg = straight_on(sim.robots(), frame, top - (base - reach - PULL_MARGIN))
+        else:
+            leg = deposit_paths(sim.robots(), now[carried], basket, frame)
         if leg is None:
             break
         legs.append(leg)
@@ -146,6 +157,24 @@ def simulate_round(world: World, teams: list[TeamOutcome], team: str, rnd: int, 
     basket = next(b.polygon for b in world.baskets if b.id == rec.basket)
     return simulate_transport(rec, side, [ob.id for ob in obs], np.array([ob.center for ob in obs], dtype=float),
                               np.array([ob.radius for ob in obs], dtype=float), basket, **options)
+
+
+def in_loop(joints: np.ndarray, point: np.ndarray) -> bool:
+    """Whether ``point`` lies inside the cable ``joints`` closed by the segment between its ends
+    (the robots): even-odd rule."""
+    a = np.asarray(joints, dtype=float)
+    b = np.roll(a, -1, axis=0)
+    x, y = float(point[0]), float(point[1])
+    cross = (a[:, 1] > y) != (b[:, 1] > y)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        xs = a[:, 0] + (y - a[:, 1]) * (b[:, 0] - a[:, 0]) / (b[:, 1] - a[:, 1])
+    return bool(np.count_nonzero(cross & (xs > x)) % 2)
+
+
+def straight_on(robots: np.ndarray, frame: Frame, distance: float) -> tuple[np.ndarray, np.ndarray]:
+    """Both robots from ``robots`` (world) straight on, the team's frame -y, by ``distance`` m."""
+    step = frame.to_world(np.array([[0.0, -max(distance, DEPOSIT_TOL)]]))[0] - frame.to_world(np.zeros((1, 2)))[0]
+    return (np.vstack([robots[0], robots[0] + step]), np.vstack([robots[1], robots[1] + step]))
 
 
 def deposit_paths(robots: np.ndarray, bundle: np.ndarray, basket: list[tuple[float, float]],
@@ -196,15 +225,22 @@ def pull_first_paths(rec: RoundRecord, side: str, reach: float) -> tuple[np.ndar
     if span > width:
         mid = ends.mean(axis=0)
         ends = mid + (ends - mid) * (width / span)
+    # The straight pull stops LANE_CLEAR short of the mouth's line: a tall loop (196/8: 53 of 126
+    # transports) would take the robots past it, beside or through the baskets, and back to the
+    # mouth, and the cable swept the disks already in them out of the mouth. What is left of the
+    # pull the robots go on straight into the basket from the mouth.
+    m_top = float(frame.to_frame(ends)[:, 1].max())
+    start_y = float(frame.to_frame(np.asarray(rec.transport[0], dtype=float)[0])[1])
+    first = min(drop, max(start_y - (m_top + LANE_CLEAR), 0.0))
+    rest = drop - first
     # The last stretch to the mouth runs straight in (frame -y), up to half the cable long: the
     # bundle trails the robots along their way, and one dragged in at a slant from a window far
     # to the side came to rest beside the basket (196/8).
-    m_top = float(frame.to_frame(ends)[:, 1].max())
-    pulled = float(frame.to_frame(np.asarray(rec.transport[0], dtype=float)[0])[1]) - drop
-    approach = min(max(pulled - m_top, 0.0), 0.5 * length)
+    approach = min(max(start_y - first - m_top, 0.0), 0.5 * length)
     out = []
     for p, end in zip(rec.transport, ends):
         p = np.asarray(p, dtype=float)
         lead = [end[None, :] + up * approach] if approach > 0 else []
-        out.append(np.vstack([p[:1], p[:1] - up * drop, p[2:-1], *lead, end[None, :]]))
+        on = [end[None, :] - up * rest] if rest > 0 else []
+        out.append(np.vstack([p[:1], p[:1] - up * first, p[2:-1], *lead, end[None, :], *on]))
     return out[0], out[1]
