@@ -52,6 +52,11 @@ MOUTH_SHARE = 0.6
 #: How far (m) short of the basket's mouth line (its top in the team's frame) the straight pull
 #: out of the workspace stops at most (``pull_first_paths``).
 LANE_CLEAR = 1.0
+#: Room (m) a deposit leaves between the bundle and the disks already in the basket before it.
+HELD_GAP = 0.3
+#: A deposit stops the bundle in front of the held disks in its way when those lie within this
+#: (m) of the basket's far side (``deposit_paths``).
+PUSH_ROOM = 1.0
 
 
 def simulate_transport(rec: RoundRecord, side: str, ids: list[str], centres: np.ndarray, radii: np.ndarray,
@@ -117,7 +122,8 @@ def simulate_transport(rec: RoundRecord, side: str, ids: list[str], centres: np.
             top = float(frame.to_frame(now[lagging])[:, 1].max())
             leg = straight_on(sim.robots(), frame, top - (base - reach - PULL_MARGIN))
         else:
-            leg = deposit_paths(sim.robots(), now[carried], basket, frame)
+            held = [k for k in range(len(sim_ids)) if k not in enclosed_now and poly.contains(Point(now[k]))]
+            leg = deposit_paths(sim.robots(), now[carried], basket, frame, now[held], r0[carried], r0[held])
         if leg is None:
             break
         legs.append(leg)
@@ -177,23 +183,53 @@ def straight_on(robots: np.ndarray, frame: Frame, distance: float) -> tuple[np.n
     return (np.vstack([robots[0], robots[0] + step]), np.vstack([robots[1], robots[1] + step]))
 
 
-def deposit_paths(robots: np.ndarray, bundle: np.ndarray, basket: list[tuple[float, float]],
-                  frame: Frame) -> tuple[np.ndarray, np.ndarray] | None:
+def deposit_paths(robots: np.ndarray, bundle: np.ndarray, basket: list[tuple[float, float]], frame: Frame,
+                  held: np.ndarray | None = None, bundle_radii: np.ndarray | None = None,
+                  held_radii: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray] | None:
     """A deposit leg (world): both robots from ``robots`` straight on (the team's frame -y) by
-    as much as the carried ``bundle``'s centroid lies above the basket's middle, so that the
-    bundle trailing the robots comes to rest there, and sideways by its offset from the middle,
-    as far as no robot passes the basket's side; None when the move is under ``DEPOSIT_TOL``."""
+    as much as the carried ``bundle``'s centroid lies above its target, so that the bundle
+    trailing the robots comes to rest there, and sideways by its offset from the basket's middle,
+    as far as no robot passes the basket's side; None when the move is under ``DEPOSIT_TOL``.
+
+    The target is the basket's middle, or, when disks already ``held`` in the basket lie in the
+    bundle's way (sideways within reach of it), just in front of the nearest of them (towards the
+    mouth): a bundle driven to the middle each time pushed those before it deeper, round after
+    round, until one lay across the far side (196/8, seed 2). Radii default to 0."""
     fp = frame.to_frame(np.asarray(basket, dtype=float))
     middle = 0.5 * (fp.min(axis=0) + fp.max(axis=0))
-    centroid = frame.to_frame(np.asarray(bundle, dtype=float)).mean(axis=0)
-    shift = float(centroid[1] - middle[1])
+    fb = frame.to_frame(np.asarray(bundle, dtype=float).reshape(-1, 2))
+    rb = np.zeros(len(fb)) if bundle_radii is None else np.asarray(bundle_radii, dtype=float)
+    centroid = fb.mean(axis=0)
     # Sideways by the bundle's offset, but never so far that a robot leaves the basket's side
     # span: beyond it the loop shoves the disks already in the basket out of its open side.
     side = frame.to_frame(np.asarray(robots, dtype=float))[:, 0]
     lo, hi = float(fp[:, 0].min() - side.min()), float(fp[:, 0].max() - side.max())
-    lateral = float(np.clip(middle[0] - centroid[0], min(lo, 0.0), max(hi, 0.0)))
+    target = float(middle[1])
+    fh = np.zeros((0, 2)) if held is None else frame.to_frame(np.asarray(held, dtype=float).reshape(-1, 2))
+    rh = np.zeros(len(fh)) if held_radii is None else np.asarray(held_radii, dtype=float)
+    # Nor so far that a robot runs into the held disks lying between the two: it shoved them
+    # deeper, out of the basket's far side (196/8, seed 2).
+    between = (fh[:, 0] > side.min()) & (fh[:, 0] < side.max())
+    if between.any():
+        lo = max(lo, float((fh[between, 0] + rh[between]).max()) + HELD_GAP - side.max())
+        hi = min(hi, float((fh[between, 0] - rh[between]).min()) - HELD_GAP - side.min())
+    lateral = float(np.clip(middle[0] - centroid[0], min(lo, 0.0), max(hi, 0.0))) if lo <= hi else 0.0
+    if len(fh):
+        x = centroid[0] + lateral
+        half_width = float((np.abs(fb[:, 0] - centroid[0]) + rb).max())
+        below = float((centroid[1] - fb[:, 1] + rb).max())  # the bundle's reach towards the far side
+        way = np.abs(fh[:, 0] - x) < half_width + rh + HELD_GAP
+        # Only when those lie within PUSH_ROOM of the far side: a bundle may push the disks at
+        # the middle a little deeper, and the basket fills from there towards the mouth.
+        if way.any() and float((fh[way, 1] - rh[way]).min()) - float(fp[:, 1].min()) < PUSH_ROOM:
+            front = float((fh[way, 1] + rh[way]).max())
+            above = float((fb[:, 1] + rb - centroid[1]).max())  # the bundle's reach towards the mouth
+            target = max(min(front + HELD_GAP + below, float(fp[:, 1].max()) - above - HELD_GAP), target)
+    shift = float(centroid[1] - target)
     move = np.array([lateral, -max(shift, 0.0)])
-    if float(np.hypot(*move)) < DEPOSIT_TOL:
+    # A disk of the bundle still across the mouth's line is taken in, however short the move.
+    across = float((fb[:, 1] + rb).max()) > float(fp[:, 1].max()) - 1e-9
+    if float(np.hypot(*move)) < DEPOSIT_TOL and not (across and shift > 0.0):
         return None
     step = frame.to_world(move[None, :])[0] - frame.to_world(np.zeros((1, 2)))[0]
     return (np.vstack([robots[0], robots[0] + step]), np.vstack([robots[1], robots[1] + step]))
