@@ -209,4 +209,82 @@ def test_the_robots_reach_the_mouth_narrower_than_it_is_wide():
     left, right = dynamics_check.pull_first_paths(rec, "bottom", 0.3)  # mouth (-4, -7) to (2, -7)
     share = dynamics_check.MOUTH_SHARE
     assert share < 1.0
-    assert np.allclose(left[-1], (-1.0 - 3.0 * share, -7.0)) and np.allclose(right[-1], (-1.0 + 3.0 * share, -7.0))
+    # the mouth point, then (the pull is 9.3 m, 6 of it before the mouth) straight on
+    assert np.allclose(left[-2], (-1.0 - 3.0 * share, -7.0)) and np.allclose(right[-2], (-1.0 + 3.0 * share, -7.0))
+    assert np.allclose(left[-1], left[-2] - (0.0, 3.3)) and np.allclose(right[-1], right[-2] - (0.0, 3.3))
+
+
+def _record(cable, transport, workspace=(0.0, 0.0, 10.0, 10.0)):
+    from topocli.teams.models import RoundRecord
+
+    return RoundRecord(round=1, workspace=workspace, window=None, colour="red", basket="red_bin", enclosed=["R1"],
+                       cost_left=1.0, cost_right=1.0, delta=1.0, efficiency=1.0, left_path=[cable[0]],
+                       right_path=[cable[-1]], cable=cable, transit=[[cable[0]], [cable[-1]]], transport=transport,
+                       path_length=1.0, time=1.0)
+
+
+def test_the_pull_never_takes_the_robots_past_the_mouth_line_and_back():
+    """A tall loop (its top 9 m above the base edge, the mouth 5 m below it): the straight pull
+    (10.3 m) would take the robots 5.3 m past the mouth's line, beside the basket, and back up to
+    the mouth (196/8: the cable then swept the disks already in the baskets out of their mouths).
+    The robots stop LANE_CLEAR short of the line, go to the mouth and on straight in: along both
+    paths the frame y (here world y) never rises, and nowhere beyond the line but inside the
+    mouth's span. A short loop keeps its whole straight pull before the mouth."""
+    tall = _record([(0.0, 0.0), (3.0, 9.0), (7.0, 9.0), (10.0, 0.0)],
+                   [[(0.0, 0.0), (0.0, 0.0), (3.0, -5.0)], [(10.0, 0.0), (10.0, 0.0), (7.0, -5.0)]])
+    for path in dynamics_check.pull_first_paths(tall, "bottom", 0.3):
+        assert (np.diff(path[:, 1]) <= 1e-9).all()
+        beyond = path[path[:, 1] < -5.0 - 1e-9]
+        assert len(beyond) and ((beyond[:, 0] >= 3.0) & (beyond[:, 0] <= 7.0)).all()
+        assert np.isclose(path[1, 1], -5.0 + dynamics_check.LANE_CLEAR)
+        assert np.isclose(path[-1, 1], -5.0 - (10.3 - 4.0))  # what is left of the pull, from the mouth on
+    short = _record([(0.0, 0.0), (5.0, 1.0), (10.0, 0.0)],
+                    [[(0.0, 0.0), (0.0, 0.0), (3.0, -5.0)], [(10.0, 0.0), (10.0, 0.0), (7.0, -5.0)]])
+    left, _ = dynamics_check.pull_first_paths(short, "bottom", 0.3)
+    assert np.isclose(left[1, 1], -2.3) and (left[:, 1] >= -5.0 - 1e-9).all()
+
+
+def test_a_deposit_does_not_push_the_held_disks_out_of_the_far_side():
+    """Bottom team (frame = world), basket x 0..8, y -18..-10 (mouth at y = -10, middle (4, -14)).
+    Held disks lying near the far side in the bundle's way: the bundle stops in front of them
+    (196/8 seed 2: bundles driven to the middle each time pushed one across the far side). Held
+    disks at the middle, with room behind them: the bundle goes to the middle. No robot's sideways
+    move runs into held disks between the robots, and a bundle disk still across the mouth's line
+    is taken in however short the move."""
+    from topocli.teams.frame import SIDES, Frame
+
+    frame = Frame(SIDES["bottom"])
+    basket = [(0.0, -18.0), (8.0, -18.0), (8.0, -10.0), (0.0, -10.0)]
+    robots = np.array([[2.0, -11.0], [6.0, -11.0]])
+    bundle, rb = np.array([[4.0, -9.0], [4.6, -9.0]]), np.array([0.3, 0.3])
+    gap = dynamics_check.HELD_GAP
+    deep = np.array([[4.0, -17.4 + 0.6 * k] for k in range(7)])  # from 0.3 m off the far side to y = -13.5
+    left, right = dynamics_check.deposit_paths(robots, bundle, basket, frame, deep, rb, np.full(7, 0.3))
+    step = left[1] - left[0]
+    assert np.allclose(step, (-0.3, (-13.8 + 0.3 + gap + 0.3) + 9.0))  # its lowest point gap above the held
+    assert np.allclose(right[1] - right[0], step)
+    # the same pile but no deeper than the middle: the bundle goes to the middle
+    left, _ = dynamics_check.deposit_paths(robots, bundle, basket, frame, deep[:2], rb, rb)
+    assert np.allclose(left[1] - left[0], (-0.3, -5.0))
+    middle = np.array([[4.0, -14.5]])  # 3.2 m of room behind it: pushed a little, the bundle to the middle
+    left, _ = dynamics_check.deposit_paths(robots, bundle, basket, frame, middle, rb, rb[:1])
+    assert np.allclose(left[1] - left[0], (-0.3, -5.0))
+    # the bundle far to the right: unclipped, the left robot would run into the held disk at x 3
+    side = dynamics_check.deposit_paths(robots, bundle + (3.0, -5.0), basket, frame, np.array([[4.5, -16.0]]), rb,
+                                        rb[:1])
+    assert side is not None and np.isclose(side[1][1][0], 4.5 + 0.3 + gap)
+    unclipped = dynamics_check.deposit_paths(robots, bundle + (3.0, -5.0), basket, frame)
+    assert unclipped is not None and np.isclose(unclipped[1][1][0], 4.0)  # the basket's side clip alone
+    # across the mouth's line, 0.4 m above its target (-10.6): a leg all the same
+    across = np.array([[4.0, -10.2]])
+    held = np.array([[4.0, -17.0 + 0.4 * k] for k in range(15)])
+    leg = dynamics_check.deposit_paths(robots, across, basket, frame, held, rb[:1], np.full(15, 0.3))
+    assert leg is not None and leg[0][1][1] < leg[0][0][1]
+    assert dynamics_check.deposit_paths(robots, across - (0.0, 0.2), basket, frame, held, rb[:1], np.full(15, 0.3)) is None
+
+
+def test_in_loop():
+    joints = np.array([[0.0, 0.0], [0.0, 4.0], [2.0, 6.0], [4.0, 4.0], [4.0, 0.0]])
+    assert dynamics_check.in_loop(joints, np.array([2.0, 3.0]))
+    assert not dynamics_check.in_loop(joints, np.array([5.0, 3.0]))
+    assert not dynamics_check.in_loop(joints, np.array([2.0, -1.0]))

@@ -316,8 +316,10 @@ def test_dynamics_pull_the_whole_loop_below_the_base_edge_first():
     """g_l, g_r lie on the base edge: the paths the dynamics follow first pull both ends straight
     down until the loop's top (the cable's highest point in the team's frame) is below that edge by
     more than the disks' radius, as the kinematic model and verify's pull sweep assume, then go to
-    the planned mouth corners."""
-    from topocli.teams.dynamics_check import pull_first_paths
+    the planned mouth corners; a pull that would take them past the mouth's line stops
+    LANE_CLEAR short of it and the rest of it runs straight on from the mouth. The robots never
+    head back towards the field."""
+    from topocli.teams.dynamics_check import LANE_CLEAR, pull_first_paths
     from topocli.teams.scenes import teams_scene
 
     world = World.model_validate(teams_scene(36, 4, 1, radius=0.3))
@@ -330,13 +332,20 @@ def test_dynamics_pull_the_whole_loop_below_the_base_edge_first():
             corners = LineString([rec.transport[0][-1], rec.transport[1][-1]])
             length = LineString(rec.cable).length
             paths = pull_first_paths(rec, team.side, 0.3)
+            m_top = frame.to_frame(np.asarray([rec.transport[0][-1]]))[0, 1]
+            at_mouth = []
             for path, planned in zip(paths, rec.transport):
                 p = frame.to_frame(path)
                 assert abs(p[1, 0] - p[0, 0]) < 1e-6  # straight down (frame -y)
-                assert top - (p[0, 1] - p[1, 1]) <= base - 0.3 - 0.5  # the loop translated by the pull
-                assert np.allclose(path[0], planned[0]) and corners.distance(Point(path[-1])) < 1e-6
-            # the taut cable can span the robots' end points (on the basket's mouth)
-            assert np.hypot(*(paths[0][-1] - paths[1][-1])) <= 0.8 * length + 1e-6
+                assert (np.diff(p[:, 1]) <= 1e-9).all()  # never back towards the field
+                assert p[1, 1] >= min(m_top + LANE_CLEAR, p[0, 1]) - 1e-6  # not past the mouth line first
+                assert top - (p[0, 1] - p[-1, 1]) <= base - 0.3 - 0.5  # the loop translated by the pull
+                mouth = next(k for k in range(len(p)) if corners.distance(Point(path[k])) < 1e-6)
+                assert mouth >= len(p) - 2 and abs(p[-1, 0] - p[mouth, 0]) < 1e-6  # then straight on
+                assert np.allclose(path[0], planned[0])
+                at_mouth.append(path[mouth])
+            # the taut cable can span the robots' points on the basket's mouth
+            assert np.hypot(*(at_mouth[0] - at_mouth[1])) <= 0.8 * length + 1e-6
 
 
 def test_sweep_margin_catches_a_disk_beside_the_cable():
