@@ -280,7 +280,8 @@ def test_a_deposit_does_not_push_the_held_disks_out_of_the_far_side():
     held = np.array([[4.0, -17.0 + 0.4 * k] for k in range(15)])
     leg = dynamics_check.deposit_paths(robots, across, basket, frame, held, rb[:1], np.full(15, 0.3))
     assert leg is not None and leg[0][1][1] < leg[0][0][1]
-    assert dynamics_check.deposit_paths(robots, across - (0.0, 0.2), basket, frame, held, rb[:1], np.full(15, 0.3)) is None
+    inside = across - (0.0, 0.2)
+    assert dynamics_check.deposit_paths(robots, inside, basket, frame, held, rb[:1], np.full(15, 0.3)) is None
 
 
 def test_in_loop():

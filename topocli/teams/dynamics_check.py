@@ -6,8 +6,11 @@ plans, and the positions it leaves are the ones the next round plans from (close
 the dynamics carry into a basket is delivered there, whatever the plan enclosed.
 
 The transport has two legs: ``pull_first_paths`` (the loop pulled straight out of the workspace,
-then to the basket's mouth) and ``deposit_paths`` (from the mouth straight on into the basket
-until the carried bundle, which trails the robots, lies at the basket's middle). The baskets have
+at most to just short of the basket's mouth line, then to the basket's mouth and on straight in
+by what is left of the pull) and ``deposit_paths`` (from there on into the basket until the
+carried bundle, which trails the robots, lies at the basket's middle or in front of the disks
+already there); ``straight_on`` legs come first while enclosed disks in the loop still lag in
+the workspace. The baskets have
 no walls in the simulation: they are regions, and a disk is in a basket when its centre is."""
 
 from __future__ import annotations
@@ -192,9 +195,12 @@ def deposit_paths(robots: np.ndarray, bundle: np.ndarray, basket: list[tuple[flo
     as far as no robot passes the basket's side; None when the move is under ``DEPOSIT_TOL``.
 
     The target is the basket's middle, or, when disks already ``held`` in the basket lie in the
-    bundle's way (sideways within reach of it), just in front of the nearest of them (towards the
-    mouth): a bundle driven to the middle each time pushed those before it deeper, round after
-    round, until one lay across the far side (196/8, seed 2). Radii default to 0."""
+    bundle's way (sideways within reach of it) and reach to within ``PUSH_ROOM`` of the far side,
+    ``HELD_GAP`` in front of the nearest of them (towards the mouth), the whole bundle still
+    inside: a bundle driven to the middle each time pushed those before it deeper, round after
+    round, until one lay across the far side (196/8, seed 2). The sideways move also stops
+    ``HELD_GAP`` short of held disks lying between the robots. A bundle disk still across the
+    mouth's line gets a leg however short. ``bundle_radii``, ``held_radii`` default to 0."""
     fp = frame.to_frame(np.asarray(basket, dtype=float))
     middle = 0.5 * (fp.min(axis=0) + fp.max(axis=0))
     fb = frame.to_frame(np.asarray(bundle, dtype=float).reshape(-1, 2))
@@ -246,7 +252,11 @@ def pull_first_paths(rec: RoundRecord, side: str, reach: float) -> tuple[np.ndar
     disks). The kinematic model (and verify's pull sweep) translates the loop down out of the
     workspace first; these paths do that. ``reach`` is the largest enclosed radius.
 
-    The robots end on the mouth's top edge, symmetric about its middle, ``MOUTH_SHARE`` of its
+    The straight pull stops ``LANE_CLEAR`` short of the mouth's line (a taller loop's pull would
+    take the robots past it and back), and what is left of it the robots go on straight into the
+    basket from the mouth, so they never head back towards the field.
+
+    The robots reach the mouth's top edge, symmetric about its middle, ``MOUTH_SHARE`` of its
     width apart, or 0.8 of the simulated (taut, ``rec.cable``'s) cable if that is less (a loop
     around one disk near the base edge): the deposit legs then have room to move the bundle
     sideways."""
