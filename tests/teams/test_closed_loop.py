@@ -289,3 +289,17 @@ def test_in_loop():
     assert dynamics_check.in_loop(joints, np.array([2.0, 3.0]))
     assert not dynamics_check.in_loop(joints, np.array([5.0, 3.0]))
     assert not dynamics_check.in_loop(joints, np.array([2.0, -1.0]))
+
+
+def test_the_simulator_rays_are_turned_only_when_two_disks_share_a_ray_line():
+    """196/8 seed 3 starts B171 and R185 at the same x (10.97): rays along +y from both lie on one
+    line, which the simulator's word tracking (``RaySet``) refuses. The direction is then turned a
+    little, and left exactly as it is otherwise."""
+    from topocli.topology.rays import RaySet
+
+    up = np.array([0.0, 1.0])
+    assert dynamics_check.ray_direction(up, np.array([[10.97, 3.0], [11.5, 8.0]])) == (0.0, 1.0)
+    shared = np.array([[10.97, 3.0], [10.97, 8.0], [12.0, 1.0]])
+    d = dynamics_check.ray_direction(up, shared)
+    assert d != (0.0, 1.0) and np.isclose(np.hypot(*d), 1.0) and d[1] > 0.999
+    RaySet(points=shared, direction=d)  # accepted

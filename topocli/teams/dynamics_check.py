@@ -27,6 +27,7 @@ from topocli.teams.frame import SIDES, Frame
 from topocli.teams.models import RoundRecord, TeamOutcome
 from topocli.teams.transport import PULL_MARGIN, pull_depth
 from topocli.teams.verify import UP
+from topocli.topology.rays import RaySet
 from topocli.world.model import World
 
 #: Disks within this distance (m) of the workspace take part in its transport's simulation.
@@ -107,8 +108,9 @@ def simulate_transport(rec: RoundRecord, side: str, ids: list[str], centres: np.
     base = frame.rect_to_frame(rec.workspace)[1]
     t0 = time.perf_counter()
     legs = [pull_first_paths(rec, side, reach)]
+    rays = ray_direction(up, c0)
     sim = Simulator(scene, pack_state(chain_q, c0), np.zeros(len(chain_q) + 2 * len(c0)), dt, legs[0], (g, g),
-                    tuple(up), frame_every=0.5)
+                    rays, frame_every=0.5)
     out = sim.run(_limit(legs[0], speed), arrive_tol=0.5)
     finished, simulated, steps = out.finished, out.time, out.steps
     frames = [out.trajectory.arrays()]
@@ -130,7 +132,8 @@ def simulate_transport(rec: RoundRecord, side: str, ids: list[str], centres: np.
         if leg is None:
             break
         legs.append(leg)
-        sim = Simulator(scene, out.q, out.qd, dt, leg, (g, g), tuple(up), frame_every=0.5)
+        sim = Simulator(scene, out.q, out.qd, dt, leg, (g, g), ray_direction(up, scene.objects(out.q)),
+                        frame_every=0.5)
         out = sim.run(_limit(leg, speed), arrive_tol=0.5)
         finished, simulated, steps = out.finished, simulated + out.time, steps + out.steps
         frames.append(out.trajectory.arrays())
@@ -166,6 +169,23 @@ def simulate_round(world: World, teams: list[TeamOutcome], team: str, rnd: int, 
     basket = next(b.polygon for b in world.baskets if b.id == rec.basket)
     return simulate_transport(rec, side, [ob.id for ob in obs], np.array([ob.center for ob in obs], dtype=float),
                               np.array([ob.radius for ob in obs], dtype=float), basket, **options)
+
+
+def ray_direction(up: np.ndarray, centres: np.ndarray) -> tuple[float, float]:
+    """The direction of the rays from the disks against which the simulator tracks the cable's
+    word: ``up``, or ``up`` turned by a few milliradians when two ``centres`` share a ray line
+    along it (``RaySet`` refuses those; the scenes' centres have 3 decimals, and 196/8 seed 3 has
+    two such disks in one transport). The transports use neither the word nor its events."""
+    ux, uy = float(up[0]), float(up[1])
+    for k in range(16):
+        a = 1e-3 * k
+        d = (ux * np.cos(a) - uy * np.sin(a), ux * np.sin(a) + uy * np.cos(a)) if k else (ux, uy)
+        try:
+            RaySet(points=np.asarray(centres, dtype=float).reshape(-1, 2), direction=d)
+        except ValueError:
+            continue
+        return (float(d[0]), float(d[1]))
+    raise ValueError("no ray direction near up separates the disks' rays")
 
 
 def in_loop(joints: np.ndarray, point: np.ndarray) -> bool:
