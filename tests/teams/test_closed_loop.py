@@ -303,3 +303,23 @@ def test_the_simulator_rays_are_turned_only_when_two_disks_share_a_ray_line():
     d = dynamics_check.ray_direction(up, shared)
     assert d != (0.0, 1.0) and np.isclose(np.hypot(*d), 1.0) and d[1] > 0.999
     RaySet(points=shared, direction=d)  # accepted
+
+
+def test_a_disk_left_past_a_basket_mouth_line_is_not_planned_again(monkeypatch):
+    """The (scripted) dynamics leave B2 beside the red basket, at (-6, -8): past the mouth line
+    (y = -7) less a disk and the margin (-5.7). A workspace reaching it would have its base edge
+    beside the baskets, below their mouths: B2 is never enclosed again and is left, with why."""
+    world = _world()
+    fake = _scripted({})
+
+    def strand(rec, side, ids, centres, radii, basket, **kw):
+        out = fake(rec, side, ids, centres, radii, basket, **kw)
+        if "B2" in rec.enclosed:
+            out["final"][ids.index("B2")] = (-6.0, -8.0)
+        return out
+
+    monkeypatch.setattr(dynamics_check, "simulate_transport", strand)
+    result = teams_solve.solve(world, TeamsRequest(dynamics=True))
+    assert len([r for t in result.teams for r in t.history if "B2" in r.enclosed]) == 1
+    assert result.status == "stalled" and [o.id for o in result.left] == ["B2"]
+    assert "past a basket's mouth line" in result.left[0].reason and "(-6.00, -8.00)" in result.left[0].reason

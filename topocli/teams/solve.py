@@ -177,6 +177,22 @@ def solve(world: World, request: TeamsRequest | None = None,
     # is left, with why.
     field = objects_box(centres, radii, req.margin) if n else (0.0, 0.0, 0.0, 0.0)
     outside_after = np.zeros(n, dtype=int)
+    # Nor does a workspace reach a disk outside the field past a basket's mouth line (less a disk
+    # and the margin, in the basket's team's frame): beside or between the baskets its base edge
+    # would lie inside them (100/4 seed 3: a blue pushed out of its basket's side, and the team
+    # then pulled the disks of its red basket out of its far side).
+    reach = float(radii.max()) + req.margin if n else 0.0
+    mouth_lines = [(specs[k].frame,
+                    float(specs[k].frame.to_frame(np.asarray(baskets[bid].polygon, dtype=float))[:, 1].max()) + reach)
+                   for k, t in enumerate(world.teams) for bid in t.baskets]
+
+    def past_mouths(points: np.ndarray) -> np.ndarray:
+        p = np.asarray(points, dtype=float).reshape(-1, 2)
+        out = np.zeros(len(p), dtype=bool)
+        for fr, line in mouth_lines:
+            out |= fr.to_frame(p)[:, 1] < line
+        return out
+
     idle = 0
     # A workspace narrower than this holds no disk with room for the cable on both sides.
     min_side = 2.0 * (float(radii.max()) + req.clearance + req.margin) if n else 0.0
@@ -202,7 +218,7 @@ def solve(world: World, request: TeamsRequest | None = None,
             break
         t0, c0 = time.perf_counter(), time.process_time()
         order = [(rnd - 1 + j) % len(specs) for j in range(len(specs))]
-        stranded = _outside(pos[rem], field) & (outside_after[rem] >= STRAND_AFTER)
+        stranded = _outside(pos[rem], field) & ((outside_after[rem] >= STRAND_AFTER) | past_mouths(pos[rem]))
         boxes = team_workspaces(pos[rem[~stranded]], radii[rem[~stranded]], specs, req.margin, order, min_side)
         own = owners(pos[rem], boxes)
         own[stranded] = -1
@@ -301,6 +317,10 @@ def solve(world: World, request: TeamsRequest | None = None,
             why = f"the round budget ({req.max_rounds}, --max-rounds) ran out"
         elif i in lost:
             why = "a simulated transport pushed it out of the world's workspace"
+        elif _outside(pos[i:i + 1], field)[0] and past_mouths(pos[i:i + 1])[0]:
+            why = (f"a simulated transport left it at ({pos[i, 0]:.2f}, {pos[i, 1]:.2f}), outside the field (the "
+                   "objects' first box grown by --margin), in no basket and past a basket's mouth line (less a disk "
+                   "and the margin), where no team's workspace reaches")
         elif outside_after[i] >= STRAND_AFTER and _outside(pos[i:i + 1], field)[0]:
             why = (f"{outside_after[i]} simulated transports left it outside the field (the objects' first box "
                    f"grown by --margin) and in no basket, last at ({pos[i, 0]:.2f}, {pos[i, 1]:.2f}), where no "
