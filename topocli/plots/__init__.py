@@ -1,3 +1,3 @@
 """One renderer per result kind (used by the CLI alone): Pillow for the classes, plan-trajectory,
-separate, separate --teams and separate --simulate plots (and the --teams and --simulate
-animations), matplotlib for the others (tow, explore, the batch summary)."""
+separate, separate --teams, separate --simulate and tow plots (and the --teams and --simulate
+animations), matplotlib for the others (explore, the batch summary)."""

@@ -60,12 +60,13 @@ class _Panel:
 
 
 def _axes(draw, pn: _Panel, font, xlabel: str, ylabel: str | None, xticks: list[float],
-          yticks: list[float], ylabels: bool = True) -> None:
+          yticks: list[float], ylabels: bool = True, xlabels: bool = True) -> None:
     draw.rectangle((pn.left, pn.top, pn.left + pn.w, pn.top + pn.h), outline="black")
     for x in xticks:
         (px, py), = pn.px(np.array([[x, pn.y0]]))
         draw.line([(px, py), (px, py + 4)], fill="black")
-        draw.text((px, py + 6), f"{x:g}", fill="black", font=font, anchor="mt")
+        if xlabels:
+            draw.text((px, py + 6), f"{x:g}", fill="black", font=font, anchor="mt")
     for y in yticks:
         (px, py), = pn.px(np.array([[10 ** pn.x0 if pn.xlog else pn.x0, y]]))
         draw.line([(px - 4, py), (px, py)], fill="black")
