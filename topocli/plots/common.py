@@ -1,5 +1,5 @@
-"""What the matplotlib-based plots share: matplotlib imported with the Agg backend (`explore`
-and batch's summary still draw with it; the other plots use Pillow)."""
+"""What the matplotlib-based plots share: matplotlib imported with the Agg backend (batch's
+summary still draws with it; the other plots use Pillow)."""
 
 from __future__ import annotations
 
