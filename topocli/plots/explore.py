@@ -2,14 +2,15 @@
 coverage curves, snapshots at planning cycles, and an animated GIF.
 
 Drawn with Pillow, as the classes, plan-trajectory and separate plots (whose font, axis, tick,
-title, legend and GIF helpers it uses): with matplotlib the three PNGs made a fig4_1b run
-2.8 s against 1.8 s with --no-plot (median of 5 on a shared machine; with Pillow 1.8 s). The
-pictures keep what the matplotlib ones had: each map panel has the occupancy raster at the
-map's own resolution (nearest-neighbour scaled; light yellow unknown, white free, black
-obstacle), the true obstacles' outline in light grey, the traversed paths black, the planned
-paths purple, the robots as dots in their colours, axis ticks in metres and a title; the coverage plot has every strategy's curve with axes, ticks,
-labels, a light grid and a legend. The GIF keeps its width per strategy (360 px), its frames
-(one per ``--frame-every`` iterations, strategies side by side) and its 80 ms a frame.
+title, legend and GIF helpers it uses): with matplotlib the three PNGs made a fig4_1b run 2.8 s
+against 1.8 s with --no-plot (median of 5 on a shared machine; with Pillow 1.8 s). The pictures
+keep what the matplotlib ones had: each map panel has the occupancy raster at the map's own
+resolution (nearest-neighbour scaled; light yellow unknown, white free, black obstacle), the
+true obstacles' outline in light grey, the traversed paths black, the planned paths purple, the
+robots as dots in their colours, axis ticks in metres and a title; the coverage plot has every
+strategy's curve with axes, ticks, labels, a light grid and a legend. The GIF keeps its width
+per strategy (360 px), its frames (one per ``--frame-every`` iterations, strategies side by
+side) and its 80 ms a frame.
 """
 
 from __future__ import annotations
