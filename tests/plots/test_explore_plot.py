@@ -22,18 +22,7 @@ from topocli.plots.explore import (_LUT, _ROBOT_COLOURS, GRID, OUTLINE, PLANNED,
 from topocli.explore.occupancy import FREE, OBSTACLE, UNKNOWN
 
 ROOT = Path(__file__).resolve().parents[2]
-BOX = """
-name: box
-workspace: {xmin: 0, ymin: 0, xmax: 6, ymax: 4}
-grid: {resolution: 0.1}
-obstacles:
-  - {type: polygon, points: [[2.5, 1.2], [3.5, 1.2], [3.5, 2.8], [2.5, 2.8]]}
-robots:
-  - {id: a, start: [1.0, 2.0], radius: 0.2}
-  - {id: b, start: [1.0, 2.5], radius: 0.2}
-explore:
-  known: [[0.3, 1.3], [1.7, 1.3], [1.7, 3.2], [0.3, 3.2]]
-"""
+BOX = (Path(__file__).resolve().parents[2] / "maps" / "explore" / "box.yaml").read_text()
 FRAME_EVERY = 7
 YELLOW, WHITE, BLACK = (tuple(int(v) for v in _LUT[s]) for s in (UNKNOWN, FREE, OBSTACLE))
 

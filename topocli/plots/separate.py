@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 
 from topocli.plots.classes import TAB10, _draw_rays, _draw_world, _font, _rgb, nice_ticks
-from topocli.plots.trajectory import _axes, _Panel, viridis
+from topocli.plots.trajectory import _axes, _Panel, panel_size, viridis
 from topocli.separate.models import SeparateResult
 from topocli.world.model import World
 
@@ -266,8 +266,7 @@ def plot_separate(result: SeparateResult, world: World, path: Path) -> None:
     from PIL import Image, ImageDraw  # lazy: only when a plot is drawn
 
     ws = world.workspace
-    scale = PANEL_PX / max(ws.width, ws.height)
-    w, h = max(1, round(ws.width * scale)), max(1, round(ws.height * scale))
+    w, h = panel_size(ws, PANEL_PX)
     ml, mt, mr, mb = MARGIN
     total = _cell_totals(result)
     right = ml + w + GAP

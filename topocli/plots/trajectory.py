@@ -31,6 +31,12 @@ VIRIDIS = np.array([(68, 1, 84), (72, 24, 106), (71, 45, 123), (66, 64, 134), (5
                     (253, 231, 37)], dtype=float)
 
 
+def panel_size(ws, longest: int) -> tuple[int, int]:  # noqa: ANN001 - a Workspace
+    """Pixel width and height of a map panel whose longer side is ``longest`` pixels."""
+    scale = longest / max(ws.width, ws.height)
+    return max(1, round(ws.width * scale)), max(1, round(ws.height * scale))
+
+
 def viridis(v: np.ndarray) -> np.ndarray:
     """RGB rows (uint8) of values in [0, 1] on the viridis colour map."""
     v = np.clip(np.asarray(v, dtype=float), 0.0, 1.0) * (len(VIRIDIS) - 1)
@@ -112,8 +118,7 @@ def plot_trajectories(world: World, result, path: Path) -> None:  # noqa: ANN001
     from PIL import Image, ImageDraw  # lazy: only when a plot is drawn
 
     ws = world.workspace
-    scale = PANEL_PX / max(ws.width, ws.height)
-    w, h = max(1, round(ws.width * scale)), max(1, round(ws.height * scale))
+    w, h = panel_size(ws, PANEL_PX)
     ml, mt, mr, mb = MARGIN
     lefts = [ml, ml + w + mr + 8, 0]
     lefts[2] = lefts[1] + w + GAP + sum(BAR_PX) + ml
