@@ -90,10 +90,15 @@ def test_watchdog_reports_a_crash_and_a_solver_error() -> None:
 def test_miqp_on_fig36_reports_status_gap_and_verifies() -> None:
     w = _world("fig3_6.yaml")
     res = plan_trajectory(w, TrajectoryRequest(class_spec="[0,0]", method="miqp", time_limit=20))
-    assert res.status == "ok"
     t = res.trajectories[0]
+    # Within 20 s SCIP may or may not prove optimality (it does on a fast idle machine): the
+    # result's status must say which.
+    proved = t.solver.status.startswith("optimal")
+    assert res.status == ("optimal" if proved else "ok"), (res.status, t.solver.status)
     assert t.verification.ok and "SCIP" in t.solver.name
     assert t.solver.gap is not None and t.solver.bound is not None
+    if proved:
+        assert t.solver.gap <= 1e-4 and t.solver.bound <= t.cost * (1 + 1e-6)
     assert t.cost <= t.cost_initial * (1 + 1e-6)
 
 
